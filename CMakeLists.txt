@@ -1,0 +1,34 @@
+cmake_minimum_required(VERSION 3.21)
+project(rcap VERSION 0.1.0 DESCRIPTION "Robust compliant assembly planning" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# MuJoCo is pinned: rcap's contact settings and state snapshots were measured on 2.2.2.
+find_package(mujoco 2.2.2 EXACT REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Boost 1.71 REQUIRED COMPONENTS program_options)
+
+# Where the scenarios live; overridable at run time with RCAP_DATA_DIR.
+set(RCAP_DATA_DIR "${PROJECT_SOURCE_DIR}/data" CACHE PATH "rcap data directory")
+
+execute_process(COMMAND git describe --always --dirty --tags
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE RCAP_GIT_DESCRIBE
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT RCAP_GIT_DESCRIBE)
+  set(RCAP_GIT_DESCRIBE "unknown")
+endif()
+
+add_subdirectory(planner)
+
+include(CTest)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

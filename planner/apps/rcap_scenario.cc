@@ -1,0 +1,42 @@
+// rcap-scenario: list the scenarios (the paper's Fig. 5) or validate one scenario file.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <vector>
+
+#include "planner/apps/cli_common.h"
+#include "planner/sim/scenario.h"
+#include "planner/sim/scenario_report.h"
+
+namespace po = boost::program_options;
+
+int main(int argc, char** argv) {
+  return rcap::cli::Run("rcap-scenario", [&] {
+    po::options_description desc(
+        "Usage: rcap-scenario --list | --check SCENARIO\n"
+        "SCENARIO is a name under data/scenarios/ (e.g. peg), a directory or an INI file.\nOptions");
+    desc.add_options()("help,h", "show this help")("list", "table of every scenario: dimensions and parameters")(
+        "check", po::value<std::string>()->value_name("SCENARIO"), "validate a scenario and describe it");
+    po::variables_map vm;
+    po::store(po::parse_command_line(argc, argv, desc), vm);
+    po::notify(vm);
+    if (vm.count("help") || (!vm.count("list") && !vm.count("check"))) {
+      std::cout << desc << "\n";
+      return vm.count("help") ? rcap::cli::kExitOk : rcap::cli::kExitUsage;
+    }
+    if (vm.count("check")) {
+      const rcap::Scenario s = rcap::LoadScenario(vm["check"].as<std::string>());
+      std::cout << rcap::DescribeScenario(s);
+      return rcap::cli::kExitOk;
+    }
+    std::vector<std::unique_ptr<rcap::Scenario>> loaded;
+    std::vector<const rcap::Scenario*> view;
+    for (const std::string& name : rcap::ListScenarioNames()) {
+      loaded.push_back(std::make_unique<rcap::Scenario>(rcap::LoadScenario(name)));
+      view.push_back(loaded.back().get());
+    }
+    if (view.empty()) throw std::runtime_error("no scenarios under " + rcap::DataDir() + "/scenarios");
+    std::cout << rcap::FormatScenarioTable(view);
+    return rcap::cli::kExitOk;
+  });
+}

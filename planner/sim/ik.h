@@ -1,0 +1,59 @@
+#pragma once
+// Cartesian target -> joint target: damped-least-squares inverse kinematics on MuJoCo Jacobians,
+// kept within the joint limits.
+
+#include <Eigen/Geometry>
+#include <mujoco/mujoco.h>
+
+#include "planner/sim/mujoco_handle.h"
+#include "planner/sim/types.h"
+
+namespace rcap {
+
+struct Pose {
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+};
+
+struct IkConfig {
+  int max_iterations = 200;
+  double damping = 1e-2;                    ///< DLS lambda (m, rad mixed units)
+  double max_step_rad = 0.2;                ///< largest joint change per iteration
+  double position_tolerance_m = 1e-5;
+  double orientation_tolerance_rad = 1e-4;
+};
+
+struct IkResult {
+  Vector7 q = Vector7::Zero();
+  double position_error_m = 0.0;
+  double orientation_error_rad = 0.0;
+  int iterations = 0;
+  bool converged = false;
+};
+
+/// Rotation vector (world frame) that turns `from` into `to`.
+Eigen::Vector3d RotationError(const Eigen::Matrix3d& to, const Eigen::Matrix3d& from);
+
+/// IK for one site of a model. Holds its own scratch mjData: one solver per thread.
+class IkSolver {
+ public:
+  /// `m` must outlive the solver. Non-robot joints stay at qpos0.
+  IkSolver(const mjModel& m, int site_id, const IkConfig& config = {});
+
+  /// Pose of the site at robot configuration q.
+  Pose Forward(const Vector7& q);
+
+  /// Solves for the site at `target`, starting from `seed`; joints clamped to their ranges.
+  IkResult Solve(const Pose& target, const Vector7& seed);
+
+ private:
+  void SetConfiguration(const Vector7& q);
+
+  const mjModel& m_;
+  int site_;
+  IkConfig config_;
+  UniqueMjData d_;
+  Vector7 lower_, upper_;
+};
+
+}  // namespace rcap

@@ -1,0 +1,142 @@
+#pragma once
+// A scenario = an MJCF file (robot + grasped part + fixture) + an INI file (see docs/SCENARIOS.md).
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <mujoco/mujoco.h>
+
+#include "planner/sim/controller.h"
+#include "planner/sim/mujoco_handle.h"
+#include "planner/sim/reference.h"
+#include "planner/sim/types.h"
+
+namespace rcap {
+
+/// A user-input error in a scenario: the message names the file and the field.
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// One uncertain model parameter: nominal value, planning interval, evaluation interval.
+struct ParameterRange {
+  double nominal = 1.0;
+  double plan_min = 1.0 / 8.0, plan_max = 8.0;  ///< default nominal/8 ... 8*nominal
+  double eval_min = 1.0 / 8.0, eval_max = 8.0;  ///< default nominal/8 ... 8*nominal
+};
+
+/// Bounds of the grasp offset of the part in its parent (grasp) frame's x and y.
+struct GraspOffsetBounds {
+  double x_min_m = -0.002, x_max_m = 0.002;
+  double y_min_m = -0.002, y_max_m = 0.002;
+};
+
+struct GoalConfig {
+  std::string site;                    ///< goal site: origin at the target tip position, +z out of the hole
+  double threshold_m = 0.002;          ///< d*: the goal holds when dist(q) < d*
+  double lateral_tolerance_m = 0.002;  ///< lateral slack of the tip around the goal axis
+  double gamma = 0.9;                  ///< a belief is in the goal when > gamma of its particles are
+  double settle_time_s = 0.5;          ///< hold time after a plan before success is judged (replays)
+};
+
+struct ValidityConfig {
+  double torque_ratio_max = 1.0;       ///< reject when max_i |tau_i| / tau_max_i exceeds this
+  double penetration_max_m = 0.001;    ///< reject when any contact penetrates deeper
+  double contact_force_max_N = 200.0;  ///< reject when any contact's normal force exceeds this
+};
+
+struct ScenarioConfig {
+  std::string name;
+  std::string description;
+  std::string ini_path;
+  std::string ini_text;  ///< the INI file's content, for provenance
+  std::string mjcf_path;
+  double timestep_s = 0.005;
+  ImpedanceConfig controller;
+  JointMotionLimits joint_limits;
+  Vector7 initial_q_rad = Vector7::Zero();
+  std::string part_body;
+  std::string tip_site;
+  GoalConfig goal;
+  ValidityConfig validity;
+  GraspOffsetBounds grasp_offset;
+  ParameterRange friction;
+  std::optional<ParameterRange> stiffness_Nm_per_rad;  ///< elastic parts only
+  std::optional<ParameterRange> damping_Nms_per_rad;   ///< elastic parts only
+};
+
+/// One particle's model parameters theta.
+struct ModelParams {
+  double offset_x_m = 0.0;
+  double offset_y_m = 0.0;
+  double friction = 1.0;
+  double stiffness_Nm_per_rad = 0.0;  ///< ignored for rigid parts
+  double damping_Nms_per_rad = 0.0;   ///< ignored for rigid parts
+};
+
+/// A loaded, validated scenario: the nominal model (immutable, shared by all threads) plus the
+/// indices every simulation needs.
+class Scenario {
+ public:
+  /// Loads the MJCF named by the config and validates the config against it.
+  explicit Scenario(ScenarioConfig config);
+
+  const ScenarioConfig& config() const { return config_; }
+  const std::string& name() const { return config_.name; }
+  /// The nominal model: INI timestep and nominal parameters applied. Never written after load.
+  const mjModel& model() const { return *model_; }
+  const ImpedanceController& controller() const { return controller_; }
+  const Vector7& torque_limits_Nm() const { return controller_.torque_limits_Nm(); }
+
+  int part_body() const { return part_body_; }
+  int tip_site() const { return tip_site_; }
+  int goal_site() const { return goal_site_; }
+  const std::vector<int>& part_geoms() const { return part_geoms_; }
+  const std::vector<int>& part_joints() const { return part_joints_; }
+  const std::vector<int>& part_dofs() const { return part_dofs_; }
+
+  int robot_dof() const { return kArmDof; }
+  int object_dof() const { return static_cast<int>(part_dofs_.size()); }
+  int actuation_dim() const { return kArmDof; }
+  int state_dim() const { return 2 * (kArmDof + object_dof()); }
+  bool elastic() const { return !part_joints_.empty(); }
+
+  ModelParams NominalParams() const;
+  /// Writes theta into `target` (a copy of model()): body_pos of the part body (nominal + offset),
+  /// geom_friction[0] of every part geom, jnt_stiffness and dof_damping of every part joint.
+  void ApplyParams(const ModelParams& theta, mjModel* target) const;
+
+  /// dist(q): remaining insertion depth of the tip below the goal site along the site's z axis,
+  /// combined with the tip's lateral excess beyond the tolerance: sqrt(max(0,z)^2 + max(0,r-tol)^2)
+  /// in the goal frame. Needs current kinematics (site_xpos/site_xmat) in `d`.
+  double GoalDistance(const mjData& d) const;
+  bool InGoal(const mjData& d) const { return GoalDistance(d) < config_.goal.threshold_m; }
+
+ private:
+  ScenarioConfig config_;
+  UniqueMjModel model_;
+  ImpedanceController controller_;
+  int part_body_ = -1, tip_site_ = -1, goal_site_ = -1;
+  std::vector<int> part_geoms_, part_joints_, part_dofs_;
+  double part_body_pos_[3] = {0, 0, 0};
+};
+
+/// Parses and validates an INI file (fields only; the model is checked by Scenario's constructor).
+ScenarioConfig LoadScenarioConfig(const std::string& ini_path);
+
+/// Loads a scenario by name (data/scenarios/NAME/NAME.ini), directory or INI path.
+Scenario LoadScenario(const std::string& name_or_path);
+
+/// NAME -> DATA/scenarios/NAME/NAME.ini; a directory -> DIR/<basename>.ini; a file -> itself.
+std::string ResolveScenarioPath(const std::string& name_or_path);
+
+/// The scenario names under DataDir()/scenarios, sorted.
+std::vector<std::string> ListScenarioNames();
+
+/// The data directory: $RCAP_DATA_DIR if set, else the source tree's data/.
+std::string DataDir();
+
+}  // namespace rcap
