@@ -1,1 +1,19 @@
+include(GoogleTest)
 
+# One executable per source directory, mirroring the source layout.
+add_executable(rcap_sim_tests
+  planner/sim/controller_test.cc
+  planner/sim/ik_test.cc
+  planner/sim/particles_test.cc
+  planner/sim/peg_physics_test.cc
+  planner/sim/random_test.cc
+  planner/sim/reference_test.cc
+  planner/sim/scenario_test.cc
+)
+target_link_libraries(rcap_sim_tests PRIVATE rcap_sim GTest::gtest_main)
+target_compile_definitions(rcap_sim_tests PRIVATE
+  RCAP_SCENARIO_EXE="$<TARGET_FILE:rcap-scenario>"
+  RCAP_TEST_DATA_DIR="${RCAP_DATA_DIR}")
+add_dependencies(rcap_sim_tests rcap-scenario)
+gtest_discover_tests(rcap_sim_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "RCAP_DATA_DIR=${RCAP_DATA_DIR};OMP_NUM_THREADS=2")

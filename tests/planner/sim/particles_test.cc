@@ -1,0 +1,117 @@
+#include "planner/sim/particles.h"
+
+#include <cstring>
+
+#include <gtest/gtest.h>
+
+#include "planner/sim/nominal_insertion.h"
+#include "tests/support/peg_fixture.h"
+
+namespace rcap {
+namespace {
+
+class ParticlesTest : public testing::MujocoTest {
+ protected:
+  Scenario scenario_ = LoadScenario("peg");
+  Reference insertion_ = MakeNominalInsertion(scenario_, 0.02);
+};
+
+void ExpectBitwiseEqual(const PropagationResult& a, const PropagationResult& b, const std::string& what) {
+  EXPECT_TRUE(BitwiseEqual(a.end_state, b.end_state)) << what;
+  EXPECT_EQ(std::memcmp(&a.peak_torque_ratio, &b.peak_torque_ratio, sizeof(double)), 0) << what;
+  EXPECT_EQ(std::memcmp(&a.max_penetration_m, &b.max_penetration_m, sizeof(double)), 0) << what;
+  EXPECT_EQ(std::memcmp(&a.peak_contact_force_N, &b.peak_contact_force_N, sizeof(double)), 0) << what;
+  EXPECT_EQ(std::memcmp(&a.goal_distance_m, &b.goal_distance_m, sizeof(double)), 0) << what;
+  EXPECT_EQ(a.instability, b.instability) << what;
+  EXPECT_EQ(a.steps, b.steps) << what;
+}
+
+TEST_F(ParticlesTest, SnapshotLayoutCoversTheState) {
+  const mjModel& m = scenario_.model();
+  const SimState b0 = InitialState(scenario_);
+  EXPECT_EQ(SimState::Size(m), static_cast<size_t>(1 + m.nq + 3 * m.nv + m.na + m.nu + 6 * m.nbody + 7 * m.nmocap));
+  EXPECT_EQ(b0.mj.size(), SimState::Size(m));
+  EXPECT_EQ(b0.time_s(), 0.0);
+  for (int i = 0; i < kArmDof; ++i) EXPECT_EQ(b0.mj[1 + i], scenario_.config().initial_q_rad[i]);
+  UniqueMjModel other = LoadMjcfFile(std::string(RCAP_TEST_DATA_DIR) + "/robots/iiwa7/iiwa7.xml");
+  UniqueMjData d = MakeData(*other);
+  ImpedanceState c;
+  ASSERT_NE(SimState::Size(*other), b0.mj.size());  // the bare arm has another payload
+  EXPECT_THROW(b0.Restore(*other, d.get(), &c), std::invalid_argument);
+}
+
+TEST_F(ParticlesTest, RestoreAndResimulateIsBitwiseIdentical) {
+  // Split the insertion (with contact) in two at an arbitrary step; the continuation from the
+  // snapshot equals the uninterrupted run bit for bit, also in a fresh simulator.
+  ModelParams p = scenario_.NominalParams();
+  p.offset_x_m = 0.0007;
+  p.friction = 0.8;
+  const Particle start{InitialState(scenario_), p};
+  Reference first = insertion_, second = insertion_;
+  const size_t split = 617;
+  first.points.resize(split);
+  second.points.erase(second.points.begin(), second.points.begin() + split);
+
+  ParticleSimulator a(scenario_);
+  const PropagationResult whole = a.Simulate(start, insertion_);
+  ASSERT_GT(whole.peak_contact_force_N, 0.0) << "the test needs contact";
+  const PropagationResult head = a.Simulate(start, first);
+  ParticleSimulator fresh(scenario_);
+  const PropagationResult tail = fresh.Simulate(Particle{head.end_state, p}, second);
+  EXPECT_TRUE(BitwiseEqual(whole.end_state, tail.end_state));
+  // Re-running the same particle on a used simulator gives the same result again.
+  ExpectBitwiseEqual(whole, a.Simulate(start, insertion_), "rerun");
+}
+
+TEST_F(ParticlesTest, OneAndTwoThreadsGiveBitwiseIdenticalResults) {
+  const std::vector<Particle> set =
+      MakeParticles(scenario_, DrawPlanningParams(scenario_, 7, 3, Uncertainty::kOffsetAndModel));
+  ParticlePropagator one(scenario_, 1), two(scenario_, 2);
+  ASSERT_EQ(two.threads(), 2);
+  const std::vector<PropagationResult> r1 = one.Propagate(set, insertion_);
+  const std::vector<PropagationResult> r2 = two.Propagate(set, insertion_);
+  const std::vector<PropagationResult> r2again = two.Propagate(set, insertion_);
+  ASSERT_EQ(r1.size(), set.size());
+  for (size_t i = 0; i < set.size(); ++i) {
+    ExpectBitwiseEqual(r1[i], r2[i], "particle " + std::to_string(i));
+    ExpectBitwiseEqual(r2[i], r2again[i], "again " + std::to_string(i));
+  }
+  // The particles really differ (otherwise the comparison proves little).
+  EXPECT_FALSE(BitwiseEqual(r1[0].end_state, r1[1].end_state));
+}
+
+TEST_F(ParticlesTest, DrawsFollowTheMethodsUncertainty) {
+  const ScenarioConfig& c = scenario_.config();
+  const auto est = DrawPlanningParams(scenario_, 1, 1, Uncertainty::kNominal);
+  EXPECT_EQ(est[0].offset_x_m, 0.0);
+  EXPECT_EQ(est[0].friction, c.friction.nominal);
+  const auto best = DrawPlanningParams(scenario_, 50, 1, Uncertainty::kGraspOffset);
+  const auto mbest = DrawPlanningParams(scenario_, 50, 1, Uncertainty::kOffsetAndModel);
+  const auto mbest_more = DrawPlanningParams(scenario_, 80, 1, Uncertainty::kOffsetAndModel);
+  for (size_t i = 0; i < best.size(); ++i) {
+    EXPECT_EQ(best[i].friction, c.friction.nominal);
+    EXPECT_GE(best[i].offset_x_m, c.grasp_offset.x_min_m);
+    EXPECT_LE(best[i].offset_y_m, c.grasp_offset.y_max_m);
+    EXPECT_EQ(best[i].offset_x_m, mbest[i].offset_x_m);  // same offset stream for both methods
+    EXPECT_GE(mbest[i].friction, c.friction.plan_min);
+    EXPECT_LE(mbest[i].friction, c.friction.plan_max);
+    EXPECT_EQ(mbest[i].friction, mbest_more[i].friction);  // prefix-stable in N
+  }
+  const std::vector<Particle> set = MakeParticles(scenario_, mbest);
+  for (const Particle& p : set) EXPECT_TRUE(BitwiseEqual(p.state, set[0].state));  // shared b0
+}
+
+TEST_F(ParticlesTest, InstabilityIsAnOutcomeNotACrash) {
+  // A reference that demands a huge acceleration feed-forward drives the state non-finite.
+  Reference wild = MakeHold(scenario_.config().initial_q_rad, 0.05, scenario_.model().opt.timestep);
+  for (ReferencePoint& p : wild.points) p.qdd.setConstant(NAN);
+  testing::MujocoWarningGuard::ExpectWarning("QACC");
+  ParticleSimulator sim(scenario_);
+  const PropagationResult r = sim.Simulate(Particle{InitialState(scenario_), scenario_.NominalParams()}, wild);
+  EXPECT_FALSE(r.stable());
+  EXPECT_NE(r.instability & kNonFinite, 0u);
+  EXPECT_EQ(r.steps, 1);
+}
+
+}  // namespace
+}  // namespace rcap

@@ -1,0 +1,129 @@
+// PEG contact physics: the 0.5 mm clearance holds, offsets block, friction matters.
+#include <gtest/gtest.h>
+
+#include "planner/sim/nominal_insertion.h"
+#include "tests/support/peg_fixture.h"
+
+namespace rcap {
+namespace {
+
+using testing::EndTip;
+using testing::ParticleAt;
+using testing::SitePosition;
+using testing::TipAt;
+
+class PegPhysicsTest : public testing::MujocoTest {
+ protected:
+  Scenario scenario_ = LoadScenario("peg");
+  double dt_ = scenario_.model().opt.timestep;
+  Eigen::Vector3d top_ = SitePosition(scenario_, "hole_top");
+  JointMotionLimits limits_ = scenario_.config().joint_limits;
+};
+
+TEST_F(PegPhysicsTest, NominalInsertionReachesTheGoal) {
+  ParticleSimulator sim(scenario_);
+  const PropagationResult r =
+      sim.Simulate(Particle{InitialState(scenario_), scenario_.NominalParams()}, MakeNominalInsertion(scenario_, 0.02));
+  ASSERT_TRUE(r.stable());
+  EXPECT_LT(r.goal_distance_m, scenario_.config().goal.threshold_m);
+  EXPECT_LT(r.max_penetration_m, 1e-4);
+  EXPECT_LT(r.peak_torque_ratio, scenario_.config().validity.torque_ratio_max);
+}
+
+TEST_F(PegPhysicsTest, PushedIntoTheHoleBottomWith20N) {
+  // Tip 0.2 mm above the bottom plate, centred; the controller holds there while an external
+  // 20 N pushes the peg down. The bottom carries the push without sinking in.
+  const Eigen::Vector3d bottom = top_ - Eigen::Vector3d(0, 0, 0.030);
+  const Vector7 q = TipAt(scenario_, bottom + Eigen::Vector3d(0, 0, 0.0002));
+  Particle p = ParticleAt(scenario_, q, scenario_.NominalParams());
+  // xfrc_applied of the peg body lives in the snapshot after time, qpos, 3 nv blocks, act, ctrl.
+  const mjModel& m = scenario_.model();
+  const size_t xfrc = 1 + m.nq + 3 * m.nv + m.na + m.nu;
+  p.state.mj[xfrc + 6 * scenario_.part_body() + 2] = -20.0;
+
+  ParticleSimulator sim(scenario_);
+  const PropagationResult r = sim.Simulate(p, MakeHold(q, 2.0, dt_));
+  ASSERT_TRUE(r.stable());
+  EXPECT_LT(r.max_penetration_m, 1e-4);
+  // At rest the bottom's normal forces carry the push plus the peg's weight (the controller's
+  // spring adds what it loses to the 0.2 mm it is compressed by).
+  const mjData& d = sim.data();
+  double normal = 0.0;
+  for (int i = 0; i < d.ncon; ++i) {
+    mjtNum f[6];
+    mj_contactForce(&m, &d, i, f);
+    normal += f[0];
+  }
+  EXPECT_NEAR(normal, 20.0 + 0.1 * 9.81, 1.5);
+  EXPECT_LT(EndTip(scenario_, r, p.params).z() - bottom.z(), 1e-4);
+  std::printf("bottom push: max penetration %.4f mm, total normal force %.2f N\n", 1e3 * r.max_penetration_m, normal);
+}
+
+TEST_F(PegPhysicsTest, FourMillimetreOffsetRestsOnTheSurface) {
+  // The nominal tip is driven 3 mm above the hole centre, then pressed toward 10 mm below the
+  // surface (about 7 N through the arm's compliance) and held. The peg, really 4 mm off in x,
+  // lands on the wall and stays on it.
+  const Vector7 q0 = scenario_.config().initial_q_rad;
+  const Vector7 q_above = TipAt(scenario_, top_ + Eigen::Vector3d(0, 0, 0.003));
+  const Vector7 q_press = TipAt(scenario_, top_ - Eigen::Vector3d(0, 0, 0.010));
+  Reference ref = MakeSegment(q0, q_above, 1.2, limits_, dt_);
+  ref.Append(MakeSegment(q_above, q_press, 1.3, limits_, dt_));
+  ref.Append(MakeHold(q_press, 1.0, dt_));
+
+  ModelParams p = scenario_.NominalParams();
+  p.offset_x_m = 0.004;
+  ParticleSimulator sim(scenario_);
+  const PropagationResult r = sim.Simulate(Particle{InitialState(scenario_), p}, ref);
+  ASSERT_TRUE(r.stable());
+  const Eigen::Vector3d tip = EndTip(scenario_, r, p);
+  EXPECT_NEAR(tip.z(), top_.z(), 1e-3) << "the peg should rest on the fixture surface";
+  // The offset is in the grasp (flange) frame, whose x is world -x at this pose. Off-centre by
+  // more than the 0.25 mm half-clearance, an edge of the peg overlaps a wall's top face.
+  EXPECT_LT(tip.x() - top_.x(), -0.00025 - 0.0005) << "the peg's edge must still be on the wall";
+  EXPECT_GT(r.goal_distance_m, 0.018);
+  EXPECT_TRUE(std::isnan(r.first_goal_time_s));
+  EXPECT_LT(r.max_penetration_m, 1e-4);
+  const mjData& d = sim.data();
+  double normal = 0.0;
+  for (int i = 0; i < d.ncon; ++i) {
+    mjtNum f[6];
+    mj_contactForce(&scenario_.model(), &d, i, f);
+    normal += f[0];
+  }
+  EXPECT_GT(normal, 4.0) << "it is pressed onto the surface";
+  // The same reference without the offset inserts: the offset is what blocks it.
+  const PropagationResult centred = sim.Simulate(Particle{InitialState(scenario_), scenario_.NominalParams()}, ref);
+  EXPECT_NEAR(top_.z() - EndTip(scenario_, centred, scenario_.NominalParams()).z(), 0.010, 5e-4);
+}
+
+TEST_F(PegPhysicsTest, FrictionChangesASlideAlongTheSurface) {
+  // Press the peg onto the +x wall's top face, then slide 20 mm along y while pressing.
+  const double x = top_.x() + 0.024, z_press = top_.z() - 0.004;
+  const Vector7 q_above = TipAt(scenario_, Eigen::Vector3d(x, -0.010, top_.z() + 0.002));
+  const Vector7 q_press = TipAt(scenario_, Eigen::Vector3d(x, -0.010, z_press));
+  const Vector7 q_slid = TipAt(scenario_, Eigen::Vector3d(x, 0.010, z_press));
+  Reference ref = MakeSegment(q_above, q_press, 0.6, limits_, dt_);
+  ref.Append(MakeSegment(q_press, q_slid, 1.5, limits_, dt_));
+  ref.Append(MakeHold(q_slid, 0.3, dt_));
+
+  Eigen::Vector3d ends[2];
+  const double mu[2] = {0.05, 2.0};
+  for (int i = 0; i < 2; ++i) {
+    ModelParams p = scenario_.NominalParams();
+    p.friction = mu[i];
+    ParticleSimulator sim(scenario_);
+    const PropagationResult r = sim.Simulate(ParticleAt(scenario_, q_above, p), ref);
+    ASSERT_TRUE(r.stable()) << "mu " << mu[i];
+    EXPECT_GT(r.peak_contact_force_N, 1.0);
+    ends[i] = EndTip(scenario_, r, p);
+    EXPECT_NEAR(ends[i].z(), top_.z(), 1e-3) << "the peg stays on the surface, mu " << mu[i];
+  }
+  // High friction holds the tip back along the slide; low friction lets it follow the reference.
+  const double lag = ends[0].y() - ends[1].y();
+  EXPECT_GT(lag, 0.002);
+  std::printf("slide end y: mu 0.05 -> %.2f mm, mu 2.0 -> %.2f mm (target 10 mm)\n", 1e3 * ends[0].y(),
+              1e3 * ends[1].y());
+}
+
+}  // namespace
+}  // namespace rcap

@@ -1,0 +1,242 @@
+#include "planner/sim/scenario.h"
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "planner/sim/scenario_report.h"
+#include "tests/support/peg_fixture.h"
+
+namespace rcap {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::MujocoTest;
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+std::string PegIni() { return std::string(RCAP_TEST_DATA_DIR) + "/scenarios/peg/peg.ini"; }
+
+// A copy of peg.ini with `from` replaced by `to` (regex), its MJCF path made absolute.
+std::string WriteVariant(const std::string& name, const std::string& from, const std::string& to) {
+  std::string text = ReadFile(PegIni());
+  text = std::regex_replace(text, std::regex("mjcf = peg.xml"),
+                            "mjcf = " + std::string(RCAP_TEST_DATA_DIR) + "/scenarios/peg/peg.xml");
+  if (!from.empty()) {
+    const std::string before = text;
+    text = std::regex_replace(text, std::regex(from), to);
+    EXPECT_NE(before, text) << "variant " << name << " changed nothing";
+  }
+  const fs::path dir = fs::temp_directory_path() / "rcap_scenario_test";
+  fs::create_directories(dir);
+  const std::string path = (dir / (name + ".ini")).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+struct CliResult {
+  int exit_code;
+  std::string output;
+};
+
+CliResult RunCheck(const std::string& arg) {
+  const std::string cmd = std::string(RCAP_SCENARIO_EXE) + " --check '" + arg + "' 2>&1";
+  CliResult r{-1, ""};
+  FILE* pipe = popen(cmd.c_str(), "r");
+  char buf[512];
+  while (fgets(buf, sizeof(buf), pipe)) r.output += buf;
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+class ScenarioTest : public MujocoTest {};
+
+TEST_F(ScenarioTest, PegLoadsWithDocumentedDimensionsAndParameters) {
+  const Scenario s = LoadScenario("peg");
+  EXPECT_EQ(s.name(), "peg");
+  EXPECT_EQ(s.robot_dof(), 7);
+  EXPECT_EQ(s.object_dof(), 0);
+  EXPECT_EQ(s.state_dim(), 14);
+  EXPECT_FALSE(s.elastic());
+  EXPECT_EQ(s.model().opt.timestep, 0.005);
+  const ScenarioConfig& c = s.config();
+  EXPECT_EQ(c.friction.nominal, 0.5);
+  EXPECT_EQ(c.friction.eval_min, 0.5 / 8);  // default evaluation interval nominal/8 .. 8 nominal
+  EXPECT_EQ(c.friction.eval_max, 4.0);
+  EXPECT_EQ(c.grasp_offset.x_min_m, -0.002);
+  EXPECT_EQ(c.grasp_offset.y_max_m, 0.002);
+  const Vector7 limits = (Vector7() << 176, 176, 110, 110, 110, 40, 40).finished();
+  EXPECT_EQ(s.torque_limits_Nm(), limits);
+  // Nominal friction is written into the part's geoms.
+  for (int g : s.part_geoms()) EXPECT_EQ(s.model().geom_friction[3 * g], 0.5);
+}
+
+TEST_F(ScenarioTest, PegClearanceIsHalfAMillimetre) {
+  const Scenario s = LoadScenario("peg");
+  const mjModel& m = s.model();
+  const int peg = RequireId(m, mjOBJ_GEOM, "peg", "geom");
+  const int px = RequireId(m, mjOBJ_GEOM, "wall_px", "geom"), nx = RequireId(m, mjOBJ_GEOM, "wall_nx", "geom");
+  const int py = RequireId(m, mjOBJ_GEOM, "wall_py", "geom"), ny = RequireId(m, mjOBJ_GEOM, "wall_ny", "geom");
+  const double hole_x = (m.geom_pos[3 * px] - m.geom_size[3 * px]) - (m.geom_pos[3 * nx] + m.geom_size[3 * nx]);
+  const double hole_y = (m.geom_pos[3 * py + 1] - m.geom_size[3 * py + 1]) -
+                        (m.geom_pos[3 * ny + 1] + m.geom_size[3 * ny + 1]);
+  EXPECT_NEAR(hole_x - 2 * m.geom_size[3 * peg], 0.0005, 1e-12);
+  EXPECT_NEAR(hole_y - 2 * m.geom_size[3 * peg + 1], 0.0005, 1e-12);
+}
+
+TEST_F(ScenarioTest, ApplyParamsWritesDocumentedFields) {
+  const Scenario s = LoadScenario("peg");
+  UniqueMjModel m = CopyModel(s.model());
+  ModelParams p = s.NominalParams();
+  p.offset_x_m = 0.0015;
+  p.offset_y_m = -0.001;
+  p.friction = 2.5;
+  s.ApplyParams(p, m.get());
+  const int b = s.part_body();
+  EXPECT_DOUBLE_EQ(m->body_pos[3 * b] - s.model().body_pos[3 * b], 0.0015);
+  EXPECT_DOUBLE_EQ(m->body_pos[3 * b + 1] - s.model().body_pos[3 * b + 1], -0.001);
+  EXPECT_EQ(m->body_pos[3 * b + 2], s.model().body_pos[3 * b + 2]);
+  for (int g : s.part_geoms()) EXPECT_EQ(m->geom_friction[3 * g], 2.5);
+  // Fixture geoms keep their model friction: the part's priority decides the contact.
+  const int wall = RequireId(*m, mjOBJ_GEOM, "wall_px", "geom");
+  EXPECT_EQ(m->geom_friction[3 * wall], s.model().geom_friction[3 * wall]);
+  EXPECT_GT(m->geom_priority[s.part_geoms()[0]], m->geom_priority[wall]);
+  // Re-applying nominal restores the nominal model exactly.
+  s.ApplyParams(s.NominalParams(), m.get());
+  EXPECT_EQ(m->body_pos[3 * b], s.model().body_pos[3 * b]);
+}
+
+TEST_F(ScenarioTest, GoalDistanceIsRemainingInsertionDepth) {
+  const Scenario s = LoadScenario("peg");
+  const Eigen::Vector3d goal = testing::SitePosition(s, "hole_goal");
+  const Eigen::Vector3d top = testing::SitePosition(s, "hole_top");
+  EXPECT_NEAR(top.z() - goal.z(), 0.02, 1e-12);
+  const mjModel& m = s.model();
+  UniqueMjData d = MakeData(m);
+  for (double depth : {-0.005, 0.0, 0.01, 0.019, 0.021}) {  // tip depth below the hole top
+    std::copy(m.qpos0, m.qpos0 + m.nq, d->qpos);
+    const Vector7 q = testing::TipAt(s, top - Eigen::Vector3d(0, 0, depth));
+    std::copy(q.data(), q.data() + kArmDof, d->qpos);
+    mj_kinematics(&m, d.get());
+    EXPECT_NEAR(s.GoalDistance(*d), std::max(0.0, 0.02 - depth), 2e-5) << "depth " << depth;
+    EXPECT_EQ(s.InGoal(*d), 0.02 - depth < 0.002);
+  }
+  // Lateral excess beyond the tolerance counts.
+  const Vector7 q = testing::TipAt(s, goal + Eigen::Vector3d(0.005, 0, 0));
+  std::copy(q.data(), q.data() + kArmDof, d->qpos);
+  mj_kinematics(&m, d.get());
+  EXPECT_NEAR(s.GoalDistance(*d), 0.005 - 0.002, 2e-5);
+}
+
+TEST_F(ScenarioTest, ListAndTableCoverEveryScenario) {
+  const std::vector<std::string> names = ListScenarioNames();
+  ASSERT_FALSE(names.empty());
+  EXPECT_NE(std::find(names.begin(), names.end(), "peg"), names.end());
+  const Scenario s = LoadScenario("peg");
+  const std::string table = FormatScenarioTable({&s});
+  EXPECT_NE(table.find("peg                7          0          7        14"), std::string::npos) << table;
+  EXPECT_NE(table.find("friction 0.5 [plan 0.0625..4, eval 0.0625..4]"), std::string::npos) << table;
+}
+
+TEST_F(ScenarioTest, ResolvesNamesDirectoriesAndFiles) {
+  const std::string dir = std::string(RCAP_TEST_DATA_DIR) + "/scenarios/peg";
+  EXPECT_EQ(ResolveScenarioPath("peg"), dir + "/peg.ini");
+  EXPECT_EQ(ResolveScenarioPath(dir), dir + "/peg.ini");
+  EXPECT_EQ(ResolveScenarioPath(dir + "/peg.ini"), dir + "/peg.ini");
+}
+
+// Each bad file: the loader names the file and the field; `rcap-scenario --check` exits non-zero
+// with the same message.
+struct BadCase {
+  const char* name;
+  const char* from;  // regex on peg.ini
+  const char* to;
+  const char* field;
+  const char* problem;
+};
+
+const BadCase kBadCases[] = {
+    {"unknown_key", "\\[goal\\]", "[goal]\nthreshhold_m = 0.002", "goal.threshhold_m", "unknown key"},
+    {"min_gt_max", "nominal = 0.5", "nominal = 0.5\nplan_min = 2\nplan_max = 1", "friction.plan_min", "min 2 > max 1"},
+    {"nan", "nominal = 0.5", "nominal = nan", "friction.nominal", "must be finite"},
+    {"not_a_number", "timestep_s = 0.005", "timestep_s = fast", "model.timestep_s", "is not a number"},
+    {"unknown_body", "body = peg", "body = pegg", "part.body", "no body 'pegg'"},
+    {"unknown_site", "site = hole_goal", "site = hole_gaol", "goal.site", "no site 'hole_gaol'"},
+    {"missing_field", "tip_site = peg_tip", "", "part.tip_site", "missing (required)"},
+    {"wrong_count", "initial_q_rad = 0 0.5 0 -1.6 0 1.0416 0", "initial_q_rad = 0 0.5 0", "robot.initial_q_rad",
+     "expected 7 numbers, got 3"},
+    {"out_of_joint_range", "initial_q_rad = 0 0.5 0 -1.6 0 1.0416 0", "initial_q_rad = 0 0.5 0 -2.5 0 1.0416 0",
+     "robot.initial_q_rad", "joint 4 = -2.5 outside its range"},
+    {"gamma_one", "gamma = 0.9", "gamma = 1", "goal.gamma", "must be in [0, 1)"},
+    {"offset_min_gt_max", "x_min_m = -0.002", "x_min_m = 0.003", "grasp_offset.x_min_m", "min > max"},
+    {"stiffness_on_rigid", "\\[friction\\]", "[stiffness]\nnominal = 1\n[damping]\nnominal = 1\n[friction]",
+     "stiffness.nominal", "is rigid"},
+    {"duplicate", "gamma = 0.9", "gamma = 0.9\ngamma = 0.8", "goal.gamma", "more than once"},
+};
+
+TEST_F(ScenarioTest, BadFilesNameFileAndField) {
+  for (const BadCase& c : kBadCases) {
+    const std::string path = WriteVariant(c.name, c.from, c.to);
+    try {
+      LoadScenario(path);
+      ADD_FAILURE() << c.name << ": loaded without error";
+    } catch (const ScenarioError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(path), std::string::npos) << c.name << ": " << msg;
+      EXPECT_NE(msg.find("'" + std::string(c.field) + "'"), std::string::npos) << c.name << ": " << msg;
+      EXPECT_NE(msg.find(c.problem), std::string::npos) << c.name << ": " << msg;
+    }
+    const CliResult cli = RunCheck(path);
+    EXPECT_EQ(cli.exit_code, 1) << c.name << ": " << cli.output;
+    EXPECT_NE(cli.output.find(c.field), std::string::npos) << c.name << ": " << cli.output;
+  }
+}
+
+TEST_F(ScenarioTest, MissingFileAndBadMjcf) {
+  const std::string missing = (fs::temp_directory_path() / "rcap_no_such_scenario.ini").string();
+  try {
+    LoadScenario(missing);
+    ADD_FAILURE() << "missing file loaded";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find(missing + ": cannot open"), std::string::npos) << e.what();
+  }
+  CliResult cli = RunCheck(missing);
+  EXPECT_EQ(cli.exit_code, 1) << cli.output;
+  EXPECT_NE(cli.output.find("cannot open scenario file"), std::string::npos) << cli.output;
+
+  const fs::path dir = fs::temp_directory_path() / "rcap_scenario_test";
+  fs::create_directories(dir);
+  std::ofstream(dir / "broken.xml") << "<mujoco><worldbody><body><geom type='sphere' size='-1'/></body>";
+  const std::string ini = WriteVariant("bad_mjcf", "mjcf = [^\\n]*", "mjcf = broken.xml");
+  try {
+    LoadScenario(ini);
+    ADD_FAILURE() << "bad MJCF loaded";
+  } catch (const ScenarioError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("'scenario.mjcf'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("broken.xml"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("MuJoCo could not load"), std::string::npos) << msg;
+  }
+  cli = RunCheck(ini);
+  EXPECT_EQ(cli.exit_code, 1) << cli.output;
+}
+
+TEST_F(ScenarioTest, CheckAcceptsTheShippedScenario) {
+  const CliResult cli = RunCheck("peg");
+  EXPECT_EQ(cli.exit_code, 0) << cli.output;
+  EXPECT_NE(cli.output.find("peg.ini: OK"), std::string::npos) << cli.output;
+  EXPECT_NE(cli.output.find("state 14"), std::string::npos) << cli.output;
+}
+
+}  // namespace
+}  // namespace rcap

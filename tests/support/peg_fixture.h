@@ -1,0 +1,57 @@
+#pragma once
+// Helpers shared by the PEG physics tests.
+#include <gtest/gtest.h>
+
+#include "planner/sim/belief.h"
+#include "planner/sim/ik.h"
+#include "planner/sim/particles.h"
+#include "planner/sim/scenario.h"
+#include "tests/support/mujoco_guard.h"
+
+namespace rcap::testing {
+
+/// World position of a site at the start pose (fixture sites are static).
+inline Eigen::Vector3d SitePosition(const Scenario& s, const char* site) {
+  UniqueMjData d = MakeData(s.model());
+  mj_resetData(&s.model(), d.get());
+  std::copy(s.config().initial_q_rad.data(), s.config().initial_q_rad.data() + kArmDof, d->qpos);
+  mj_kinematics(&s.model(), d.get());
+  const int id = RequireId(s.model(), mjOBJ_SITE, site, "site");
+  return Eigen::Vector3d(d->site_xpos[3 * id], d->site_xpos[3 * id + 1], d->site_xpos[3 * id + 2]);
+}
+
+/// Joint configuration that puts the nominal tip at `tip` with the start pose's orientation.
+inline Vector7 TipAt(const Scenario& s, const Eigen::Vector3d& tip) {
+  IkSolver ik(s.model(), s.tip_site());
+  Pose pose = ik.Forward(s.config().initial_q_rad);
+  pose.position_m = tip;
+  const IkResult r = ik.Solve(pose, s.config().initial_q_rad);
+  EXPECT_TRUE(r.converged) << "IK error " << r.position_error_m;
+  return r.q;
+}
+
+/// A particle at rest at configuration q (other fields as b0).
+inline Particle ParticleAt(const Scenario& s, const Vector7& q, const ModelParams& p) {
+  const mjModel& m = s.model();
+  UniqueMjData d = MakeData(m);
+  ImpedanceState c;
+  InitialState(s).Restore(m, d.get(), &c);
+  std::copy(q.data(), q.data() + kArmDof, d->qpos);
+  Particle particle{SimState{}, p};
+  particle.state.Capture(m, *d, c);
+  return particle;
+}
+
+/// Tip position of a particle's end state (with that particle's grasp offset).
+inline Eigen::Vector3d EndTip(const Scenario& s, const PropagationResult& r, const ModelParams& p) {
+  UniqueMjModel m = CopyModel(s.model());
+  s.ApplyParams(p, m.get());
+  UniqueMjData d = MakeData(*m);
+  ImpedanceState c;
+  r.end_state.Restore(*m, d.get(), &c);
+  mj_kinematics(m.get(), d.get());
+  const int id = s.tip_site();
+  return Eigen::Vector3d(d->site_xpos[3 * id], d->site_xpos[3 * id + 1], d->site_xpos[3 * id + 2]);
+}
+
+}  // namespace rcap::testing
