@@ -26,6 +26,7 @@ if(NOT RCAP_GIT_DESCRIBE)
 endif()
 
 add_subdirectory(planner)
+add_subdirectory(stats)
 
 include(CTest)
 if(BUILD_TESTING)

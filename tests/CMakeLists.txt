@@ -17,3 +17,4 @@ target_compile_definitions(rcap_sim_tests PRIVATE
 add_dependencies(rcap_sim_tests rcap-scenario)
 gtest_discover_tests(rcap_sim_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "RCAP_DATA_DIR=${RCAP_DATA_DIR};OMP_NUM_THREADS=2")
+add_subdirectory(stats)

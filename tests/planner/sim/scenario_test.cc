@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -26,16 +25,19 @@ std::string ReadFile(const std::string& path) {
 
 std::string PegIni() { return std::string(RCAP_TEST_DATA_DIR) + "/scenarios/peg/peg.ini"; }
 
-// A copy of peg.ini with `from` replaced by `to` (regex), its MJCF path made absolute.
-std::string WriteVariant(const std::string& name, const std::string& from, const std::string& to) {
+// Replaces the first occurrence of `from` in `text`; fails the test if there is none.
+void ReplaceFirst(std::string& text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << "'" << from << "' not in peg.ini";
+  text.replace(at, from.size(), to);
+}
+
+// A copy of peg.ini with `from` replaced by `to`, its MJCF path made absolute.
+std::string WriteVariant(const std::string& name, const std::string& from, const std::string& to,
+                         const std::string& mjcf = std::string(RCAP_TEST_DATA_DIR) + "/scenarios/peg/peg.xml") {
   std::string text = ReadFile(PegIni());
-  text = std::regex_replace(text, std::regex("mjcf = peg.xml"),
-                            "mjcf = " + std::string(RCAP_TEST_DATA_DIR) + "/scenarios/peg/peg.xml");
-  if (!from.empty()) {
-    const std::string before = text;
-    text = std::regex_replace(text, std::regex(from), to);
-    EXPECT_NE(before, text) << "variant " << name << " changed nothing";
-  }
+  ReplaceFirst(text, "mjcf = peg.xml", "mjcf = " + mjcf);
+  if (!from.empty()) ReplaceFirst(text, from, to);
   const fs::path dir = fs::temp_directory_path() / "rcap_scenario_test";
   fs::create_directories(dir);
   const std::string path = (dir / (name + ".ini")).string();
@@ -166,7 +168,7 @@ struct BadCase {
 };
 
 const BadCase kBadCases[] = {
-    {"unknown_key", "\\[goal\\]", "[goal]\nthreshhold_m = 0.002", "goal.threshhold_m", "unknown key"},
+    {"unknown_key", "[goal]", "[goal]\nthreshhold_m = 0.002", "goal.threshhold_m", "unknown key"},
     {"min_gt_max", "nominal = 0.5", "nominal = 0.5\nplan_min = 2\nplan_max = 1", "friction.plan_min", "min 2 > max 1"},
     {"nan", "nominal = 0.5", "nominal = nan", "friction.nominal", "must be finite"},
     {"not_a_number", "timestep_s = 0.005", "timestep_s = fast", "model.timestep_s", "is not a number"},
@@ -179,7 +181,7 @@ const BadCase kBadCases[] = {
      "robot.initial_q_rad", "joint 4 = -2.5 outside its range"},
     {"gamma_one", "gamma = 0.9", "gamma = 1", "goal.gamma", "must be in [0, 1)"},
     {"offset_min_gt_max", "x_min_m = -0.002", "x_min_m = 0.003", "grasp_offset.x_min_m", "min > max"},
-    {"stiffness_on_rigid", "\\[friction\\]", "[stiffness]\nnominal = 1\n[damping]\nnominal = 1\n[friction]",
+    {"stiffness_on_rigid", "[friction]", "[stiffness]\nnominal = 1\n[damping]\nnominal = 1\n[friction]",
      "stiffness.nominal", "is rigid"},
     {"duplicate", "gamma = 0.9", "gamma = 0.9\ngamma = 0.8", "goal.gamma", "more than once"},
 };
@@ -217,7 +219,7 @@ TEST_F(ScenarioTest, MissingFileAndBadMjcf) {
   const fs::path dir = fs::temp_directory_path() / "rcap_scenario_test";
   fs::create_directories(dir);
   std::ofstream(dir / "broken.xml") << "<mujoco><worldbody><body><geom type='sphere' size='-1'/></body>";
-  const std::string ini = WriteVariant("bad_mjcf", "mjcf = [^\\n]*", "mjcf = broken.xml");
+  const std::string ini = WriteVariant("bad_mjcf", "", "", "broken.xml");
   try {
     LoadScenario(ini);
     ADD_FAILURE() << "bad MJCF loaded";

@@ -1,0 +1,1 @@
+# rcap statistics library (filled in by the stats work).

@@ -1,0 +1,1 @@
+# Tests of stats/ (filled in by the stats work).
