@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.21)
-project(rcap VERSION 0.1.0 DESCRIPTION "Robust compliant assembly planning" LANGUAGES CXX)
+project(rcap VERSION 0.1.0 DESCRIPTION "Robust compliant assembly planning" LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -14,6 +14,7 @@ find_package(mujoco 2.2.2 EXACT REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Boost 1.71 REQUIRED COMPONENTS program_options)
+find_package(HDF5 REQUIRED COMPONENTS C)
 
 # Where the scenarios live; overridable at run time with RCAP_DATA_DIR.
 set(RCAP_DATA_DIR "${PROJECT_SOURCE_DIR}/data" CACHE PATH "rcap data directory")

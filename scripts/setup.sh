@@ -12,7 +12,7 @@ PACKAGES=(
   libboost-program-options-dev
   libgtest-dev googletest
   librandom123-dev
-  python3-matplotlib python3-h5py python3-numpy
+  python3-matplotlib python3-h5py python3-numpy python3-pandas
 )
 
 missing=()

@@ -124,6 +124,7 @@ PropagationResult ParticleSimulator::Simulate(const Particle& particle, const Re
   if (r.instability == kStable) {
     mj_kinematics(&m, d);
     r.goal_distance_m = scenario_.GoalDistance(*d);
+    r.tip_position_m = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * scenario_.tip_site());
     if (std::isnan(r.first_goal_time_s) && r.goal_distance_m < threshold) r.first_goal_time_s = d->time;
   }
   r.end_state.Capture(m, *d, ctrl);

@@ -53,6 +53,8 @@ struct PropagationResult {
   double peak_contact_force_N = 0.0;   ///< largest contact normal force seen
   std::uint32_t instability = kStable;  ///< InstabilityFlags; the simulation stops at the first
   double goal_distance_m = std::numeric_limits<double>::infinity();  ///< dist(q) at the end
+  /// World position of the part's tip site at the end (NaN if unstable).
+  Eigen::Vector3d tip_position_m = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   double first_goal_time_s = std::numeric_limits<double>::quiet_NaN();  ///< first dist < d*, or NaN
   int steps = 0;                       ///< steps simulated
   bool stable() const { return instability == kStable; }

@@ -30,6 +30,9 @@ const char* const kKeys[] = {
     "part.body", "part.tip_site",
     "goal.site", "goal.threshold_m", "goal.lateral_tolerance_m", "goal.gamma", "goal.settle_time_s",
     "validity.torque_ratio_max", "validity.penetration_max_m", "validity.contact_force_max_N",
+    "sampler.task_box_min_m", "sampler.task_box_max_m", "sampler.orientation_tolerance_rad",
+    "sampler.duration_min_s", "sampler.duration_max_s", "sampler.max_tip_speed_m_per_s", "sampler.goal_bias",
+    "sampler.plunge_depth_m", "sampler.grid_cell_m",
     "grasp_offset.x_min_m", "grasp_offset.x_max_m", "grasp_offset.y_min_m", "grasp_offset.y_max_m",
     "friction.nominal", "friction.plan_min", "friction.plan_max", "friction.eval_min", "friction.eval_max",
     "stiffness.nominal", "stiffness.plan_min", "stiffness.plan_max", "stiffness.eval_min", "stiffness.eval_max",
@@ -83,6 +86,12 @@ class Ini {
     if (v.size() == 1) return Vector7::Constant(v[0]);
     if (v.size() != kArmDof) Fail(key, "expected 1 or 7 numbers, got " + std::to_string(v.size()));
     return Eigen::Map<const Vector7>(v.data());
+  }
+  Eigen::Vector3d Vector3(const std::string& key, const Eigen::Vector3d& def) const {
+    if (!Has(key)) return def;
+    const std::vector<double> v = Numbers(key);
+    if (v.size() != 3) Fail(key, "expected 3 numbers, got " + std::to_string(v.size()));
+    return Eigen::Vector3d(v[0], v[1], v[2]);
   }
   Vector7 RequiredJoints(const std::string& key) const {
     if (!Has(key)) Fail(key, "missing (required)");
@@ -214,6 +223,30 @@ ScenarioConfig LoadScenarioConfig(const std::string& ini_path) {
   ini.Positive("validity.penetration_max_m", c.validity.penetration_max_m);
   c.validity.contact_force_max_N = ini.Number("validity.contact_force_max_N", 200.0);
   ini.Positive("validity.contact_force_max_N", c.validity.contact_force_max_N);
+
+  SamplerConfig& sm = c.sampler;
+  sm.task_box_min_m = ini.Vector3("sampler.task_box_min_m", sm.task_box_min_m);
+  sm.task_box_max_m = ini.Vector3("sampler.task_box_max_m", sm.task_box_max_m);
+  for (int i = 0; i < 3; ++i) {
+    ini.InRange("sampler.task_box_min_m", sm.task_box_min_m[i], -0.5, 0.5);
+    ini.InRange("sampler.task_box_max_m", sm.task_box_max_m[i], -0.5, 0.5);
+    if (sm.task_box_min_m[i] > sm.task_box_max_m[i]) ini.Fail("sampler.task_box_min_m", "min > max");
+  }
+  sm.orientation_tolerance_rad = ini.Number("sampler.orientation_tolerance_rad", sm.orientation_tolerance_rad);
+  ini.InRange("sampler.orientation_tolerance_rad", sm.orientation_tolerance_rad, 0.0, 0.5);
+  sm.duration_min_s = ini.Number("sampler.duration_min_s", sm.duration_min_s);
+  sm.duration_max_s = ini.Number("sampler.duration_max_s", sm.duration_max_s);
+  ini.InRange("sampler.duration_min_s", sm.duration_min_s, c.timestep_s, 60.0);
+  ini.InRange("sampler.duration_max_s", sm.duration_max_s, c.timestep_s, 60.0);
+  if (sm.duration_min_s > sm.duration_max_s) ini.Fail("sampler.duration_min_s", "min > max");
+  sm.max_tip_speed_m_per_s = ini.Number("sampler.max_tip_speed_m_per_s", sm.max_tip_speed_m_per_s);
+  ini.InRange("sampler.max_tip_speed_m_per_s", sm.max_tip_speed_m_per_s, 1e-4, 1.0);
+  sm.goal_bias = ini.Number("sampler.goal_bias", sm.goal_bias);
+  ini.InRange("sampler.goal_bias", sm.goal_bias, 0.0, 1.0);
+  sm.plunge_depth_m = ini.Number("sampler.plunge_depth_m", sm.plunge_depth_m);
+  ini.InRange("sampler.plunge_depth_m", sm.plunge_depth_m, -0.1, 0.1);
+  sm.grid_cell_m = ini.Number("sampler.grid_cell_m", sm.grid_cell_m);
+  ini.InRange("sampler.grid_cell_m", sm.grid_cell_m, 1e-5, 1.0);
 
   GraspOffsetBounds& g = c.grasp_offset;
   g.x_min_m = ini.Number("grasp_offset.x_min_m", g.x_min_m);

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
 #include <mujoco/mujoco.h>
 
 #include "planner/sim/controller.h"
@@ -48,6 +49,25 @@ struct ValidityConfig {
   double contact_force_max_N = 200.0;  ///< reject when any contact's normal force exceeds this
 };
 
+/// How the planners sample controls in this scenario (docs/PLANNING.md).
+struct SamplerConfig {
+  /// Task box of Cartesian tip targets, in the goal site's frame (m): min and max corners.
+  Eigen::Vector3d task_box_min_m = Eigen::Vector3d(-0.004, -0.004, -0.003);
+  Eigen::Vector3d task_box_max_m = Eigen::Vector3d(0.004, 0.004, 0.035);
+  /// Target orientations: the start pose's tip orientation rotated by a random rotation vector
+  /// whose components are uniform in +-this (rad).
+  double orientation_tolerance_rad = 0.03;
+  /// Segment durations are uniform in [min, max], and at least distance / max tip speed.
+  double duration_min_s = 0.5;
+  double duration_max_s = 2.0;
+  double max_tip_speed_m_per_s = 0.02;
+  /// Probability of a plunge: the target on the goal axis, plunge_depth_m below the goal site.
+  double goal_bias = 0.1;
+  double plunge_depth_m = 0.003;
+  /// Cell size of the coarse grid over the particles' mean tip position (sampleWeighted).
+  double grid_cell_m = 0.002;
+};
+
 struct ScenarioConfig {
   std::string name;
   std::string description;
@@ -63,6 +83,7 @@ struct ScenarioConfig {
   GoalConfig goal;
   ValidityConfig validity;
   GraspOffsetBounds grasp_offset;
+  SamplerConfig sampler;
   ParameterRange friction;
   std::optional<ParameterRange> stiffness_Nm_per_rad;  ///< elastic parts only
   std::optional<ParameterRange> damping_Nms_per_rad;   ///< elastic parts only

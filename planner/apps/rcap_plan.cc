@@ -1,0 +1,118 @@
+// rcap-plan: plan K trajectories with EST, B-EST or MB-EST and write them to an HDF5 plans file.
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "planner/apps/cli_common.h"
+#include "planner/apps/progress.h"
+#include "planner/io/plan_file.h"
+
+namespace po = boost::program_options;
+
+int main(int argc, char** argv) {
+  return rcap::cli::Run("rcap-plan", [&] {
+    std::string scenario_name, method, out, config, scale;
+    int particles = 0, trajectories = 0, threads = 0;
+    std::uint64_t seed = 0;
+    double time_budget = 0;
+    std::int64_t max_iterations = 0;
+    po::options_description opts("Options (also accepted as keys of the --config INI file)");
+    opts.add_options()("scenario", po::value(&scenario_name)->default_value("peg"), "scenario name, directory or INI")(
+        "method", po::value(&method)->default_value("mbest"), "est | best | mbest")(
+        "particles", po::value(&particles)->default_value(10), "particles N (B-EST, MB-EST; EST uses 1)")(
+        "trajectories", po::value(&trajectories)->default_value(1), "trajectories K to plan (each its own seed stream)")(
+        "seed", po::value(&seed)->default_value(1), "seed; trajectory k uses streams (seed, 2k) and (seed, 2k+1)")(
+        "time-budget", po::value(&time_budget)->default_value(60.0), "wall-time budget per trajectory, s (0: none)")(
+        "max-iterations", po::value(&max_iterations)->default_value(0), "iteration budget per trajectory (0: none)")(
+        "draw-scale", po::value(&scale)->default_value("uniform"),
+        "how MB-EST draws model parameters in their planning intervals: uniform | log-uniform")(
+        "threads", po::value(&threads)->default_value(0), "OpenMP threads (0: default)")(
+        "out", po::value(&out)->default_value("plans.h5"), "output HDF5 file (written to OUT.tmp, then renamed)");
+    po::options_description cli("Usage: rcap-plan [options]");
+    cli.add_options()("help,h", "show this help")("config", po::value(&config), "INI file with the options below");
+    cli.add(opts);
+    po::variables_map vm;
+    po::store(po::parse_command_line(argc, argv, cli), vm);
+    if (vm.count("help")) {
+      std::cout << cli << "\n";
+      return rcap::cli::kExitOk;
+    }
+    std::string config_text;
+    if (vm.count("config")) {
+      const std::string path = vm["config"].as<std::string>();
+      std::ifstream in(path);
+      if (!in) throw std::runtime_error(path + ": cannot open config file");
+      std::stringstream buf;
+      buf << in.rdbuf();
+      config_text = buf.str();
+      try {
+        std::istringstream text(config_text);
+        po::store(po::parse_config_file(text, opts, false), vm);
+      } catch (const po::error& e) {
+        throw std::runtime_error(path + ": " + e.what());
+      }
+    }
+    po::notify(vm);
+    if (particles < 1 || particles > 10000) throw po::error("--particles must be in [1, 10000]");
+    if (trajectories < 1 || trajectories > 100000) throw po::error("--trajectories must be in [1, 100000]");
+    if (time_budget < 0 || max_iterations < 0) throw po::error("budgets must be >= 0");
+    if (time_budget == 0 && max_iterations == 0) throw po::error("set --time-budget, --max-iterations or both");
+
+    rcap::PlanRequest req;
+    req.method = rcap::ParseMethod(method);
+    req.particles = req.method == rcap::Method::kEst ? 1 : particles;
+    req.seed = seed;
+    req.time_budget_s = time_budget;
+    req.max_iterations = max_iterations;
+    req.threads = threads;
+    if (scale == "uniform") req.scale = rcap::DrawScale::kUniform;
+    else if (scale == "log-uniform") req.scale = rcap::DrawScale::kLogUniform;
+    else throw po::error("--draw-scale must be uniform or log-uniform");
+
+    const rcap::Scenario s = rcap::LoadScenario(scenario_name);
+    rcap::PlanFileHeader h;
+    h.scenario = s.name();
+    h.scenario_ini = s.config().ini_text;
+    h.method = rcap::MethodName(req.method);
+    h.particles = req.particles;
+    h.seed = seed;
+    h.time_budget_s = time_budget;
+    h.max_iterations = max_iterations;
+    h.draw_scale = scale;
+    for (int i = 0; i < argc; ++i) h.command_line += (i ? " " : "") + std::string(argv[i]);
+    h.config_text = config_text;
+    h.rcap_version = std::string(RCAP_VERSION) + " (" + RCAP_GIT_DESCRIBE + ")";
+    h.mujoco_version = mj_versionString();
+
+    rcap::cli::ProgressLine progress("rcap-plan");
+    std::vector<rcap::StoredPlan> plans;
+    const auto t0 = std::chrono::steady_clock::now();
+    int solved = 0;
+    for (int k = 0; k < trajectories; ++k) {
+      auto report = [&](std::int64_t it, std::int64_t nodes, double elapsed) {
+        const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double per_traj = time_budget > 0 ? time_budget : (k > 0 ? total / k : elapsed * 2);
+        char line[256];
+        std::snprintf(line, sizeof(line), "%s %s: trajectory %d/%d, %lld iterations (%.0f/s), %lld nodes, %d solved, ETA %s",
+                      s.name().c_str(), h.method.c_str(), k + 1, trajectories, static_cast<long long>(it), it / elapsed,
+                      static_cast<long long>(nodes), solved,
+                      rcap::cli::ProgressLine::Eta(per_traj * (trajectories - k) - elapsed).c_str());
+        progress.Print(line);
+      };
+      plans.push_back(rcap::ToStoredPlan(rcap::PlanTrajectory(s, req, k, report)));
+      solved += plans.back().solved();
+      char line[256];
+      std::snprintf(line, sizeof(line), "%s %s: trajectory %d/%d %s in %.1f s (%lld iterations, %lld nodes), %d solved",
+                    s.name().c_str(), h.method.c_str(), k + 1, trajectories, rcap::StatusName(plans.back().status),
+                    plans.back().metrics.wall_time_s, static_cast<long long>(plans.back().metrics.iterations),
+                    static_cast<long long>(plans.back().metrics.nodes), solved);
+      progress.Print(line);
+    }
+    progress.Done();
+    rcap::WritePlanFile(out, h, plans);
+    std::printf("%d/%d trajectories solved; wrote %s\n", solved, trajectories, out.c_str());
+    return rcap::cli::kExitOk;
+  });
+}

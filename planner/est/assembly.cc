@@ -1,0 +1,189 @@
+#include "planner/est/assembly.h"
+
+#include <stdexcept>
+
+#include <Eigen/Geometry>
+
+namespace rcap {
+namespace {
+
+struct Frame {
+  Eigen::Vector3d position;
+  Eigen::Matrix3d rotation;
+};
+
+// World frame of a site at the start pose (fixture sites are static).
+Frame SiteFrame(const Scenario& s, int site) {
+  const mjModel& m = s.model();
+  UniqueMjData d = MakeData(m);
+  mj_resetData(&m, d.get());
+  std::copy(s.config().initial_q_rad.data(), s.config().initial_q_rad.data() + kArmDof, d->qpos);
+  mj_kinematics(&m, d.get());
+  Frame f;
+  f.position = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * site);
+  f.rotation = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * site);
+  return f;
+}
+
+}  // namespace
+
+const char* MethodName(Method m) {
+  switch (m) {
+    case Method::kEst: return "est";
+    case Method::kBest: return "best";
+    case Method::kMbest: return "mbest";
+  }
+  return "?";
+}
+
+Method ParseMethod(const std::string& s) {
+  if (s == "est") return Method::kEst;
+  if (s == "best" || s == "b-est") return Method::kBest;
+  if (s == "mbest" || s == "mb-est") return Method::kMbest;
+  throw std::invalid_argument("unknown method '" + s + "' (est, best or mbest)");
+}
+
+std::vector<ModelParams> MethodParticles(const Scenario& s, const PlanRequest& req, std::uint64_t k) {
+  switch (req.method) {
+    case Method::kEst: return DrawPlanningParams(s, 1, req.seed, Uncertainty::kNominal);
+    case Method::kBest: return DrawPlanningParams(s, req.particles, req.seed, Uncertainty::kGraspOffset, req.scale, 2 * k);
+    case Method::kMbest:
+      return DrawPlanningParams(s, req.particles, req.seed, Uncertainty::kOffsetAndModel, req.scale, 2 * k);
+  }
+  throw std::logic_error("bad method");
+}
+
+CartesianControlSampler::CartesianControlSampler(const Scenario& s)
+    : scenario_(s), ik_(s.model(), s.tip_site()) {
+  const Frame goal = SiteFrame(s, s.goal_site());
+  goal_position_m_ = goal.position;
+  goal_rotation_ = goal.rotation;
+  start_rotation_ = ik_.Forward(s.config().initial_q_rad).rotation;
+}
+
+bool CartesianControlSampler::Sample(const BeliefNode& from, RandomStream& rng, Control* u) {
+  const SamplerConfig& c = scenario_.config().sampler;
+  // Every draw happens in a fixed order, whichever branch is taken, so streams stay aligned.
+  const bool plunge = rng.Uniform01() < c.goal_bias;
+  Eigen::Vector3d local, rotvec;
+  for (int i = 0; i < 3; ++i) local[i] = rng.Uniform(c.task_box_min_m[i], c.task_box_max_m[i]);
+  for (int i = 0; i < 3; ++i) rotvec[i] = rng.Uniform(-c.orientation_tolerance_rad, c.orientation_tolerance_rad);
+  const double duration = rng.Uniform(c.duration_min_s, c.duration_max_s);
+  if (plunge) {
+    local = Eigen::Vector3d(0, 0, -c.plunge_depth_m);
+    rotvec.setZero();
+  }
+  u->goal_biased = plunge;
+  u->settle = false;
+  u->target_position_m = goal_position_m_ + goal_rotation_ * local;
+  u->target_rotation_vector = rotvec;
+  Pose target;
+  target.position_m = u->target_position_m;
+  const double angle = rotvec.norm();
+  target.rotation = (angle > 0 ? Eigen::AngleAxisd(angle, rotvec / angle).toRotationMatrix() : Eigen::Matrix3d::Identity()) *
+                    start_rotation_;
+  const IkResult ik = ik_.Solve(target, from.q_reference_rad);
+  if (!ik.converged) return false;
+  u->q_target_rad = ik.q;
+  const double distance = (ik_.Forward(from.q_reference_rad).position_m - target.position_m).norm();
+  u->duration_s = std::max(duration, distance / c.max_tip_speed_m_per_s);
+  return true;
+}
+
+ParticleStatePropagator::ParticleStatePropagator(const Scenario& s, int threads)
+    : propagator_(s, threads), limits_(s.config().joint_limits), dt_s_(s.model().opt.timestep) {}
+
+Reference ParticleStatePropagator::MakeReference(const BeliefNode& from, const Control& u) const {
+  return MakeSegment(from.q_reference_rad, u.q_target_rad, u.duration_s, limits_, dt_s_);
+}
+
+Propagation ParticleStatePropagator::Propagate(const BeliefNode& from, const Control& u) {
+  Propagation p;
+  p.reference = MakeReference(from, u);
+  p.results = propagator_.Propagate(from.particles, p.reference);
+  return p;
+}
+
+Rejection AssemblyValidityChecker::Check(const std::vector<PropagationResult>& results) const {
+  for (const PropagationResult& r : results) {
+    if (!r.stable()) return Rejection::kInstability;
+  }
+  for (const PropagationResult& r : results) {
+    if (r.peak_torque_ratio > config_.torque_ratio_max) return Rejection::kTorque;
+  }
+  for (const PropagationResult& r : results) {
+    if (r.max_penetration_m > config_.penetration_max_m) return Rejection::kPenetration;
+  }
+  for (const PropagationResult& r : results) {
+    if (r.peak_contact_force_N > config_.contact_force_max_N) return Rejection::kContactForce;
+  }
+  return Rejection::kNone;
+}
+
+double AssemblyGoal::Fraction(const std::vector<PropagationResult>& results) const {
+  if (results.empty()) return 0.0;
+  int in = 0;
+  for (const PropagationResult& r : results) in += r.stable() && r.goal_distance_m < config_.threshold_m;
+  return static_cast<double>(in) / static_cast<double>(results.size());
+}
+
+std::unique_ptr<ExpansiveTreePlanner> MakeAssemblyPlanner(const Scenario& s, int threads) {
+  PlannerConfig config;
+  config.grid_cell_m = s.config().sampler.grid_cell_m;
+  config.settle_time_s = s.config().goal.settle_time_s;
+  return std::make_unique<ExpansiveTreePlanner>(
+      std::make_unique<CartesianControlSampler>(s), std::make_unique<ParticleStatePropagator>(s, threads),
+      std::make_unique<AssemblyValidityChecker>(s.config().validity), std::make_unique<AssemblyGoal>(s.config().goal),
+      config);
+}
+
+BeliefNode MakeRootNode(const Scenario& s, const std::vector<ModelParams>& params) {
+  BeliefNode root;
+  root.particles = MakeParticles(s, params);
+  root.q_reference_rad = s.config().initial_q_rad;
+  UniqueMjModel m = CopyModel(s.model());
+  UniqueMjData d = MakeData(*m);
+  for (const Particle& p : root.particles) {
+    s.ApplyParams(p.params, m.get());
+    ImpedanceState c;
+    p.state.Restore(*m, d.get(), &c);
+    mj_kinematics(m.get(), d.get());
+    root.mean_tip_m += Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * s.tip_site());
+  }
+  root.mean_tip_m /= static_cast<double>(root.particles.size());
+  return root;
+}
+
+bool StartIsValid(const Scenario& s, const BeliefNode& root) {
+  UniqueMjModel m = CopyModel(s.model());
+  UniqueMjData d = MakeData(*m);
+  for (const Particle& p : root.particles) {
+    s.ApplyParams(p.params, m.get());
+    ImpedanceState c;
+    p.state.Restore(*m, d.get(), &c);
+    mj_forward(m.get(), d.get());
+    for (int i = 0; i < d->ncon; ++i) {
+      if (-d->contact[i].dist > s.config().validity.penetration_max_m) return false;
+    }
+  }
+  return true;
+}
+
+PlannedTrajectory PlanTrajectory(const Scenario& s, const PlanRequest& req, std::uint64_t k,
+                                 const ProgressCallback& progress) {
+  PlannedTrajectory t;
+  t.index = k;
+  t.particles = MethodParticles(s, req, k);
+  const BeliefNode root = MakeRootNode(s, t.particles);
+  if (!StartIsValid(s, root)) {
+    t.result.status = PlannerStatus::kInvalidStart;
+    return t;
+  }
+  const Budget budget(req.time_budget_s, req.max_iterations);
+  auto planner = MakeAssemblyPlanner(s, req.threads);
+  t.result = planner->Solve(root, RandomStream(req.seed, 2 * k + 1),
+                            [&](std::int64_t iterations) { return budget.Exhausted(iterations); }, progress);
+  return t;
+}
+
+}  // namespace rcap

@@ -1,0 +1,109 @@
+#pragma once
+// The planners' components for an assembly scenario, and the three methods.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "planner/est/planner.h"
+#include "planner/sim/belief.h"
+#include "planner/sim/ik.h"
+#include "planner/sim/scenario.h"
+
+namespace rcap {
+
+/// EST: one particle, nominal parameters. B-EST: N particles over the grasp offset, nominal model.
+/// MB-EST: N particles over the grasp offset and the model parameters.
+enum class Method { kEst, kBest, kMbest };
+const char* MethodName(Method m);          ///< "est", "best", "mbest"
+Method ParseMethod(const std::string& s);  ///< throws std::invalid_argument
+
+/// What to plan, in rcap-plan's terms.
+struct PlanRequest {
+  Method method = Method::kMbest;
+  int particles = 10;  ///< ignored for EST (always 1)
+  std::uint64_t seed = 1;
+  double time_budget_s = 60.0;      ///< 0: none
+  std::int64_t max_iterations = 0;  ///< 0: none
+  DrawScale scale = DrawScale::kUniform;  ///< how MB-EST draws model parameters in their planning intervals
+  int threads = 0;                        ///< OpenMP threads, 0: default
+};
+
+/// The particle parameters of trajectory `k` (counter stream (seed, 2k)).
+std::vector<ModelParams> MethodParticles(const Scenario& s, const PlanRequest& req, std::uint64_t k);
+
+/// sampleControl: a random Cartesian tip target (uniform in the scenario's task box, in the goal
+/// frame; orientation within the tolerance of the start orientation; with probability goal_bias a
+/// plunge on the goal axis), IK from the node's reference, a duration uniform in the interval and at
+/// least distance / max tip speed.
+class CartesianControlSampler final : public ControlSampler {
+ public:
+  explicit CartesianControlSampler(const Scenario& s);
+  bool Sample(const BeliefNode& from, RandomStream& rng, Control* u) override;
+
+ private:
+  const Scenario& scenario_;
+  IkSolver ik_;
+  Eigen::Vector3d goal_position_m_;
+  Eigen::Matrix3d goal_rotation_;
+  Eigen::Matrix3d start_rotation_;
+};
+
+/// integrate: the acceleration-limited reference segment of a control, simulated for every
+/// particle in parallel.
+class ParticleStatePropagator final : public StatePropagator {
+ public:
+  ParticleStatePropagator(const Scenario& s, int threads);
+  Propagation Propagate(const BeliefNode& from, const Control& u) override;
+  Reference MakeReference(const BeliefNode& from, const Control& u) const override;
+  double control_period_s() const override { return dt_s_; }
+
+ private:
+  ParticlePropagator propagator_;
+  JointMotionLimits limits_;
+  double dt_s_;
+};
+
+/// isValid: every particle stable and within the scenario's torque, penetration and contact-force
+/// bounds.
+class AssemblyValidityChecker final : public ValidityChecker {
+ public:
+  explicit AssemblyValidityChecker(const ValidityConfig& c) : config_(c) {}
+  Rejection Check(const std::vector<PropagationResult>& results) const override;
+
+ private:
+  ValidityConfig config_;
+};
+
+/// The goal: more than gamma of the particles have dist(q) < d* (and are stable).
+class AssemblyGoal final : public Goal {
+ public:
+  explicit AssemblyGoal(const GoalConfig& c) : config_(c) {}
+  double Fraction(const std::vector<PropagationResult>& results) const override;
+  bool Satisfied(double fraction) const override { return fraction > config_.gamma; }
+
+ private:
+  GoalConfig config_;
+};
+
+/// The planner for a scenario, wired with the components above.
+std::unique_ptr<ExpansiveTreePlanner> MakeAssemblyPlanner(const Scenario& s, int threads);
+
+/// The root belief b0 for the given particle parameters (shared initial state).
+BeliefNode MakeRootNode(const Scenario& s, const std::vector<ModelParams>& params);
+
+/// Whether b0 is valid: no particle starts penetrating deeper than the validity bound.
+bool StartIsValid(const Scenario& s, const BeliefNode& root);
+
+/// One planned trajectory and what it was planned with.
+struct PlannedTrajectory {
+  std::uint64_t index = 0;
+  std::vector<ModelParams> particles;
+  PlannerResult result;
+};
+
+/// Plans trajectory k of a request: particles from stream (seed, 2k), search from (seed, 2k+1).
+PlannedTrajectory PlanTrajectory(const Scenario& s, const PlanRequest& req, std::uint64_t k,
+                                 const ProgressCallback& progress = {});
+
+}  // namespace rcap

@@ -1,0 +1,199 @@
+#include "planner/est/planner.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace rcap {
+
+const char* RejectionName(Rejection r) {
+  switch (r) {
+    case Rejection::kNone: return "none";
+    case Rejection::kTorque: return "torque";
+    case Rejection::kInstability: return "instability";
+    case Rejection::kPenetration: return "penetration";
+    case Rejection::kContactForce: return "contact_force";
+    case Rejection::kIkFailure: return "ik_failure";
+    case Rejection::kCount: break;
+  }
+  return "?";
+}
+
+const char* StatusName(PlannerStatus s) {
+  switch (s) {
+    case PlannerStatus::kExactSolution: return "exact";
+    case PlannerStatus::kTimeout: return "timeout";
+    case PlannerStatus::kInvalidStart: return "invalid_start";
+  }
+  return "?";
+}
+
+GridNodeSelector::GridNodeSelector(double cell_m) : cell_m_(cell_m) {
+  if (!(cell_m > 0.0)) throw std::invalid_argument("grid cell size must be positive");
+}
+
+void GridNodeSelector::Add(int node, const Eigen::Vector3d& p) {
+  // 21 bits per axis, offset so that +-1 km of cells fit: a unique key per cell.
+  std::uint64_t key = 0;
+  for (int i = 0; i < 3; ++i) {
+    const auto c = static_cast<std::int64_t>(std::floor(p[i] / cell_m_)) + (1 << 20);
+    key = (key << 21) | (static_cast<std::uint64_t>(c) & 0x1FFFFF);
+  }
+  auto [it, inserted] = index_.emplace(key, cells_.size());
+  if (inserted) cells_.emplace_back();
+  cells_[it->second].push_back(node);
+}
+
+int GridNodeSelector::Select(RandomStream& rng) const {
+  if (cells_.empty()) throw std::logic_error("GridNodeSelector::Select on an empty grid");
+  const std::vector<int>& cell = cells_[rng.Index(cells_.size())];
+  return cell[rng.Index(cell.size())];
+}
+
+Budget::Budget(double wall_time_s, std::int64_t max_iterations)
+    : wall_time_s_(wall_time_s), max_iterations_(max_iterations), start_(std::chrono::steady_clock::now()) {
+  if (wall_time_s < 0 || max_iterations < 0) throw std::invalid_argument("budgets must be >= 0");
+  if (wall_time_s == 0 && max_iterations == 0) {
+    throw std::invalid_argument("set a wall-time budget, an iteration budget, or both");
+  }
+}
+
+double Budget::elapsed_s() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+bool Budget::Exhausted(std::int64_t iterations) const {
+  if (max_iterations_ > 0 && iterations >= max_iterations_) return true;
+  return wall_time_s_ > 0 && elapsed_s() >= wall_time_s_;
+}
+
+ExpansiveTreePlanner::ExpansiveTreePlanner(std::unique_ptr<ControlSampler> sampler,
+                                           std::unique_ptr<StatePropagator> propagator,
+                                           std::unique_ptr<ValidityChecker> validity, std::unique_ptr<Goal> goal,
+                                           const PlannerConfig& config)
+    : sampler_(std::move(sampler)),
+      propagator_(std::move(propagator)),
+      validity_(std::move(validity)),
+      goal_(std::move(goal)),
+      config_(config) {
+  if (!sampler_ || !propagator_ || !validity_ || !goal_) throw std::invalid_argument("planner component missing");
+  if (!(config.settle_time_s >= 0)) throw std::invalid_argument("settle time must be >= 0");
+}
+
+BeliefNode ExpansiveTreePlanner::MakeChild(int parent, const Control& u, Propagation&& p) const {
+  const BeliefNode& from = nodes_[parent];
+  BeliefNode child;
+  child.parent = parent;
+  child.control = u;
+  child.q_reference_rad = u.q_target_rad;
+  child.depth = from.depth + 1;
+  child.time_s = from.time_s + p.reference.duration_s();
+  child.particles.resize(from.particles.size());
+  child.mean_tip_m.setZero();
+  for (size_t i = 0; i < from.particles.size(); ++i) {
+    child.particles[i].state = std::move(p.results[i].end_state);
+    child.particles[i].params = from.particles[i].params;
+    child.mean_tip_m += p.results[i].tip_position_m;
+  }
+  child.mean_tip_m /= static_cast<double>(from.particles.size());
+  child.goal_fraction = goal_->Fraction(p.results);
+  return child;
+}
+
+void ExpansiveTreePlanner::ExtractPlan(int node, PlannerResult* result) const {
+  std::vector<int> path;
+  for (int n = node; n > 0; n = nodes_[n].parent) path.push_back(n);
+  result->controls.clear();
+  result->reference = Reference{};
+  result->reference.dt_s = propagator_->control_period_s();
+  for (auto it = path.rbegin(); it != path.rend(); ++it) {
+    const BeliefNode& n = nodes_[*it];
+    result->controls.push_back(n.control);
+    result->reference.Append(propagator_->MakeReference(nodes_[n.parent], n.control));
+  }
+  result->metrics.goal_fraction = nodes_[node].goal_fraction;
+}
+
+PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream rng, const TerminationCondition& ptc,
+                                          const ProgressCallback& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  nodes_.clear();
+  nodes_.push_back(root);
+  nodes_[0].parent = -1;
+  nodes_[0].depth = 0;
+  GridNodeSelector grid(config_.grid_cell_m);
+  grid.Add(0, root.mean_tip_m);
+
+  PlannerResult result;
+  PlannerMetrics& m = result.metrics;
+  int best = 0;
+  std::vector<PropagationResult> best_results;
+  double last_report = 0.0;
+  auto count_steps = [&](const Propagation& p) {
+    for (const PropagationResult& r : p.results) m.simulated_steps += r.steps;
+  };
+  auto finish = [&](PlannerStatus status, int node) {
+    result.status = status;
+    ExtractPlan(node, &result);
+    m.nodes = static_cast<std::int64_t>(nodes_.size());
+    m.grid_cells = static_cast<std::int64_t>(grid.cells());
+    m.wall_time_s = elapsed();
+    return result;
+  };
+
+  while (!ptc(m.iterations)) {
+    ++m.iterations;
+    if (progress && elapsed() - last_report >= 1.0) {
+      last_report = elapsed();
+      progress(m.iterations, static_cast<std::int64_t>(nodes_.size()), last_report);
+    }
+    const int from = grid.Select(rng);
+    Control u;
+    if (!sampler_->Sample(nodes_[from], rng, &u)) {
+      ++m.rejected[static_cast<int>(Rejection::kIkFailure)];
+      continue;
+    }
+    Propagation p = propagator_->Propagate(nodes_[from], u);
+    count_steps(p);
+    const Rejection why = validity_->Check(p.results);
+    if (why != Rejection::kNone) {
+      ++m.rejected[static_cast<int>(why)];
+      continue;
+    }
+    std::vector<PropagationResult> results = p.results;  // kept for the plan's final outcome
+    nodes_.push_back(MakeChild(from, u, std::move(p)));
+    const int child = static_cast<int>(nodes_.size()) - 1;
+    grid.Add(child, nodes_[child].mean_tip_m);
+    if (nodes_[child].goal_fraction > nodes_[best].goal_fraction) {
+      best = child;
+      best_results = results;
+    }
+    if (!goal_->Satisfied(nodes_[child].goal_fraction)) continue;
+    if (config_.settle_time_s <= 0.0) {
+      result.final_results = std::move(results);
+      return finish(PlannerStatus::kExactSolution, child);
+    }
+    // Confirm: hold the reference for the settle time; the goal must still hold, validly.
+    Control hold;
+    hold.target_position_m = u.target_position_m;
+    hold.target_rotation_vector = u.target_rotation_vector;
+    hold.q_target_rad = u.q_target_rad;
+    hold.duration_s = config_.settle_time_s;
+    hold.settle = true;
+    Propagation settled = propagator_->Propagate(nodes_[child], hold);
+    count_steps(settled);
+    if (validity_->Check(settled.results) != Rejection::kNone) continue;
+    std::vector<PropagationResult> settled_results = settled.results;
+    nodes_.push_back(MakeChild(child, hold, std::move(settled)));
+    const int confirmed = static_cast<int>(nodes_.size()) - 1;
+    if (goal_->Satisfied(nodes_[confirmed].goal_fraction)) {
+      result.final_results = std::move(settled_results);
+      return finish(PlannerStatus::kExactSolution, confirmed);
+    }
+    nodes_.pop_back();  // not confirmed: keep growing from the unsettled child
+  }
+  result.final_results = best == 0 ? std::vector<PropagationResult>{} : best_results;
+  return finish(PlannerStatus::kTimeout, best);
+}
+
+}  // namespace rcap

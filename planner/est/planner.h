@@ -1,0 +1,190 @@
+#pragma once
+// The expansive space tree over particle beliefs (the paper's Section IV): one engine for EST,
+// B-EST and MB-EST. The engine sees the problem only through narrow interfaces, as OMPL's
+// control::EST does: a node selector (sampleWeighted), a control sampler (sampleControl), a
+// propagator (integrate), a validity checker (isValid), a goal and a termination condition.
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "planner/sim/particles.h"
+#include "planner/sim/random.h"
+#include "planner/sim/reference.h"
+
+namespace rcap {
+
+/// One control action u: a Cartesian tip target, its joint-space solution, and a duration.
+struct Control {
+  Eigen::Vector3d target_position_m = Eigen::Vector3d::Zero();  ///< world frame
+  Eigen::Vector3d target_rotation_vector = Eigen::Vector3d::Zero();  ///< relative to the start orientation
+  Vector7 q_target_rad = Vector7::Zero();
+  double duration_s = 0.0;  ///< requested; the segment may be longer (joint limits)
+  bool goal_biased = false;
+  bool settle = false;  ///< a final hold that confirms the goal (not sampled)
+};
+
+/// A belief node b_t: N particles, the reference's configuration at rest, and bookkeeping.
+struct BeliefNode {
+  int parent = -1;
+  Control control;  ///< the action that led here from the parent
+  std::vector<Particle> particles;
+  Vector7 q_reference_rad = Vector7::Zero();  ///< the reference's end (at rest)
+  Eigen::Vector3d mean_tip_m = Eigen::Vector3d::Zero();
+  double goal_fraction = 0.0;
+  int depth = 0;
+  double time_s = 0.0;
+};
+
+/// Why a candidate child was rejected (isValid and friends).
+enum class Rejection : int {
+  kNone = 0,
+  kTorque,        ///< a particle exceeded the torque bound
+  kInstability,   ///< a particle's simulation was unstable
+  kPenetration,   ///< a contact penetrated beyond the bound
+  kContactForce,  ///< a contact force beyond the bound
+  kIkFailure,     ///< the control's Cartesian target had no IK solution
+  kCount
+};
+const char* RejectionName(Rejection r);
+
+/// The outcome of integrating a control from a node.
+struct Propagation {
+  Reference reference;
+  std::vector<PropagationResult> results;
+};
+
+class ControlSampler {
+ public:
+  virtual ~ControlSampler() = default;
+  /// A random control from `from`; returns false if it has no joint-space solution.
+  virtual bool Sample(const BeliefNode& from, RandomStream& rng, Control* u) = 0;
+};
+
+class StatePropagator {
+ public:
+  virtual ~StatePropagator() = default;
+  /// Simulates every particle of `from` through the reference segment of `u`.
+  virtual Propagation Propagate(const BeliefNode& from, const Control& u) = 0;
+  /// The reference segment of `u` from `from` (what Propagate simulates).
+  virtual Reference MakeReference(const BeliefNode& from, const Control& u) const = 0;
+  /// The control period (s): the references' dt.
+  virtual double control_period_s() const = 0;
+};
+
+class ValidityChecker {
+ public:
+  virtual ~ValidityChecker() = default;
+  virtual Rejection Check(const std::vector<PropagationResult>& results) const = 0;
+};
+
+class Goal {
+ public:
+  virtual ~Goal() = default;
+  /// Fraction of particles whose dist(q) < d*.
+  virtual double Fraction(const std::vector<PropagationResult>& results) const = 0;
+  /// More than gamma of the particles are in the goal.
+  virtual bool Satisfied(double fraction) const = 0;
+};
+
+/// Where the tree is sparse: a coarse grid over the particles' mean tip position. Selection picks
+/// a uniformly random occupied cell, then a uniformly random node in it, so a node's chance is
+/// inversely proportional to its cell's occupancy.
+class GridNodeSelector {
+ public:
+  explicit GridNodeSelector(double cell_m);
+  void Add(int node, const Eigen::Vector3d& position_m);
+  int Select(RandomStream& rng) const;
+  std::size_t cells() const { return cells_.size(); }
+
+ private:
+  double cell_m_;
+  std::unordered_map<std::uint64_t, std::size_t> index_;  // cell key -> position in cells_
+  std::vector<std::vector<int>> cells_;                     // in order of first occupation
+};
+
+/// Returns true when planning must stop (OMPL's PlannerTerminationCondition); gets the number of
+/// iterations done so far.
+using TerminationCondition = std::function<bool(std::int64_t iterations)>;
+
+/// Wall-time and/or iteration budget; 0 disables a budget (at least one must be set).
+class Budget {
+ public:
+  Budget(double wall_time_s, std::int64_t max_iterations);
+  bool Exhausted(std::int64_t iterations) const;
+  double elapsed_s() const;
+  double wall_time_s() const { return wall_time_s_; }
+  std::int64_t max_iterations() const { return max_iterations_; }
+
+ private:
+  double wall_time_s_;
+  std::int64_t max_iterations_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+enum class PlannerStatus { kExactSolution, kTimeout, kInvalidStart };
+const char* StatusName(PlannerStatus s);
+
+struct PlannerMetrics {
+  double wall_time_s = 0.0;
+  std::int64_t iterations = 0;
+  std::int64_t nodes = 0;
+  std::int64_t simulated_steps = 0;  ///< particle-steps, over all propagations
+  std::array<std::int64_t, static_cast<int>(Rejection::kCount)> rejected{};
+  double goal_fraction = 0.0;  ///< of the best node (the goal node when solved)
+  std::int64_t grid_cells = 0;
+};
+
+struct PlannerResult {
+  PlannerStatus status = PlannerStatus::kTimeout;
+  std::vector<Control> controls;  ///< from the root to the goal (or to the best node)
+  Reference reference;            ///< the concatenated reference of `controls`
+  std::vector<PropagationResult> final_results;  ///< the last node's particles' results
+  PlannerMetrics metrics;
+};
+
+struct PlannerConfig {
+  double grid_cell_m = 0.002;
+  /// Confirm a goal node by holding its reference this long; the hold becomes the plan's final
+  /// control, so a replay ends exactly where the planner judged success. 0 disables.
+  double settle_time_s = 0.5;
+};
+
+/// Reports progress: (iterations, nodes, elapsed seconds). Called about once a second.
+using ProgressCallback = std::function<void(std::int64_t, std::int64_t, double)>;
+
+/// The expansive space tree search (the paper's MB-EST loop).
+class ExpansiveTreePlanner {
+ public:
+  ExpansiveTreePlanner(std::unique_ptr<ControlSampler> sampler, std::unique_ptr<StatePropagator> propagator,
+                       std::unique_ptr<ValidityChecker> validity, std::unique_ptr<Goal> goal,
+                       const PlannerConfig& config);
+
+  /// Grows a tree from `root` until the goal or `ptc`. Deterministic for a given stream and
+  /// iteration budget, whatever the thread count.
+  PlannerResult Solve(const BeliefNode& root, RandomStream rng, const TerminationCondition& ptc,
+                      const ProgressCallback& progress = {});
+
+  /// The tree of the last Solve (for tests and tools).
+  const std::vector<BeliefNode>& tree() const { return nodes_; }
+
+ private:
+  BeliefNode MakeChild(int parent, const Control& u, Propagation&& p) const;
+  void ExtractPlan(int node, PlannerResult* result) const;
+
+  std::unique_ptr<ControlSampler> sampler_;
+  std::unique_ptr<StatePropagator> propagator_;
+  std::unique_ptr<ValidityChecker> validity_;
+  std::unique_ptr<Goal> goal_;
+  PlannerConfig config_;
+  std::vector<BeliefNode> nodes_;
+};
+
+}  // namespace rcap

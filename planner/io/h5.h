@@ -1,0 +1,81 @@
+#pragma once
+// A thin RAII layer over the HDF5 C API: files, groups, numeric datasets (chunked and compressed
+// when large), scalar and string attributes. Errors throw std::runtime_error naming the file and
+// the object; HDF5's own error printing is switched off.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <hdf5.h>
+
+namespace rcap::h5 {
+
+/// Owns one HDF5 identifier and closes it with the matching H5*close.
+class Handle {
+ public:
+  Handle() = default;
+  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  Handle(Handle&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
+  Handle& operator=(Handle&& o) noexcept;
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  ~Handle() { Reset(); }
+  void Reset();
+  hid_t get() const { return id_; }
+  bool valid() const { return id_ >= 0; }
+
+ private:
+  hid_t id_ = -1;
+  herr_t (*close_)(hid_t) = nullptr;
+};
+
+/// A node (file or group) that datasets, groups and attributes hang off, with the file's path
+/// for messages.
+class Node {
+ public:
+  Node(Handle h, std::string file, std::string path) : h_(std::move(h)), file_(std::move(file)), path_(std::move(path)) {}
+  hid_t id() const { return h_.get(); }
+  const std::string& file() const { return file_; }
+  const std::string& path() const { return path_; }
+
+  Node CreateGroup(const std::string& name) const;
+  Node OpenGroup(const std::string& name) const;
+  bool Has(const std::string& name) const;
+  std::vector<std::string> Children() const;
+
+  /// Datasets of shape {rows} or {rows, cols}; chunked + deflate when larger than 1024 elements.
+  void Write(const std::string& name, const std::vector<double>& data, std::vector<hsize_t> dims) const;
+  void Write(const std::string& name, const std::vector<std::int64_t>& data, std::vector<hsize_t> dims) const;
+  void Write(const std::string& name, const std::vector<std::uint8_t>& data, std::vector<hsize_t> dims) const;
+  /// Reads a dataset (converting to the requested type); `dims` receives its shape.
+  std::vector<double> ReadDoubles(const std::string& name, std::vector<hsize_t>* dims = nullptr) const;
+  std::vector<std::int64_t> ReadInts(const std::string& name, std::vector<hsize_t>* dims = nullptr) const;
+
+  void SetAttr(const std::string& name, const std::string& value) const;
+  void SetAttr(const std::string& name, double value) const;
+  void SetAttr(const std::string& name, std::int64_t value) const;
+  bool HasAttr(const std::string& name) const;
+  std::string StringAttr(const std::string& name) const;
+  double DoubleAttr(const std::string& name) const;
+  std::int64_t IntAttr(const std::string& name) const;
+
+  [[noreturn]] void Fail(const std::string& what) const;
+
+ private:
+  template <typename T>
+  void WriteTyped(const std::string& name, const std::vector<T>& data, std::vector<hsize_t> dims, hid_t type) const;
+  template <typename T>
+  std::vector<T> ReadTyped(const std::string& name, std::vector<hsize_t>* dims, hid_t type) const;
+
+  Handle h_;
+  std::string file_;
+  std::string path_;
+};
+
+/// Creates (truncating) an HDF5 file.
+Node CreateFile(const std::string& path);
+/// Opens an existing HDF5 file read-only; throws "<path>: not an HDF5 file" etc.
+Node OpenFile(const std::string& path);
+
+}  // namespace rcap::h5

@@ -1,0 +1,301 @@
+#include "planner/io/plan_file.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+
+#include "planner/io/h5.h"
+
+namespace rcap {
+namespace {
+
+using Rows = std::vector<double>;
+
+std::string TrajectoryName(std::uint64_t k) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%06llu", static_cast<unsigned long long>(k));
+  return buf;
+}
+
+const char* const kRejectionColumns[] = {"", "rejected_torque", "rejected_instability", "rejected_penetration",
+                                         "rejected_contact_force", "rejected_ik_failure"};
+
+PlannerStatus ParseStatus(const h5::Node& g, const std::string& s) {
+  if (s == "exact") return PlannerStatus::kExactSolution;
+  if (s == "timeout") return PlannerStatus::kTimeout;
+  if (s == "invalid_start") return PlannerStatus::kInvalidStart;
+  g.Fail("unknown status '" + s + "'");
+}
+
+Rows ReadMatrix(const h5::Node& g, const std::string& name, std::size_t rows, std::size_t cols) {
+  std::vector<hsize_t> dims;
+  Rows v = g.ReadDoubles(name, &dims);
+  if (dims.size() != 2 || dims[0] != rows || dims[1] != cols) {
+    g.Fail("dataset '" + name + "' has the wrong shape (expected " + std::to_string(rows) + " x " +
+           std::to_string(cols) + ")");
+  }
+  return v;
+}
+
+Rows ReadVector(const h5::Node& g, const std::string& name, std::size_t n) {
+  std::vector<hsize_t> dims;
+  Rows v = g.ReadDoubles(name, &dims);
+  if (dims.size() != 1 || dims[0] != n) g.Fail("dataset '" + name + "' must have " + std::to_string(n) + " rows");
+  return v;
+}
+
+}  // namespace
+
+StoredPlan ToStoredPlan(const PlannedTrajectory& t) {
+  StoredPlan p;
+  p.index = t.index;
+  p.status = t.result.status;
+  p.metrics = t.result.metrics;
+  p.controls = t.result.controls;
+  p.reference = t.result.reference;
+  p.particles = t.particles;
+  for (const PropagationResult& r : t.result.final_results) p.final_goal_distance_m.push_back(r.goal_distance_m);
+  return p;
+}
+
+void WritePlanFile(const std::string& path, const PlanFileHeader& h, const std::vector<StoredPlan>& plans) {
+  const std::string tmp = path + ".tmp";
+  if (std::filesystem::path(path).has_parent_path()) std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+  try {
+    h5::Node f = h5::CreateFile(tmp);
+    f.SetAttr("format", std::string(kPlansFormat));
+    f.SetAttr("format_version", kPlansFormatVersion);
+    f.SetAttr("scenario", h.scenario);
+    f.SetAttr("scenario_ini", h.scenario_ini);
+    f.SetAttr("method", h.method);
+    f.SetAttr("particles", h.particles);
+    f.SetAttr("seed", static_cast<std::int64_t>(h.seed));
+    f.SetAttr("time_budget_s", h.time_budget_s);
+    f.SetAttr("max_iterations", h.max_iterations);
+    f.SetAttr("draw_scale", h.draw_scale);
+    f.SetAttr("command_line", h.command_line);
+    f.SetAttr("config", h.config_text);
+    f.SetAttr("rcap_version", h.rcap_version);
+    f.SetAttr("mujoco_version", h.mujoco_version);
+    f.SetAttr("trajectories", static_cast<std::int64_t>(plans.size()));
+
+    // A flat table, one row per trajectory (pandas: pd.DataFrame({k: f["summary"][k][:] ...})).
+    const h5::Node summary = f.CreateGroup("summary");
+    const hsize_t n = plans.size();
+    std::vector<std::int64_t> index, status, iterations, nodes, steps, controls, cells;
+    std::vector<std::uint8_t> solved;
+    Rows wall, frac, duration;
+    std::vector<std::vector<std::int64_t>> rejected(static_cast<int>(Rejection::kCount));
+    for (const StoredPlan& p : plans) {
+      index.push_back(static_cast<std::int64_t>(p.index));
+      status.push_back(static_cast<std::int64_t>(p.status));
+      solved.push_back(p.solved());
+      iterations.push_back(p.metrics.iterations);
+      nodes.push_back(p.metrics.nodes);
+      steps.push_back(p.metrics.simulated_steps);
+      cells.push_back(p.metrics.grid_cells);
+      controls.push_back(static_cast<std::int64_t>(p.controls.size()));
+      wall.push_back(p.metrics.wall_time_s);
+      frac.push_back(p.metrics.goal_fraction);
+      duration.push_back(p.reference.duration_s());
+      for (int r = 1; r < static_cast<int>(Rejection::kCount); ++r) rejected[r].push_back(p.metrics.rejected[r]);
+    }
+    summary.Write("trajectory", index, {n});
+    summary.Write("status", status, {n});
+    summary.SetAttr("status_codes", std::string("0 exact, 1 timeout, 2 invalid_start"));
+    summary.Write("solved", solved, {n});
+    summary.Write("wall_time_s", wall, {n});
+    summary.Write("iterations", iterations, {n});
+    summary.Write("nodes", nodes, {n});
+    summary.Write("grid_cells", cells, {n});
+    summary.Write("simulated_steps", steps, {n});
+    summary.Write("goal_fraction", frac, {n});
+    summary.Write("controls", controls, {n});
+    summary.Write("duration_s", duration, {n});
+    for (int r = 1; r < static_cast<int>(Rejection::kCount); ++r) summary.Write(kRejectionColumns[r], rejected[r], {n});
+
+    const h5::Node all = f.CreateGroup("trajectories");
+    for (const StoredPlan& p : plans) {
+      const h5::Node g = all.CreateGroup(TrajectoryName(p.index));
+      g.SetAttr("index", static_cast<std::int64_t>(p.index));
+      g.SetAttr("status", std::string(StatusName(p.status)));
+      g.SetAttr("wall_time_s", p.metrics.wall_time_s);
+      g.SetAttr("iterations", p.metrics.iterations);
+      g.SetAttr("nodes", p.metrics.nodes);
+      g.SetAttr("simulated_steps", p.metrics.simulated_steps);
+      g.SetAttr("goal_fraction", p.metrics.goal_fraction);
+      g.SetAttr("grid_cells", p.metrics.grid_cells);
+      for (int r = 1; r < static_cast<int>(Rejection::kCount); ++r) g.SetAttr(kRejectionColumns[r], p.metrics.rejected[r]);
+
+      const h5::Node c = g.CreateGroup("controls");
+      Rows pos, rot, q, dur;
+      std::vector<std::uint8_t> biased, settle;
+      for (const Control& u : p.controls) {
+        pos.insert(pos.end(), u.target_position_m.data(), u.target_position_m.data() + 3);
+        rot.insert(rot.end(), u.target_rotation_vector.data(), u.target_rotation_vector.data() + 3);
+        q.insert(q.end(), u.q_target_rad.data(), u.q_target_rad.data() + kArmDof);
+        dur.push_back(u.duration_s);
+        biased.push_back(u.goal_biased);
+        settle.push_back(u.settle);
+      }
+      const hsize_t nc = p.controls.size();
+      c.Write("target_position_m", pos, {nc, 3});
+      c.Write("target_rotation_vector_rad", rot, {nc, 3});
+      c.Write("q_target_rad", q, {nc, kArmDof});
+      c.Write("duration_s", dur, {nc});
+      c.Write("goal_biased", biased, {nc});
+      c.Write("settle", settle, {nc});
+
+      const h5::Node ref = g.CreateGroup("reference");
+      ref.SetAttr("dt_s", p.reference.dt_s);
+      Rows rq, rqd, rqdd;
+      for (const ReferencePoint& pt : p.reference.points) {
+        rq.insert(rq.end(), pt.q.data(), pt.q.data() + kArmDof);
+        rqd.insert(rqd.end(), pt.qd.data(), pt.qd.data() + kArmDof);
+        rqdd.insert(rqdd.end(), pt.qdd.data(), pt.qdd.data() + kArmDof);
+      }
+      const hsize_t nt = p.reference.points.size();
+      ref.Write("q_rad", rq, {nt, kArmDof});
+      ref.Write("qd_rad_per_s", rqd, {nt, kArmDof});
+      ref.Write("qdd_rad_per_s2", rqdd, {nt, kArmDof});
+
+      const h5::Node parts = g.CreateGroup("particles");
+      Rows ox, oy, mu, k, d;
+      for (const ModelParams& m : p.particles) {
+        ox.push_back(m.offset_x_m);
+        oy.push_back(m.offset_y_m);
+        mu.push_back(m.friction);
+        k.push_back(m.stiffness_Nm_per_rad);
+        d.push_back(m.damping_Nms_per_rad);
+      }
+      const hsize_t np = p.particles.size();
+      parts.Write("offset_x_m", ox, {np});
+      parts.Write("offset_y_m", oy, {np});
+      parts.Write("friction", mu, {np});
+      parts.Write("stiffness_Nm_per_rad", k, {np});
+      parts.Write("damping_Nms_per_rad", d, {np});
+      parts.Write("final_goal_distance_m", p.final_goal_distance_m, {p.final_goal_distance_m.size()});
+    }
+  } catch (...) {
+    std::remove(tmp.c_str());
+    throw;
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error(path + ": cannot rename " + tmp);
+  }
+}
+
+PlanFile ReadPlanFile(const std::string& path) {
+  const h5::Node f = h5::OpenFile(path);
+  if (!f.HasAttr("format") || f.StringAttr("format") != kPlansFormat) {
+    f.Fail("not an rcap plans file (root attribute 'format' is not '" + std::string(kPlansFormat) + "')");
+  }
+  if (f.IntAttr("format_version") != kPlansFormatVersion) {
+    f.Fail("plans format version " + std::to_string(f.IntAttr("format_version")) + " is not supported (expected " +
+           std::to_string(kPlansFormatVersion) + ")");
+  }
+  PlanFile out;
+  PlanFileHeader& h = out.header;
+  h.scenario = f.StringAttr("scenario");
+  h.scenario_ini = f.StringAttr("scenario_ini");
+  h.method = f.StringAttr("method");
+  h.particles = f.IntAttr("particles");
+  h.seed = static_cast<std::uint64_t>(f.IntAttr("seed"));
+  h.time_budget_s = f.DoubleAttr("time_budget_s");
+  h.max_iterations = f.IntAttr("max_iterations");
+  h.draw_scale = f.StringAttr("draw_scale");
+  h.command_line = f.StringAttr("command_line");
+  h.config_text = f.StringAttr("config");
+  h.rcap_version = f.StringAttr("rcap_version");
+  h.mujoco_version = f.StringAttr("mujoco_version");
+
+  const h5::Node all = f.OpenGroup("trajectories");
+  for (const std::string& name : all.Children()) {
+    const h5::Node g = all.OpenGroup(name);
+    StoredPlan p;
+    p.index = static_cast<std::uint64_t>(g.IntAttr("index"));
+    p.status = ParseStatus(g, g.StringAttr("status"));
+    p.metrics.wall_time_s = g.DoubleAttr("wall_time_s");
+    p.metrics.iterations = g.IntAttr("iterations");
+    p.metrics.nodes = g.IntAttr("nodes");
+    p.metrics.simulated_steps = g.IntAttr("simulated_steps");
+    p.metrics.goal_fraction = g.DoubleAttr("goal_fraction");
+    p.metrics.grid_cells = g.IntAttr("grid_cells");
+    for (int r = 1; r < static_cast<int>(Rejection::kCount); ++r) p.metrics.rejected[r] = g.IntAttr(kRejectionColumns[r]);
+
+    const h5::Node c = g.OpenGroup("controls");
+    std::vector<hsize_t> dims;
+    const Rows dur = c.ReadDoubles("duration_s", &dims);
+    const std::size_t nc = dur.size();
+    const Rows pos = ReadMatrix(c, "target_position_m", nc, 3), rot = ReadMatrix(c, "target_rotation_vector_rad", nc, 3);
+    const Rows q = ReadMatrix(c, "q_target_rad", nc, kArmDof);
+    const std::vector<std::int64_t> biased = c.ReadInts("goal_biased"), settle = c.ReadInts("settle");
+    if (biased.size() != nc || settle.size() != nc) c.Fail("control datasets differ in length");
+    for (std::size_t i = 0; i < nc; ++i) {
+      Control u;
+      u.target_position_m = Eigen::Map<const Eigen::Vector3d>(&pos[3 * i]);
+      u.target_rotation_vector = Eigen::Map<const Eigen::Vector3d>(&rot[3 * i]);
+      u.q_target_rad = Eigen::Map<const Vector7>(&q[kArmDof * i]);
+      u.duration_s = dur[i];
+      u.goal_biased = biased[i] != 0;
+      u.settle = settle[i] != 0;
+      p.controls.push_back(u);
+    }
+
+    const h5::Node ref = g.OpenGroup("reference");
+    p.reference.dt_s = ref.DoubleAttr("dt_s");
+    const Rows rq = ref.ReadDoubles("q_rad", &dims);
+    if (dims.size() != 2 || dims[1] != static_cast<hsize_t>(kArmDof)) ref.Fail("dataset 'q_rad' must be T x 7");
+    const std::size_t nt = dims[0];
+    const Rows rqd = ReadMatrix(ref, "qd_rad_per_s", nt, kArmDof), rqdd = ReadMatrix(ref, "qdd_rad_per_s2", nt, kArmDof);
+    p.reference.points.resize(nt);
+    for (std::size_t t = 0; t < nt; ++t) {
+      p.reference.points[t].q = Eigen::Map<const Vector7>(&rq[kArmDof * t]);
+      p.reference.points[t].qd = Eigen::Map<const Vector7>(&rqd[kArmDof * t]);
+      p.reference.points[t].qdd = Eigen::Map<const Vector7>(&rqdd[kArmDof * t]);
+    }
+
+    const h5::Node parts = g.OpenGroup("particles");
+    const Rows ox = parts.ReadDoubles("offset_x_m");
+    const std::size_t np = ox.size();
+    const Rows oy = ReadVector(parts, "offset_y_m", np), mu = ReadVector(parts, "friction", np);
+    const Rows k = ReadVector(parts, "stiffness_Nm_per_rad", np), d = ReadVector(parts, "damping_Nms_per_rad", np);
+    for (std::size_t i = 0; i < np; ++i) p.particles.push_back(ModelParams{ox[i], oy[i], mu[i], k[i], d[i]});
+    p.final_goal_distance_m = parts.ReadDoubles("final_goal_distance_m");
+    out.plans.push_back(std::move(p));
+  }
+  if (static_cast<std::int64_t>(out.plans.size()) != f.IntAttr("trajectories")) {
+    f.Fail("file holds " + std::to_string(out.plans.size()) + " trajectories, its header says " +
+           std::to_string(f.IntAttr("trajectories")));
+  }
+  return out;
+}
+
+std::string ReferenceCsv(const StoredPlan& plan) {
+  std::ostringstream out;
+  out << "# rcap joint reference at the control rate: dt = " << plan.reference.dt_s
+      << " s; t in s, q in rad, qd in rad/s, qdd in rad/s^2 (joints 1..7)\n";
+  out << "t_s";
+  for (const char* name : {"q", "qd", "qdd"}) {
+    for (int j = 1; j <= kArmDof; ++j) out << "," << name << j << (name[1] == 'd' ? (name[2] == 'd' ? "_rad_per_s2" : "_rad_per_s") : "_rad");
+  }
+  out << "\n";
+  char buf[64];
+  for (std::size_t t = 0; t < plan.reference.points.size(); ++t) {
+    const ReferencePoint& p = plan.reference.points[t];
+    std::snprintf(buf, sizeof(buf), "%.6f", (t + 1) * plan.reference.dt_s);
+    out << buf;
+    for (const Vector7* v : {&p.q, &p.qd, &p.qdd}) {
+      for (int j = 0; j < kArmDof; ++j) {
+        std::snprintf(buf, sizeof(buf), ",%.17g", (*v)[j]);
+        out << buf;
+      }
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace rcap

@@ -1,0 +1,59 @@
+#pragma once
+// rcap's plans file (HDF5): what rcap-plan writes and the evaluator reads. Layout in docs/FORMATS.md.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "planner/est/assembly.h"
+
+namespace rcap {
+
+inline constexpr const char* kPlansFormat = "rcap-plans";
+inline constexpr std::int64_t kPlansFormatVersion = 1;
+
+/// Provenance and request, stored as root attributes.
+struct PlanFileHeader {
+  std::string scenario;
+  std::string scenario_ini;  ///< the scenario file's text
+  std::string method;
+  std::int64_t particles = 0;
+  std::uint64_t seed = 0;
+  double time_budget_s = 0;
+  std::int64_t max_iterations = 0;
+  std::string draw_scale;
+  std::string command_line;
+  std::string config_text;  ///< rcap-plan's config file text, if any
+  std::string rcap_version;
+  std::string mujoco_version;
+};
+
+/// One stored trajectory.
+struct StoredPlan {
+  std::uint64_t index = 0;
+  PlannerStatus status = PlannerStatus::kTimeout;
+  PlannerMetrics metrics;
+  std::vector<Control> controls;
+  Reference reference;
+  std::vector<ModelParams> particles;
+  std::vector<double> final_goal_distance_m;  ///< per particle, at the plan's end (planner's view)
+  bool solved() const { return status == PlannerStatus::kExactSolution; }
+};
+
+StoredPlan ToStoredPlan(const PlannedTrajectory& t);
+
+/// Writes the file atomically (PATH.tmp, then rename).
+void WritePlanFile(const std::string& path, const PlanFileHeader& header, const std::vector<StoredPlan>& plans);
+
+struct PlanFile {
+  PlanFileHeader header;
+  std::vector<StoredPlan> plans;
+};
+
+/// Reads a plans file; throws std::runtime_error naming the file and what is wrong.
+PlanFile ReadPlanFile(const std::string& path);
+
+/// One plan's reference as CSV at the control rate, units in the header.
+std::string ReferenceCsv(const StoredPlan& plan);
+
+}  // namespace rcap

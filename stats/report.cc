@@ -1,0 +1,104 @@
+#include "stats/report.h"
+
+#include <cfloat>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <string>
+
+#include "stats/intervals.h"
+
+namespace rcap {
+namespace {
+
+std::string Format(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), format, v);
+  return buf;
+}
+
+// log10 p with 6 decimals; values that round to zero print as "0.000000", never "-0.000000".
+std::string FormatLog10(double log10_p) {
+  return Format("%.6f", std::fabs(log10_p) < 5e-7 ? 0.0 : log10_p);
+}
+
+std::string FormatInterval(const RateInterval& r) {
+  return "[" + Format("%.6f", r.lower) + ", " + Format("%.6f", r.upper) + "]";
+}
+
+std::string Pad(const std::string& s, std::size_t width) {
+  return s.size() >= width ? s : std::string(width - s.size(), ' ') + s;
+}
+
+std::string Percent(double confidence) { return Format("%g", 100.0 * confidence) + "%"; }
+
+}  // namespace
+
+std::string FormatProbability(double p, double log10_p) {
+  if (p >= DBL_MIN || !std::isfinite(log10_p)) return Format("%.6g", p);
+  // Below the normal range: mantissa and exponent from log10 p.
+  double exponent = std::floor(log10_p);
+  double mantissa = std::pow(10.0, log10_p - exponent);
+  if (mantissa >= 9.999995) {  // would print as "10.0000e..."
+    mantissa /= 10.0;
+    exponent += 1.0;
+  }
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.5fe%+04.0f", mantissa, exponent);
+  // Match %g's style: drop trailing zeros of the mantissa.
+  std::string s(buf);
+  const std::size_t e = s.find('e');
+  std::string m = s.substr(0, e);
+  while (m.back() == '0') m.pop_back();
+  if (m.back() == '.') m.pop_back();
+  return m + s.substr(e);
+}
+
+std::string FormatFisherReport(const SuccessCount& method_a, const SuccessCount& method_b,
+                               double confidence) {
+  const FisherExactResult r = FisherExactTest(method_a, method_b);
+  const std::string level = Percent(confidence);
+  std::ostringstream out;
+  out << "Fisher's exact test, A = " << method_a.successes << "/" << method_a.trials
+      << " (first argument), B = " << method_b.successes << "/" << method_b.trials
+      << " (second argument)\n\n";
+  out << "     successes  failures    trials      rate  Wilson " << level << " interval\n";
+  const auto row = [&](const char* name, const SuccessCount& s) {
+    const RateInterval w = WilsonInterval(s.successes, s.trials, confidence);
+    out << "  " << name << Pad(std::to_string(s.successes), 12)
+        << Pad(std::to_string(s.failures()), 10) << Pad(std::to_string(s.trials), 10)
+        << Pad(Format("%.6f", static_cast<double>(s.successes) / static_cast<double>(s.trials)),
+               10)
+        << "  " << FormatInterval(w) << "\n";
+  };
+  row("A", method_a);
+  row("B", method_b);
+  out << "\n";
+  const auto p_line = [&](const char* label, double p, double log10_p) {
+    std::string l(label);
+    l.resize(42, ' ');
+    out << "  " << l << "p = " << FormatProbability(p, log10_p) << "  (log10 p = "
+        << FormatLog10(log10_p) << ")\n";
+  };
+  p_line("two-sided (A != B):", r.p_two_sided, r.log10_p_two_sided);
+  p_line("one-sided less (A worse than B):", r.p_less, r.log10_p_less);
+  p_line("one-sided greater (A better than B):", r.p_greater, r.log10_p_greater);
+  out << "\nOne-sided p values test one direction only: 'less' is small when A's success rate is\n"
+         "below B's, 'greater' when it is above. Say which one a table reports.\n";
+  return out.str();
+}
+
+std::string FormatRateReport(const SuccessCount& count, double confidence) {
+  const RateInterval w = WilsonInterval(count.successes, count.trials, confidence);
+  const RateInterval cp = ClopperPearsonInterval(count.successes, count.trials, confidence);
+  const std::string level = Percent(confidence);
+  std::ostringstream out;
+  out << "success rate " << count.successes << "/" << count.trials << " = "
+      << Format("%.6f", static_cast<double>(count.successes) / static_cast<double>(count.trials))
+      << "\n";
+  out << "  Wilson " << level << " interval:          " << FormatInterval(w) << "\n";
+  out << "  Clopper-Pearson " << level << " interval: " << FormatInterval(cp) << "\n";
+  return out.str();
+}
+
+}  // namespace rcap

@@ -1,0 +1,26 @@
+#pragma once
+// Human-readable reports of rcap's statistics (the text printed by rcap-stats).
+
+#include <string>
+
+#include "stats/fisher.h"
+
+namespace rcap {
+
+/// Formats a probability with 6 significant digits ("0.0523148", "2.82125e-04"). `log10_p` is
+/// used when `p` is below the smallest normal double (or 0 after underflow), so e.g.
+/// log10_p = -851.27 prints as "5.36e-852"-style text instead of 0.
+std::string FormatProbability(double p, double log10_p);
+
+/// The report of `rcap-stats fisher A B`: the 2x2 table, both success rates with Wilson intervals
+/// at `confidence`, and Fisher's exact p values (two-sided, one-sided less = A worse than B,
+/// one-sided greater = A better than B) with their log10. Throws std::invalid_argument for
+/// invalid counts or confidence.
+std::string FormatFisherReport(const SuccessCount& method_a, const SuccessCount& method_b,
+                               double confidence = 0.95);
+
+/// The report of `rcap-stats interval K/N`: the rate with its Wilson and Clopper-Pearson
+/// intervals at `confidence`. Throws std::invalid_argument for invalid counts or confidence.
+std::string FormatRateReport(const SuccessCount& count, double confidence = 0.95);
+
+}  // namespace rcap

@@ -1,0 +1,134 @@
+// Runs the built rcap-stats executable and checks its numbers and exit codes.
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace rcap {
+namespace {
+
+struct CliResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+CliResult RunStats(const std::string& args) {
+  const std::string cmd = std::string(RCAP_STATS_EXE) + " " + args + " 2>&1";
+  CliResult r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  char buf[512];
+  while (std::fgets(buf, sizeof(buf), pipe) != nullptr) r.output += buf;
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+// The line of `text` containing `label`.
+std::string LineWith(const std::string& text, const std::string& label) {
+  const std::size_t at = text.find(label);
+  if (at == std::string::npos) return "";
+  const std::size_t begin = text.rfind('\n', at) == std::string::npos ? 0 : text.rfind('\n', at) + 1;
+  return text.substr(begin, text.find('\n', at) - begin);
+}
+
+// The number printed after `key` on the line containing `label`; NaN if absent.
+double NumberAfter(const std::string& text, const std::string& label, const std::string& key) {
+  const std::string line = LineWith(text, label);
+  const std::size_t at = line.find(key);
+  if (at == std::string::npos) return std::nan("");
+  return std::strtod(line.c_str() + at + key.size(), nullptr);
+}
+
+void ExpectRelNear(double actual, double expected, double rel, const std::string& what) {
+  EXPECT_NEAR(actual, expected, rel * std::fabs(expected)) << what;
+}
+
+TEST(StatsCliTest, FisherPrintsTableRatesAndAllPValues) {
+  const CliResult r = RunStats("fisher 23/30 29/30");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string& out = r.output;
+  // The table rows: successes, failures, trials, rate, Wilson interval.
+  const std::string row_a = LineWith(out, "  A ");
+  EXPECT_NE(row_a.find("23         7        30  0.766667  [0.590717, 0.882076]"), std::string::npos)
+      << out;
+  const std::string row_b = LineWith(out, "  B ");
+  EXPECT_NE(row_b.find("29         1        30  0.966667  [0.833296, 0.994091]"), std::string::npos)
+      << out;
+  // p values (6 significant digits) and their log10 (6 decimals).
+  ExpectRelNear(NumberAfter(out, "two-sided (A != B)", "p = "), 0.05231484386, 1e-5, out);
+  ExpectRelNear(NumberAfter(out, "one-sided less (A worse than B)", "p = "), 0.02615742193, 1e-5, out);
+  ExpectRelNear(NumberAfter(out, "one-sided greater (A better than B)", "p = "), 0.9977124688, 1e-5,
+                out);
+  EXPECT_NEAR(NumberAfter(out, "two-sided", "log10 p = "), std::log10(0.05231484386), 1e-6) << out;
+  EXPECT_NEAR(NumberAfter(out, "one-sided less", "log10 p = "), std::log10(0.02615742193), 1e-6)
+      << out;
+  EXPECT_NEAR(NumberAfter(out, "one-sided greater", "log10 p = "), std::log10(0.9977124688), 1e-6)
+      << out;
+  EXPECT_NE(out.find("A = 23/30 (first argument)"), std::string::npos) << out;
+}
+
+TEST(StatsCliTest, FisherLargeCountsPrintFiniteLog10) {
+  const CliResult r = RunStats("fisher 3900/4000 3000/4000");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NEAR(NumberAfter(r.output, "one-sided greater", "log10 p = "), -212.473249855014, 1e-6)
+      << r.output;
+  EXPECT_NEAR(NumberAfter(r.output, "two-sided", "log10 p = "), -212.172219859350, 1e-6) << r.output;
+  ExpectRelNear(NumberAfter(r.output, "one-sided greater", "p = "), 3.363180257658e-213, 1e-5,
+                r.output);
+  EXPECT_EQ(NumberAfter(r.output, "one-sided less", "p = "), 1.0) << r.output;
+
+  // Beyond the double range: p is printed from its log10.
+  const CliResult u = RunStats("fisher 9900/10000 7000/10000");
+  ASSERT_EQ(u.exit_code, 0) << u.output;
+  EXPECT_NE(LineWith(u.output, "one-sided greater").find("p = 5.36111e-852"), std::string::npos)
+      << u.output;
+  EXPECT_NEAR(NumberAfter(u.output, "one-sided greater", "log10 p = "), -851.270745501139, 1e-6)
+      << u.output;
+}
+
+TEST(StatsCliTest, IntervalPrintsWilsonAndClopperPearson) {
+  const CliResult r = RunStats("interval 29/30");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(LineWith(r.output, "Wilson").find("[0.833296, 0.994091]"), std::string::npos) << r.output;
+  EXPECT_NE(LineWith(r.output, "Clopper-Pearson").find("[0.827831, 0.999156]"), std::string::npos)
+      << r.output;
+}
+
+TEST(StatsCliTest, MalformedArgumentsFailWithAMessage) {
+  struct Case {
+    std::string args;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {"fisher 23/ 29/30", "invalid success count '23/': missing trials"},
+      {"fisher 23/30 31/30", "successes (31) exceed trials (30)"},
+      {"fisher -1/5 3/5", "'-1/5': successes '-1' is not a non-negative integer"},
+      {"fisher a/b 1/2", "'a/b'"},
+      {"fisher 23/30", "fisher takes 2 argument(s), got 1"},
+      {"fisher 1/2 1/2 1/2", "fisher takes 2 argument(s), got 3"},
+      {"interval 0/0", "trials must be positive"},
+      {"frobnicate 1/2", "unknown subcommand 'frobnicate'"},
+      {"", "missing subcommand"},
+  };
+  for (const Case& c : cases) {
+    const CliResult r = RunStats(c.args);
+    EXPECT_EQ(r.exit_code, 2) << "'" << c.args << "': " << r.output;
+    EXPECT_NE(r.output.find(c.message), std::string::npos) << "'" << c.args << "': " << r.output;
+    EXPECT_NE(r.output.find("Usage:"), std::string::npos) << "'" << c.args << "': " << r.output;
+  }
+}
+
+TEST(StatsCliTest, HelpExitsZero) {
+  const CliResult r = RunStats("--help");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("rcap-stats fisher A B"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace rcap
