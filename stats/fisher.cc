@@ -112,7 +112,7 @@ FisherExactResult FisherExactTest(std::int64_t a, std::int64_t b, std::int64_t c
   const double log_less = LogSumExp(begin, at_a + 1, all);
   const double log_greater = LogSumExp(at_a, end, all);
   // Two-sided: every table at most (1 + 1e-7) times as likely as the observed one (f(a) included).
-  const double log_threshold = *at_a + 0.0;
+  const double log_threshold = *at_a + std::log1p(kFisherTwoSidedRelativeTolerance);
   const double log_two_sided =
       LogSumExp(begin, end, [log_threshold](double v) { return v <= log_threshold; });
 

@@ -17,4 +17,18 @@ target_compile_definitions(rcap_sim_tests PRIVATE
 add_dependencies(rcap_sim_tests rcap-scenario)
 gtest_discover_tests(rcap_sim_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "RCAP_DATA_DIR=${RCAP_DATA_DIR};OMP_NUM_THREADS=2")
+add_executable(rcap_planner_tests
+  planner/est/planner_test.cc
+  planner/est/peg_planning_test.cc
+  planner/io/plan_file_test.cc
+)
+target_link_libraries(rcap_planner_tests PRIVATE rcap_planner GTest::gtest_main)
+target_compile_definitions(rcap_planner_tests PRIVATE
+  RCAP_PLAN_EXE="$<TARGET_FILE:rcap-plan>"
+  RCAP_EXPORT_EXE="$<TARGET_FILE:rcap-export>"
+  RCAP_TEST_DATA_DIR="${RCAP_DATA_DIR}")
+add_dependencies(rcap_planner_tests rcap-plan rcap-export)
+gtest_discover_tests(rcap_planner_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "RCAP_DATA_DIR=${RCAP_DATA_DIR};OMP_NUM_THREADS=2")
+
 add_subdirectory(stats)

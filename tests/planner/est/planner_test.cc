@@ -1,0 +1,228 @@
+// The search engine with toy components, the grid selector, budgets, validity and goal checks.
+#include "planner/est/planner.h"
+
+#include <cmath>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "planner/est/assembly.h"
+
+namespace rcap {
+namespace {
+
+// A toy problem: a node's "tip" is a point on a line; a control jumps to a random point within
+// 0.3 of the node; the goal is x > 1; controls landing in [0.4, 0.5] are "torque violations".
+struct ToyWorld {
+  int propagations = 0;
+};
+
+PropagationResult ToyResult(double x) {
+  PropagationResult r;
+  r.tip_position_m = Eigen::Vector3d(x, 0, 0);
+  r.goal_distance_m = std::max(0.0, 1.0 - x);
+  r.peak_torque_ratio = (x >= 0.4 && x <= 0.5) ? 2.0 : 0.1;
+  r.steps = 10;
+  return r;
+}
+
+class ToySampler final : public ControlSampler {
+ public:
+  bool Sample(const BeliefNode& from, RandomStream& rng, Control* u) override {
+    u->target_position_m = from.mean_tip_m + Eigen::Vector3d(rng.Uniform(-0.3, 0.3), 0, 0);
+    u->q_target_rad.setConstant(u->target_position_m.x());
+    u->duration_s = 0.05;
+    return true;
+  }
+};
+
+class ToyPropagator final : public StatePropagator {
+ public:
+  explicit ToyPropagator(ToyWorld* w) : world_(w) {}
+  Propagation Propagate(const BeliefNode& from, const Control& u) override {
+    ++world_->propagations;
+    Propagation p;
+    p.reference = MakeReference(from, u);
+    p.results.assign(from.particles.size(), ToyResult(u.q_target_rad[0]));
+    return p;
+  }
+  Reference MakeReference(const BeliefNode& from, const Control& u) const override {
+    JointMotionLimits fast;
+    fast.velocity_rad_per_s.setConstant(1e3);
+    fast.acceleration_rad_per_s2.setConstant(1e6);
+    return MakeSegment(from.q_reference_rad, u.q_target_rad, u.duration_s, fast, 0.01);
+  }
+  double control_period_s() const override { return 0.01; }
+
+ private:
+  ToyWorld* world_;
+};
+
+std::unique_ptr<ExpansiveTreePlanner> ToyPlanner(ToyWorld* w, double settle_s) {
+  PlannerConfig config;
+  config.grid_cell_m = 0.1;
+  config.settle_time_s = settle_s;
+  ValidityConfig validity;
+  GoalConfig goal;
+  goal.threshold_m = 1e-9;  // x >= 1
+  goal.gamma = 0.5;
+  return std::make_unique<ExpansiveTreePlanner>(std::make_unique<ToySampler>(), std::make_unique<ToyPropagator>(w),
+                                                std::make_unique<AssemblyValidityChecker>(validity),
+                                                std::make_unique<AssemblyGoal>(goal), config);
+}
+
+BeliefNode ToyRoot() {
+  BeliefNode root;
+  root.particles.resize(2);
+  return root;
+}
+
+TEST(PlannerTest, ToyProblemIsSolvedAndThePlanIsAPathFromTheRoot) {
+  ToyWorld world;
+  auto planner = ToyPlanner(&world, 0.0);
+  const PlannerResult r = planner->Solve(ToyRoot(), RandomStream(1, 1), [](std::int64_t it) { return it >= 20000; });
+  ASSERT_EQ(r.status, PlannerStatus::kExactSolution);
+  ASSERT_FALSE(r.controls.empty());
+  // The plan is a chain of controls each within reach of the previous one, ending at x >= 1.
+  double x = 0.0;
+  for (const Control& u : r.controls) {
+    EXPECT_LE(std::abs(u.q_target_rad[0] - x), 0.3 + 1e-12);
+    EXPECT_FALSE(u.q_target_rad[0] >= 0.4 && u.q_target_rad[0] <= 0.5) << "an invalid edge is in the plan";
+    x = u.q_target_rad[0];
+  }
+  EXPECT_GE(x, 1.0);
+  EXPECT_EQ(r.final_results.size(), 2u);
+  EXPECT_EQ(r.metrics.goal_fraction, 1.0);
+  // Every iteration either added a node or was rejected (no IK failures here).
+  const std::int64_t rejected = r.metrics.rejected[static_cast<int>(Rejection::kTorque)];
+  EXPECT_GT(rejected, 0);
+  EXPECT_EQ(r.metrics.nodes, r.metrics.iterations - rejected + 1);
+  EXPECT_EQ(r.metrics.simulated_steps, 2 * 10 * world.propagations);  // 2 particles x the 10 steps each reports
+  // The reference concatenates the plan's segments.
+  EXPECT_EQ(r.reference.points.back().q[0], x);
+  EXPECT_EQ(static_cast<std::int64_t>(planner->tree().size()), r.metrics.nodes);
+}
+
+TEST(PlannerTest, SameStreamSameTreeAndBudgetStops) {
+  ToyWorld a, b;
+  const PlannerResult ra = ToyPlanner(&a, 0.0)->Solve(ToyRoot(), RandomStream(7, 3), [](std::int64_t it) { return it >= 50; });
+  const PlannerResult rb = ToyPlanner(&b, 0.0)->Solve(ToyRoot(), RandomStream(7, 3), [](std::int64_t it) { return it >= 50; });
+  EXPECT_EQ(ra.metrics.iterations, rb.metrics.iterations);
+  EXPECT_EQ(ra.metrics.nodes, rb.metrics.nodes);
+  ASSERT_EQ(ra.controls.size(), rb.controls.size());
+  for (size_t i = 0; i < ra.controls.size(); ++i) EXPECT_EQ(ra.controls[i].q_target_rad, rb.controls[i].q_target_rad);
+  if (ra.status == PlannerStatus::kTimeout) {
+    EXPECT_EQ(ra.metrics.iterations, 50);
+    // On timeout the plan leads to the best node found.
+    EXPECT_LE(ra.metrics.goal_fraction, 1.0);
+  }
+}
+
+TEST(PlannerTest, SettleHoldConfirmsTheGoalAndEndsThePlan) {
+  ToyWorld world;
+  const PlannerResult r =
+      ToyPlanner(&world, 0.2)->Solve(ToyRoot(), RandomStream(1, 1), [](std::int64_t it) { return it >= 20000; });
+  ASSERT_EQ(r.status, PlannerStatus::kExactSolution);
+  ASSERT_GE(r.controls.size(), 2u);
+  EXPECT_TRUE(r.controls.back().settle);
+  EXPECT_EQ(r.controls.back().q_target_rad, r.controls[r.controls.size() - 2].q_target_rad);
+  EXPECT_DOUBLE_EQ(r.controls.back().duration_s, 0.2);
+  for (size_t i = 0; i + 1 < r.controls.size(); ++i) EXPECT_FALSE(r.controls[i].settle);
+}
+
+TEST(PlannerTest, GridSelectionFavoursSparseCells) {
+  // 90 nodes in one cell, 10 in another: each cell is chosen half the time, so a node of the
+  // sparse cell is chosen 9 times as often as a node of the dense one.
+  GridNodeSelector grid(0.01);
+  for (int i = 0; i < 90; ++i) grid.Add(i, Eigen::Vector3d(0.001 + 1e-5 * i, 0.002, 0.003));
+  for (int i = 90; i < 100; ++i) grid.Add(i, Eigen::Vector3d(0.051, 0.002, -0.003));
+  EXPECT_EQ(grid.cells(), 2u);
+  RandomStream rng(3, 0);
+  const int draws = 40000;
+  std::vector<int> count(100, 0);
+  for (int i = 0; i < draws; ++i) ++count[grid.Select(rng)];
+  int sparse = 0;
+  for (int i = 90; i < 100; ++i) sparse += count[i];
+  // Binomial(40000, 0.5): sd 100.
+  EXPECT_NEAR(sparse, draws / 2, 400);
+  const double per_sparse = sparse / 10.0, per_dense = (draws - sparse) / 90.0;
+  EXPECT_NEAR(per_sparse / per_dense, 9.0, 0.9);
+  // Within a cell the choice is uniform: chi-square over the 90 dense nodes (89 dof, p = 0.999: 135).
+  double chi2 = 0;
+  const double expected = (draws - sparse) / 90.0;
+  for (int i = 0; i < 90; ++i) chi2 += (count[i] - expected) * (count[i] - expected) / expected;
+  EXPECT_LT(chi2, 135.0);
+}
+
+TEST(PlannerTest, GridCellsSplitAtCellBoundaries) {
+  GridNodeSelector grid(0.002);
+  grid.Add(0, Eigen::Vector3d(0.0005, 0, 0));
+  grid.Add(1, Eigen::Vector3d(0.0019, 0, 0));    // same cell
+  grid.Add(2, Eigen::Vector3d(0.0021, 0, 0));    // next cell in x
+  grid.Add(3, Eigen::Vector3d(-0.0001, 0, 0));   // negative side
+  grid.Add(4, Eigen::Vector3d(0.0005, 0, 0.01)); // another z
+  EXPECT_EQ(grid.cells(), 4u);
+}
+
+TEST(PlannerTest, BudgetsTerminate) {
+  const Budget iterations(0.0, 10);
+  EXPECT_FALSE(iterations.Exhausted(9));
+  EXPECT_TRUE(iterations.Exhausted(10));
+  const Budget time(1e-9, 0);
+  while (time.elapsed_s() < 1e-8) {
+  }
+  EXPECT_TRUE(time.Exhausted(0));
+  EXPECT_THROW(Budget(0.0, 0), std::invalid_argument);
+  EXPECT_THROW(Budget(-1.0, 5), std::invalid_argument);
+}
+
+TEST(PlannerTest, ValidityCheckerNamesTheFirstViolatedBound) {
+  ValidityConfig c;
+  c.torque_ratio_max = 0.8;
+  c.penetration_max_m = 0.001;
+  c.contact_force_max_N = 100;
+  const AssemblyValidityChecker check(c);
+  std::vector<PropagationResult> ok(3);
+  for (PropagationResult& r : ok) {
+    r.peak_torque_ratio = 0.5;
+    r.max_penetration_m = 1e-4;
+    r.peak_contact_force_N = 50;
+  }
+  EXPECT_EQ(check.Check(ok), Rejection::kNone);
+  auto with = [&](auto edit) {
+    std::vector<PropagationResult> v = ok;
+    edit(v[1]);
+    return check.Check(v);
+  };
+  EXPECT_EQ(with([](PropagationResult& r) { r.peak_torque_ratio = 0.81; }), Rejection::kTorque);
+  EXPECT_EQ(with([](PropagationResult& r) { r.peak_torque_ratio = 0.8; }), Rejection::kNone);  // bound inclusive
+  EXPECT_EQ(with([](PropagationResult& r) { r.max_penetration_m = 0.0011; }), Rejection::kPenetration);
+  EXPECT_EQ(with([](PropagationResult& r) { r.peak_contact_force_N = 101; }), Rejection::kContactForce);
+  EXPECT_EQ(with([](PropagationResult& r) { r.instability = kContactFull; }), Rejection::kInstability);
+  EXPECT_EQ(with([](PropagationResult& r) {
+              r.instability = kBadAcceleration;
+              r.peak_torque_ratio = 5;
+            }),
+            Rejection::kInstability);
+}
+
+TEST(PlannerTest, GoalNeedsMoreThanGammaOfTheParticles) {
+  GoalConfig c;
+  c.threshold_m = 0.002;
+  c.gamma = 0.8;
+  const AssemblyGoal goal(c);
+  std::vector<PropagationResult> r(10);
+  for (int i = 0; i < 10; ++i) r[i].goal_distance_m = i < 8 ? 0.001 : 0.01;
+  EXPECT_DOUBLE_EQ(goal.Fraction(r), 0.8);
+  EXPECT_FALSE(goal.Satisfied(goal.Fraction(r)));  // 8/10 is not more than 0.8
+  r[8].goal_distance_m = 0.0019;
+  EXPECT_DOUBLE_EQ(goal.Fraction(r), 0.9);
+  EXPECT_TRUE(goal.Satisfied(goal.Fraction(r)));
+  r[0].instability = kNonFinite;  // an unstable particle never counts
+  EXPECT_DOUBLE_EQ(goal.Fraction(r), 0.8);
+  r[9].goal_distance_m = 0.002;  // the threshold is strict
+  EXPECT_DOUBLE_EQ(goal.Fraction(r), 0.8);
+}
+
+}  // namespace
+}  // namespace rcap

@@ -1,0 +1,202 @@
+// Plans file: round trip, bad files, and the rcap-plan / rcap-export command lines.
+#include "planner/io/plan_file.h"
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "planner/io/h5.h"
+#include "tests/support/peg_fixture.h"
+
+namespace rcap {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Temp(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / "rcap_plan_file_test";
+  fs::create_directories(dir);
+  return (dir / name).string();
+}
+
+struct ShellResult {
+  int code;
+  std::string output;
+};
+
+ShellResult Shell(const std::string& cmd) {
+  ShellResult r{-1, ""};
+  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
+  char buf[512];
+  while (fgets(buf, sizeof(buf), pipe)) r.output += buf;
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+StoredPlan SamplePlan(std::uint64_t index, int controls, int points) {
+  StoredPlan p;
+  p.index = index;
+  p.status = index % 2 ? PlannerStatus::kTimeout : PlannerStatus::kExactSolution;
+  p.metrics.wall_time_s = 1.25 + index;
+  p.metrics.iterations = 100 + index;
+  p.metrics.nodes = 90;
+  p.metrics.simulated_steps = 123456789012LL;
+  p.metrics.goal_fraction = 0.7;
+  p.metrics.grid_cells = 17;
+  p.metrics.rejected[static_cast<int>(Rejection::kContactForce)] = 3;
+  for (int i = 0; i < controls; ++i) {
+    Control u;
+    u.target_position_m = Eigen::Vector3d(0.5 + i, -0.1 * i, 0.25);
+    u.target_rotation_vector = Eigen::Vector3d(0.01, -0.02, 0.003 * i);
+    u.q_target_rad.setLinSpaced(-1.0 + i, 1.0);
+    u.duration_s = 0.5 + i;
+    u.goal_biased = i == 1;
+    u.settle = i + 1 == controls;
+    p.controls.push_back(u);
+  }
+  p.reference.dt_s = 0.005;
+  for (int k = 0; k < points; ++k) {
+    ReferencePoint pt;
+    pt.q.setConstant(1e-3 * k);
+    pt.qd.setConstant(-2e-3 * k);
+    pt.qdd.setConstant(1.0 / (k + 3));
+    p.reference.points.push_back(pt);
+  }
+  p.particles = {ModelParams{0.001, -0.0015, 0.3, 0, 0}, ModelParams{-0.002, 0.0005, 3.5, 1.5, 0.25}};
+  p.final_goal_distance_m = {0.0005, 0.02};
+  return p;
+}
+
+TEST(PlanFileTest, RoundTripsEveryField) {
+  PlanFileHeader h;
+  h.scenario = "peg";
+  h.scenario_ini = "[scenario]\nname = peg\n";
+  h.method = "mbest";
+  h.particles = 2;
+  h.seed = 42;
+  h.time_budget_s = 60;
+  h.max_iterations = 0;
+  h.draw_scale = "uniform";
+  h.command_line = "rcap-plan --method mbest";
+  h.config_text = "";
+  h.rcap_version = "0.1.0 (test)";
+  h.mujoco_version = "2.2.2";
+  const std::vector<StoredPlan> plans = {SamplePlan(0, 3, 2500), SamplePlan(1, 1, 7)};
+  const std::string path = Temp("round_trip.h5");
+  WritePlanFile(path, h, plans);
+  EXPECT_FALSE(fs::exists(path + ".tmp"));
+
+  const PlanFile f = ReadPlanFile(path);
+  EXPECT_EQ(f.header.scenario, "peg");
+  EXPECT_EQ(f.header.scenario_ini, h.scenario_ini);
+  EXPECT_EQ(f.header.seed, 42u);
+  EXPECT_EQ(f.header.config_text, "");
+  ASSERT_EQ(f.plans.size(), 2u);
+  for (size_t i = 0; i < plans.size(); ++i) {
+    const StoredPlan &a = plans[i], &b = f.plans[i];
+    EXPECT_EQ(a.index, b.index);
+    EXPECT_EQ(a.status, b.status);
+    EXPECT_EQ(a.metrics.wall_time_s, b.metrics.wall_time_s);
+    EXPECT_EQ(a.metrics.simulated_steps, b.metrics.simulated_steps);
+    EXPECT_EQ(a.metrics.rejected, b.metrics.rejected);
+    ASSERT_EQ(a.controls.size(), b.controls.size());
+    for (size_t c = 0; c < a.controls.size(); ++c) {
+      EXPECT_EQ(a.controls[c].target_position_m, b.controls[c].target_position_m);
+      EXPECT_EQ(a.controls[c].target_rotation_vector, b.controls[c].target_rotation_vector);
+      EXPECT_EQ(a.controls[c].q_target_rad, b.controls[c].q_target_rad);
+      EXPECT_EQ(a.controls[c].duration_s, b.controls[c].duration_s);
+      EXPECT_EQ(a.controls[c].goal_biased, b.controls[c].goal_biased);
+      EXPECT_EQ(a.controls[c].settle, b.controls[c].settle);
+    }
+    ASSERT_EQ(a.reference.points.size(), b.reference.points.size());
+    EXPECT_EQ(a.reference.dt_s, b.reference.dt_s);
+    for (size_t k = 0; k < a.reference.points.size(); ++k) {
+      ASSERT_EQ(a.reference.points[k].q, b.reference.points[k].q);
+      ASSERT_EQ(a.reference.points[k].qd, b.reference.points[k].qd);
+      ASSERT_EQ(a.reference.points[k].qdd, b.reference.points[k].qdd);
+    }
+    ASSERT_EQ(a.particles.size(), b.particles.size());
+    EXPECT_EQ(a.particles[1].friction, b.particles[1].friction);
+    EXPECT_EQ(a.particles[1].damping_Nms_per_rad, b.particles[1].damping_Nms_per_rad);
+    EXPECT_EQ(a.final_goal_distance_m, b.final_goal_distance_m);
+  }
+  // The flat summary table has one row per trajectory.
+  const h5::Node raw = h5::OpenFile(path);
+  const h5::Node summary = raw.OpenGroup("summary");
+  EXPECT_EQ(summary.ReadInts("solved"), (std::vector<std::int64_t>{1, 0}));
+  EXPECT_EQ(summary.ReadDoubles("wall_time_s"), (std::vector<double>{1.25, 2.25}));
+}
+
+TEST(PlanFileTest, BadFilesAreNamed) {
+  const std::string text = Temp("not_hdf5.h5");
+  std::ofstream(text) << "hello";
+  try {
+    ReadPlanFile(text);
+    ADD_FAILURE() << "read a text file";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(text + ": not an HDF5 file"), std::string::npos) << e.what();
+  }
+  const std::string other = Temp("other.h5");
+  {
+    h5::Node f = h5::CreateFile(other);
+    f.SetAttr("format", std::string("something-else"));
+  }
+  try {
+    ReadPlanFile(other);
+    ADD_FAILURE() << "read a foreign HDF5 file";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("not an rcap plans file"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ReadPlanFile(Temp("missing.h5")), std::runtime_error);
+}
+
+TEST(PlanFileTest, CsvHasUnitsAndOneRowPerControlStep) {
+  const StoredPlan p = SamplePlan(0, 2, 4);
+  const std::string csv = ReferenceCsv(p);
+  EXPECT_NE(csv.find("q in rad, qd in rad/s, qdd in rad/s^2"), std::string::npos);
+  EXPECT_NE(csv.find("t_s,q1_rad,"), std::string::npos);
+  EXPECT_NE(csv.find(",qd7_rad_per_s,qdd1_rad_per_s2,"), std::string::npos);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2 + 4);
+  EXPECT_NE(csv.find("\n0.020000,0.003"), std::string::npos) << csv;  // 4th point at t = 4 dt
+}
+
+TEST(PlanFileTest, PlanAndExportCommandLines) {
+  const std::string out = Temp("cli_plans.h5");
+  fs::remove(out);
+  const ShellResult plan = Shell(std::string(RCAP_PLAN_EXE) + " --scenario peg --method est --trajectories 2 --seed 3 " +
+                         "--time-budget 0 --max-iterations 2000 --out " + out);
+  ASSERT_EQ(plan.code, 0) << plan.output;
+  EXPECT_NE(plan.output.find("[rcap-plan] peg est: trajectory 2/2"), std::string::npos) << plan.output;
+  const PlanFile f = ReadPlanFile(out);
+  ASSERT_EQ(f.plans.size(), 2u);
+  EXPECT_EQ(f.header.method, "est");
+  EXPECT_NE(f.header.command_line.find("--max-iterations 2000"), std::string::npos);
+  EXPECT_NE(f.header.scenario_ini.find("[friction]"), std::string::npos);
+
+  const std::string csv = Temp("cli_ref.csv");
+  const ShellResult exp = Shell(std::string(RCAP_EXPORT_EXE) + " --plans " + out + " --trajectory 1 --out " + csv +
+                        " --allow-unsolved");
+  ASSERT_EQ(exp.code, 0) << exp.output;
+  std::ifstream in(csv);
+  std::string line;
+  int lines = 0;
+  while (std::getline(in, line)) ++lines;
+  EXPECT_EQ(lines, 2 + static_cast<int>(f.plans[1].reference.points.size()));
+
+  const ShellResult bad = Shell(std::string(RCAP_PLAN_EXE) + " --method fastest --out " + Temp("never.h5"));
+  EXPECT_EQ(bad.code, 1) << bad.output;
+  EXPECT_NE(bad.output.find("unknown method 'fastest'"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(Temp("never.h5")));
+  const ShellResult no_budget = Shell(std::string(RCAP_PLAN_EXE) + " --time-budget 0 --out " + Temp("never.h5"));
+  EXPECT_EQ(no_budget.code, 2) << no_budget.output;
+  const ShellResult missing = Shell(std::string(RCAP_EXPORT_EXE) + " --plans " + Temp("missing.h5") + " --out " + csv);
+  EXPECT_EQ(missing.code, 1) << missing.output;
+}
+
+}  // namespace
+}  // namespace rcap
