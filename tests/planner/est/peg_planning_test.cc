@@ -88,7 +88,14 @@ TEST_F(PegPlanningTest, BestSolvesAndReplays) {
 }
 
 TEST_F(PegPlanningTest, MbestSolvesAndReplays) {
-  const PlannedTrajectory t = PlanTrajectory(scenario_, Request(Method::kMbest, 3, 13, 8000), 0);
+  // Log-uniform draws (the evaluation's scale); with uniform draws on [1/16, 4] most particles have
+  // mu > 1, which stick on PEG's sharp rim (docs/PLANNING.md).
+  PlanRequest req = Request(Method::kMbest, 3, 8, 2500);
+  req.scale = DrawScale::kLogUniform;
+  const PlannedTrajectory t = PlanTrajectory(scenario_, req, 0);
+  double spread = 0;
+  for (const ModelParams& p : t.particles) spread = std::max(spread, std::abs(p.friction - t.particles[0].friction));
+  EXPECT_GT(spread, 0.3) << "the particles' frictions must differ";
   ASSERT_EQ(t.result.status, PlannerStatus::kExactSolution) << "best fraction " << t.result.metrics.goal_fraction;
   ExpectReplayReproducesThePlanner(t);
 }
