@@ -28,6 +28,7 @@ endif()
 
 add_subdirectory(planner)
 add_subdirectory(stats)
+add_subdirectory(evaluator)
 
 include(CTest)
 if(BUILD_TESTING)

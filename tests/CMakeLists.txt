@@ -32,3 +32,16 @@ gtest_discover_tests(rcap_planner_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "RCAP_DATA_DIR=${RCAP_DATA_DIR};OMP_NUM_THREADS=2")
 
 add_subdirectory(stats)
+
+add_executable(rcap_evaluator_tests
+  evaluator/replay_test.cc
+  evaluator/outcome_file_test.cc
+)
+target_link_libraries(rcap_evaluator_tests PRIVATE rcap_evaluator GTest::gtest_main)
+target_compile_definitions(rcap_evaluator_tests PRIVATE
+  RCAP_PLAN_EXE="$<TARGET_FILE:rcap-plan>"
+  RCAP_EVALUATE_EXE="$<TARGET_FILE:rcap-evaluate>"
+  RCAP_TEST_DATA_DIR="${RCAP_DATA_DIR}")
+add_dependencies(rcap_evaluator_tests rcap-plan rcap-evaluate)
+gtest_discover_tests(rcap_evaluator_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "RCAP_DATA_DIR=${RCAP_DATA_DIR};OMP_NUM_THREADS=2")

@@ -11,7 +11,12 @@ namespace rcap::cli {
 class ProgressLine {
  public:
   explicit ProgressLine(std::string tool) : tool_(std::move(tool)), tty_(isatty(2)) {}
-  void Print(const std::string& text) {
+  /// Prints a progress line. Off a terminal (CI logs) lines are throttled to one per 10 s unless
+  /// `force` (milestones such as a finished trajectory).
+  void Print(const std::string& text, bool force = false) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!tty_ && !force && std::chrono::duration<double>(now - last_).count() < 10.0) return;
+    last_ = now;
     std::fprintf(stderr, tty_ ? "\r\033[K[%s] %s" : "[%s] %s\n", tool_.c_str(), text.c_str());
     std::fflush(stderr);
   }
@@ -28,6 +33,7 @@ class ProgressLine {
  private:
   std::string tool_;
   bool tty_;
+  std::chrono::steady_clock::time_point last_{};
 };
 
 }  // namespace rcap::cli

@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
                     s.name().c_str(), h.method.c_str(), k + 1, trajectories, rcap::StatusName(plans.back().status),
                     plans.back().metrics.wall_time_s, static_cast<long long>(plans.back().metrics.iterations),
                     static_cast<long long>(plans.back().metrics.nodes), solved);
-      progress.Print(line);
+      progress.Print(line, /*force=*/true);
     }
     progress.Done();
     rcap::WritePlanFile(out, h, plans);

@@ -118,7 +118,58 @@ std::vector<std::int64_t> Node::ReadInts(const std::string& name, std::vector<hs
   return ReadTyped<std::int64_t>(name, dims, H5T_NATIVE_INT64);
 }
 
+void Node::CreateExtendable(const std::string& name, hid_t type, hsize_t chunk) const {
+  const hsize_t zero = 0, unlimited = H5S_UNLIMITED;
+  Handle space(H5Screate_simple(1, &zero, &unlimited), H5Sclose);
+  Handle props(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  H5Pset_chunk(props.get(), 1, &chunk);
+  H5Pset_shuffle(props.get());
+  H5Pset_deflate(props.get(), 4);
+  Handle set(H5Dcreate2(id(), name.c_str(), type, space.get(), H5P_DEFAULT, props.get(), H5P_DEFAULT), H5Dclose);
+  if (!set.valid()) Fail("cannot create dataset '" + name + "'");
+}
+
+hsize_t Node::Length(const std::string& name) const {
+  if (!Has(name)) Fail("missing dataset '" + name + "'");
+  Handle set(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose);
+  Handle space(H5Dget_space(set.get()), H5Sclose);
+  if (H5Sget_simple_extent_ndims(space.get()) != 1) Fail("dataset '" + name + "' is not 1-D");
+  hsize_t n = 0;
+  H5Sget_simple_extent_dims(space.get(), &n, nullptr);
+  return n;
+}
+
+void Node::Truncate(const std::string& name, hsize_t length) const {
+  Handle set(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!set.valid() || H5Dset_extent(set.get(), &length) < 0) Fail("cannot resize dataset '" + name + "'");
+}
+
+template <typename T>
+void Node::AppendTyped(const std::string& name, const std::vector<T>& data, hid_t type) const {
+  const hsize_t old = Length(name), add = data.size(), total = old + add;
+  Handle set(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose);
+  if (H5Dset_extent(set.get(), &total) < 0) Fail("cannot extend dataset '" + name + "'");
+  if (add == 0) return;
+  Handle file_space(H5Dget_space(set.get()), H5Sclose);
+  H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, &old, nullptr, &add, nullptr);
+  Handle mem_space(H5Screate_simple(1, &add, nullptr), H5Sclose);
+  if (H5Dwrite(set.get(), type, mem_space.get(), file_space.get(), H5P_DEFAULT, data.data()) < 0) {
+    Fail("cannot append to dataset '" + name + "'");
+  }
+}
+
+void Node::Append(const std::string& name, const std::vector<double>& data) const {
+  AppendTyped(name, data, H5T_NATIVE_DOUBLE);
+}
+void Node::Append(const std::string& name, const std::vector<std::int64_t>& data) const {
+  AppendTyped(name, data, H5T_NATIVE_INT64);
+}
+void Node::Append(const std::string& name, const std::vector<std::uint8_t>& data) const {
+  AppendTyped(name, data, H5T_NATIVE_UINT8);
+}
+
 void Node::SetAttr(const std::string& name, const std::string& value) const {
+  if (HasAttr(name)) H5Adelete(id(), name.c_str());
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(type.get(), std::max<size_t>(1, value.size()));
   H5Tset_cset(type.get(), H5T_CSET_UTF8);
@@ -129,12 +180,14 @@ void Node::SetAttr(const std::string& name, const std::string& value) const {
 }
 
 void Node::SetAttr(const std::string& name, double value) const {
+  if (HasAttr(name)) H5Adelete(id(), name.c_str());
   Handle space(H5Screate(H5S_SCALAR), H5Sclose);
   Handle attr(H5Acreate2(id(), name.c_str(), H5T_NATIVE_DOUBLE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
   if (!attr.valid() || H5Awrite(attr.get(), H5T_NATIVE_DOUBLE, &value) < 0) Fail("cannot write attribute '" + name + "'");
 }
 
 void Node::SetAttr(const std::string& name, std::int64_t value) const {
+  if (HasAttr(name)) H5Adelete(id(), name.c_str());
   Handle space(H5Screate(H5S_SCALAR), H5Sclose);
   Handle attr(H5Acreate2(id(), name.c_str(), H5T_NATIVE_INT64, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
   if (!attr.valid() || H5Awrite(attr.get(), H5T_NATIVE_INT64, &value) < 0) Fail("cannot write attribute '" + name + "'");
@@ -178,7 +231,7 @@ Node CreateFile(const std::string& path) {
   return Node(Handle(f, H5Fclose), path, "/");
 }
 
-Node OpenFile(const std::string& path) {
+Node OpenFile(const std::string& path, bool writable) {
   Quiet();
   if (H5Fis_hdf5(path.c_str()) <= 0) {
     FILE* probe = std::fopen(path.c_str(), "rb");
@@ -186,7 +239,7 @@ Node OpenFile(const std::string& path) {
     std::fclose(probe);
     throw std::runtime_error(path + ": not an HDF5 file");
   }
-  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t f = H5Fopen(path.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) throw std::runtime_error(path + ": cannot open HDF5 file");
   return Node(Handle(f, H5Fclose), path, "/");
 }

@@ -52,6 +52,15 @@ class Node {
   std::vector<double> ReadDoubles(const std::string& name, std::vector<hsize_t>* dims = nullptr) const;
   std::vector<std::int64_t> ReadInts(const std::string& name, std::vector<hsize_t>* dims = nullptr) const;
 
+  /// 1-D datasets that grow: created empty (chunked, compressed), appended to, cut back.
+  void CreateExtendable(const std::string& name, hid_t type, hsize_t chunk = 4096) const;
+  void Append(const std::string& name, const std::vector<double>& data) const;
+  void Append(const std::string& name, const std::vector<std::int64_t>& data) const;
+  void Append(const std::string& name, const std::vector<std::uint8_t>& data) const;
+  hsize_t Length(const std::string& name) const;
+  void Truncate(const std::string& name, hsize_t length) const;
+
+  /// Attributes; setting an existing one replaces it.
   void SetAttr(const std::string& name, const std::string& value) const;
   void SetAttr(const std::string& name, double value) const;
   void SetAttr(const std::string& name, std::int64_t value) const;
@@ -66,6 +75,8 @@ class Node {
   template <typename T>
   void WriteTyped(const std::string& name, const std::vector<T>& data, std::vector<hsize_t> dims, hid_t type) const;
   template <typename T>
+  void AppendTyped(const std::string& name, const std::vector<T>& data, hid_t type) const;
+  template <typename T>
   std::vector<T> ReadTyped(const std::string& name, std::vector<hsize_t>* dims, hid_t type) const;
 
   Handle h_;
@@ -75,7 +86,7 @@ class Node {
 
 /// Creates (truncating) an HDF5 file.
 Node CreateFile(const std::string& path);
-/// Opens an existing HDF5 file read-only; throws "<path>: not an HDF5 file" etc.
-Node OpenFile(const std::string& path);
+/// Opens an existing HDF5 file read-only (or for writing); throws "<path>: not an HDF5 file" etc.
+Node OpenFile(const std::string& path, bool writable = false);
 
 }  // namespace rcap::h5

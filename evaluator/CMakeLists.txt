@@ -1,0 +1,7 @@
+# rcap replay evaluator: plans executed open loop under drawn parameters, outcomes in HDF5.
+add_library(rcap_evaluator replay.cc outcome_file.cc)
+add_library(rcap::evaluator ALIAS rcap_evaluator)
+target_link_libraries(rcap_evaluator PUBLIC rcap_planner)
+
+add_executable(rcap-evaluate apps/rcap_evaluate.cc)
+target_link_libraries(rcap-evaluate PRIVATE rcap_evaluator rcap_version Boost::program_options)

@@ -1,0 +1,115 @@
+// rcap-evaluate: replay stored plans open loop under drawn model parameters, into HDF5.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "evaluator/outcome_file.h"
+#include "planner/apps/cli_common.h"
+#include "planner/apps/progress.h"
+
+namespace po = boost::program_options;
+
+int main(int argc, char** argv) {
+  return rcap::cli::Run("rcap-evaluate", [&] {
+    std::string plans_path, scenario_name, vary, out;
+    std::int64_t executions = 0, block = 0, stop_after = 0;
+    std::uint64_t seed = 0;
+    int threads = 0;
+    double settle = -1;
+    bool resume = false, include_unsolved = false;
+    po::options_description desc("Usage: rcap-evaluate --plans PLANS.h5 --out OUTCOMES.h5 [options]\nOptions");
+    desc.add_options()("help,h", "show this help")("plans", po::value(&plans_path)->required(), "plans file (rcap-plan)")(
+        "scenario", po::value(&scenario_name), "scenario (default: the one the plans were made for)")(
+        "vary", po::value(&vary)->default_value("friction"),
+        "parameters drawn per execution: friction | stiffness,damping | all | none (the grasp offset always varies)")(
+        "executions", po::value(&executions)->default_value(4000), "executions M per plan")(
+        "seed", po::value(&seed)->default_value(1), "seed of the draw stream (same seed: same worlds for every plan)")(
+        "settle-time", po::value(&settle), "hold after the plan before success is judged, s (default: goal.settle_time_s)")(
+        "include-unsolved", po::bool_switch(&include_unsolved), "also replay plans that did not reach the goal")(
+        "threads", po::value(&threads)->default_value(0), "OpenMP threads (0: default)")(
+        "block", po::value(&block)->default_value(1000), "executions per written (and resumable) block")(
+        "resume", po::bool_switch(&resume), "continue an interrupted run from OUT.tmp")(
+        "stop-after", po::value(&stop_after)->default_value(0), "stop after this many executions, leaving OUT.tmp (testing)")(
+        "out", po::value(&out)->required(), "outcomes file (written to OUT.tmp, renamed when complete)");
+    po::variables_map vm;
+    po::store(po::parse_command_line(argc, argv, desc), vm);
+    if (vm.count("help")) {
+      std::cout << desc << "\n";
+      return rcap::cli::kExitOk;
+    }
+    po::notify(vm);
+    if (executions < 1) throw po::error("--executions must be >= 1");
+    if (block < 1) throw po::error("--block must be >= 1");
+
+    const rcap::PlanFile file = rcap::ReadPlanFile(plans_path);
+    const bool explicit_scenario = vm.count("scenario") > 0;
+    const rcap::Scenario s = rcap::LoadScenario(explicit_scenario ? scenario_name : file.header.scenario);
+    if (!explicit_scenario && s.config().ini_text != file.header.scenario_ini) {
+      throw std::runtime_error(plans_path + ": the plans were made with a different version of scenario '" +
+                               file.header.scenario + "' (its INI text differs); pass --scenario to evaluate anyway");
+    }
+    std::vector<rcap::StoredPlan> plans;
+    for (const rcap::StoredPlan& p : file.plans) {
+      if (p.solved() || include_unsolved) plans.push_back(p);
+    }
+    if (plans.empty()) throw std::runtime_error(plans_path + ": no solved plans to evaluate (see --include-unsolved)");
+
+    rcap::EvaluationConfig config;
+    config.executions_per_plan = executions;
+    config.seed = seed;
+    config.vary = rcap::ParseVary(vary, s);
+    config.settle_time_s = settle >= 0 ? settle : s.config().goal.settle_time_s;
+    rcap::Evaluator evaluator(s, plans, config, threads);
+
+    rcap::OutcomeFileHeader h;
+    h.scenario = s.name();
+    h.scenario_ini = s.config().ini_text;
+    h.plans_file = plans_path;
+    h.plans_hash = rcap::FileHash(plans_path);
+    h.method = file.header.method;
+    h.particles = file.header.particles;
+    h.seed = seed;
+    h.vary = config.vary.Name();
+    h.executions_per_plan = executions;
+    h.settle_time_s = config.settle_time_s;
+    h.total = evaluator.total();
+    for (int i = 0; i < argc; ++i) h.command_line += (i ? " " : "") + std::string(argv[i]);
+    h.rcap_version = std::string(RCAP_VERSION) + " (" + RCAP_GIT_DESCRIBE + ")";
+    h.mujoco_version = mj_versionString();
+
+    rcap::OutcomeWriter writer(out, h, resume);
+    rcap::cli::ProgressLine progress("rcap-evaluate");
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::int64_t start = writer.completed();
+    std::int64_t successes = 0;
+    while (writer.completed() < evaluator.total()) {
+      const std::int64_t begin = writer.completed();
+      std::int64_t end = std::min(evaluator.total(), begin + block);
+      if (stop_after > 0) end = std::min(end, start + stop_after);
+      if (end <= begin) break;
+      const std::vector<rcap::ExecutionOutcome> rows = evaluator.Run(begin, end);
+      for (const rcap::ExecutionOutcome& o : rows) successes += o.success;
+      writer.Append(rows);
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double rate = (writer.completed() - start) / elapsed;
+      char line[256];
+      std::snprintf(line, sizeof(line), "%s %s: %lld/%lld executions (%.0f/s), %.1f %% successful this run, ETA %s",
+                    s.name().c_str(), h.method.c_str(), static_cast<long long>(writer.completed()),
+                    static_cast<long long>(evaluator.total()), rate,
+                    100.0 * successes / std::max<std::int64_t>(1, writer.completed() - start),
+                    rcap::cli::ProgressLine::Eta((evaluator.total() - writer.completed()) / rate).c_str());
+      progress.Print(line);
+      if (stop_after > 0 && writer.completed() - start >= stop_after) break;
+    }
+    progress.Done();
+    if (writer.completed() < evaluator.total()) {
+      std::printf("stopped after %lld of %lld executions; continue with --resume (%s.tmp)\n",
+                  static_cast<long long>(writer.completed()), static_cast<long long>(evaluator.total()), out.c_str());
+      return rcap::cli::kExitOk;
+    }
+    writer.Finish();
+    std::printf("%lld executions of %zu plans; wrote %s\n", static_cast<long long>(evaluator.total()), plans.size(),
+                out.c_str());
+    return rcap::cli::kExitOk;
+  });
+}

@@ -1,0 +1,154 @@
+#include "evaluator/replay.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <omp.h>
+
+#include "planner/sim/random.h"
+
+namespace rcap {
+
+std::string VarySpec::Name() const {
+  if (friction && stiffness && damping) return "all";
+  std::string s;
+  for (auto [on, name] : {std::pair{friction, "friction"}, {stiffness, "stiffness"}, {damping, "damping"}}) {
+    if (on) s += (s.empty() ? "" : ",") + std::string(name);
+  }
+  return s.empty() ? "none" : s;
+}
+
+VarySpec ParseVary(const std::string& text, const Scenario& scenario) {
+  VarySpec v;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    if (item == "all") {
+      v.friction = true;
+      v.stiffness = v.damping = scenario.elastic();
+    } else if (item == "friction") {
+      v.friction = true;
+    } else if (item == "stiffness" || item == "damping") {
+      if (!scenario.elastic()) {
+        throw std::invalid_argument("--vary " + item + ": scenario '" + scenario.name() + "' has a rigid part");
+      }
+      (item == "stiffness" ? v.stiffness : v.damping) = true;
+    } else if (item != "none") {
+      throw std::invalid_argument("--vary: unknown parameter '" + item + "' (friction, stiffness, damping, all, none)");
+    }
+  }
+  return v;
+}
+
+ModelParams DrawEvaluationParams(const Scenario& s, const VarySpec& vary, std::uint64_t seed, std::uint64_t draw) {
+  const ScenarioConfig& c = s.config();
+  const CounterRng rng(seed, kEvaluationStream);
+  ModelParams p = s.NominalParams();
+  p.offset_x_m = rng.Uniform(draw, kSlotOffsetX, c.grasp_offset.x_min_m, c.grasp_offset.x_max_m);
+  p.offset_y_m = rng.Uniform(draw, kSlotOffsetY, c.grasp_offset.y_min_m, c.grasp_offset.y_max_m);
+  if (vary.friction) p.friction = rng.LogUniform(draw, kSlotFriction, c.friction.eval_min, c.friction.eval_max);
+  if (vary.stiffness) {
+    p.stiffness_Nm_per_rad =
+        rng.LogUniform(draw, kSlotStiffness, c.stiffness_Nm_per_rad->eval_min, c.stiffness_Nm_per_rad->eval_max);
+  }
+  if (vary.damping) {
+    p.damping_Nms_per_rad =
+        rng.LogUniform(draw, kSlotDamping, c.damping_Nms_per_rad->eval_min, c.damping_Nms_per_rad->eval_max);
+  }
+  return p;
+}
+
+const char* FailureName(Failure f) {
+  switch (f) {
+    case Failure::kNone: return "none";
+    case Failure::kNotInserted: return "not_inserted";
+    case Failure::kTorqueLimit: return "torque_limit";
+    case Failure::kInstability: return "instability";
+    case Failure::kPenetration: return "penetration";
+  }
+  return "?";
+}
+
+ExecutionOutcome Classify(const Scenario& s, const PropagationResult& r) {
+  const ScenarioConfig& c = s.config();
+  ExecutionOutcome o;
+  o.goal_distance_m = r.goal_distance_m;
+  o.peak_torque_ratio = r.peak_torque_ratio;
+  o.max_penetration_m = r.max_penetration_m;
+  o.first_goal_time_s = r.first_goal_time_s;
+  if (!r.stable()) o.failure = Failure::kInstability;
+  else if (r.max_penetration_m > c.validity.penetration_max_m) o.failure = Failure::kPenetration;
+  else if (r.peak_torque_ratio > c.validity.torque_ratio_max) o.failure = Failure::kTorqueLimit;
+  else if (!(r.goal_distance_m < c.goal.threshold_m)) o.failure = Failure::kNotInserted;
+  else o.failure = Failure::kNone;
+  o.success = o.failure == Failure::kNone;
+  return o;
+}
+
+Reference ExecutedReference(const StoredPlan& plan, double settle_time_s) {
+  Reference ref = plan.reference;
+  if (settle_time_s > 0.0) {
+    if (ref.points.empty()) throw std::invalid_argument("a plan with an empty reference cannot be executed");
+    ref.Append(MakeHold(ref.points.back().q, settle_time_s, ref.dt_s));
+  }
+  return ref;
+}
+
+Evaluator::Evaluator(const Scenario& s, std::vector<StoredPlan> plans, const EvaluationConfig& config, int threads)
+    : scenario_(s), plans_(std::move(plans)), config_(config) {
+  if (config.executions_per_plan < 1) throw std::invalid_argument("executions per plan must be >= 1");
+  for (const StoredPlan& p : plans_) references_.push_back(ExecutedReference(p, config.settle_time_s));
+  const int n = threads > 0 ? threads : omp_get_max_threads();
+  for (int i = 0; i < n; ++i) workers_.push_back(std::make_unique<ParticleSimulator>(s));
+}
+
+std::vector<ExecutionOutcome> Evaluator::Run(std::int64_t begin, std::int64_t end) {
+  if (begin < 0 || end > total() || begin > end) throw std::invalid_argument("Evaluator::Run: bad range");
+  std::vector<ExecutionOutcome> out(end - begin);
+  const SimState b0 = InitialState(scenario_);
+  const std::int64_t m = config_.executions_per_plan;
+  bool failed = false;
+  std::string error;
+#pragma omp parallel for num_threads(static_cast<int>(workers_.size())) schedule(dynamic, 1)
+  for (std::int64_t e = begin; e < end; ++e) {
+    try {
+      const std::int64_t plan = e / m, draw = e % m;
+      const ModelParams params = DrawEvaluationParams(scenario_, config_.vary, config_.seed, draw);
+      const PropagationResult r = workers_[omp_get_thread_num()]->Simulate(Particle{b0, params}, references_[plan]);
+      ExecutionOutcome& o = out[e - begin];
+      o = Classify(scenario_, r);
+      o.plan = static_cast<std::int64_t>(plans_[plan].index);
+      o.draw = draw;
+      o.params = params;
+    } catch (const std::exception& ex) {
+#pragma omp critical(rcap_evaluate_error)
+      {
+        failed = true;
+        error = ex.what();
+      }
+    }
+  }
+  if (failed) throw std::runtime_error(error);
+  return out;
+}
+
+std::string FileHash(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open file");
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof(buf)) || in.gcount() > 0) {
+    for (std::streamsize i = 0; i < in.gcount(); ++i) {
+      h ^= static_cast<unsigned char>(buf[i]);
+      h *= 0x100000001b3ULL;
+    }
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+}  // namespace rcap

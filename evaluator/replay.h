@@ -1,0 +1,86 @@
+#pragma once
+// Replaying plans open loop under drawn model parameters (the paper's Section VI evaluation).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "planner/io/plan_file.h"
+#include "planner/sim/particles.h"
+#include "planner/sim/scenario.h"
+
+namespace rcap {
+
+/// Which model parameters vary across executions; the rest stay nominal. The grasp offset always
+/// varies (uniform within its bounds).
+struct VarySpec {
+  bool friction = false;
+  bool stiffness = false;
+  bool damping = false;
+  std::string Name() const;  ///< "friction", "stiffness,damping", "all", "none"
+};
+/// "friction", "stiffness,damping", "all", "none" or any comma list; throws std::invalid_argument.
+/// Stiffness/damping need an elastic scenario.
+VarySpec ParseVary(const std::string& text, const Scenario& scenario);
+
+/// The counter stream of evaluation draws: parameter p of draw d is Uniform01(d, p) of the key
+/// (seed, kEvaluationStream). The same draw index gives the same world to every plan and method.
+inline constexpr std::uint64_t kEvaluationStream = 0x65766131;  // "eva1"
+enum DrawSlot : std::uint64_t { kSlotOffsetX = 0, kSlotOffsetY = 1, kSlotFriction = 2, kSlotStiffness = 3, kSlotDamping = 4 };
+
+/// Draw d's parameters: varied ones log-uniform (base 2) over the evaluation interval, the offset
+/// uniform within its bounds, the rest nominal.
+ModelParams DrawEvaluationParams(const Scenario& s, const VarySpec& vary, std::uint64_t seed, std::uint64_t draw);
+
+/// Why an execution failed (0: it did not).
+enum class Failure : std::int64_t { kNone = 0, kNotInserted = 1, kTorqueLimit = 2, kInstability = 3, kPenetration = 4 };
+const char* FailureName(Failure f);
+
+struct ExecutionOutcome {
+  std::int64_t plan = 0;
+  std::int64_t draw = 0;
+  ModelParams params;
+  bool success = false;
+  Failure failure = Failure::kNotInserted;
+  double goal_distance_m = 0.0;
+  double peak_torque_ratio = 0.0;
+  double max_penetration_m = 0.0;
+  double first_goal_time_s = 0.0;  ///< NaN if never
+};
+
+/// Success and failure reason of one simulated execution. Precedence: instability, then
+/// penetration beyond the scenario's bound, then torque beyond the bound, then not inserted
+/// (dist >= d* at the end).
+ExecutionOutcome Classify(const Scenario& s, const PropagationResult& r);
+
+/// The executed reference of a plan: its reference followed by a hold of `settle_time_s`.
+Reference ExecutedReference(const StoredPlan& plan, double settle_time_s);
+
+struct EvaluationConfig {
+  std::int64_t executions_per_plan = 4000;
+  std::uint64_t seed = 1;
+  VarySpec vary;
+  double settle_time_s = 0.5;
+};
+
+/// Executes plans[e / M] under draw e % M for every e in [begin, end), in parallel; results in
+/// order of e, independent of the thread count.
+class Evaluator {
+ public:
+  Evaluator(const Scenario& s, std::vector<StoredPlan> plans, const EvaluationConfig& config, int threads = 0);
+  std::int64_t total() const { return static_cast<std::int64_t>(plans_.size()) * config_.executions_per_plan; }
+  std::vector<ExecutionOutcome> Run(std::int64_t begin, std::int64_t end);
+  const std::vector<StoredPlan>& plans() const { return plans_; }
+
+ private:
+  const Scenario& scenario_;
+  std::vector<StoredPlan> plans_;
+  std::vector<Reference> references_;
+  EvaluationConfig config_;
+  std::vector<std::unique_ptr<ParticleSimulator>> workers_;
+};
+
+/// FNV-1a 64-bit hash of a file's bytes, as 16 hex digits (input provenance).
+std::string FileHash(const std::string& path);
+
+}  // namespace rcap

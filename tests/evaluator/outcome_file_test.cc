@@ -1,0 +1,160 @@
+// The outcomes file: round trip, resume equals a clean run, pandas reads it, bad inputs.
+#include "evaluator/outcome_file.h"
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "planner/est/assembly.h"
+#include "tests/support/peg_fixture.h"
+
+namespace rcap {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Temp(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / "rcap_outcome_file_test";
+  fs::create_directories(dir);
+  return (dir / name).string();
+}
+
+struct ShellResult {
+  int code;
+  std::string output;
+};
+
+ShellResult Shell(const std::string& cmd) {
+  ShellResult r{-1, ""};
+  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
+  char buf[512];
+  while (fgets(buf, sizeof(buf), pipe)) r.output += buf;
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+ExecutionOutcome Row(int i) {
+  ExecutionOutcome o;
+  o.plan = i / 3;
+  o.draw = i % 3;
+  o.params = ModelParams{1e-4 * i, -2e-4 * i, 0.1 + i, 0, 0};
+  o.success = i % 2 == 0;
+  o.failure = o.success ? Failure::kNone : Failure::kTorqueLimit;
+  o.goal_distance_m = 0.001 * i;
+  o.peak_torque_ratio = 0.5;
+  o.max_penetration_m = 2e-5;
+  o.first_goal_time_s = i % 2 ? NAN : 1.5;
+  return o;
+}
+
+TEST(OutcomeFileTest, RoundTripAndAtomicRename) {
+  OutcomeFileHeader h;
+  h.scenario = "peg";
+  h.scenario_ini = "[scenario]\n";
+  h.plans_hash = "0123456789abcdef";
+  h.vary = "friction";
+  h.executions_per_plan = 3;
+  h.total = 7;
+  const std::string path = Temp("round_trip.h5");
+  fs::remove(path);
+  OutcomeWriter w(path, h, false);
+  std::vector<ExecutionOutcome> rows;
+  for (int i = 0; i < 7; ++i) rows.push_back(Row(i));
+  w.Append({rows.begin(), rows.begin() + 4});
+  EXPECT_FALSE(fs::exists(path)) << "only PATH.tmp exists until the file is complete";
+  EXPECT_THROW(w.Finish(), std::logic_error);
+  w.Append({rows.begin() + 4, rows.end()});
+  w.Finish();
+  EXPECT_FALSE(fs::exists(path + ".tmp"));
+  const OutcomeTable t = ReadOutcomeFile(path);
+  EXPECT_EQ(t.header.plans_hash, h.plans_hash);
+  ASSERT_EQ(t.rows.size(), 7u);
+  for (int i = 0; i < 7; ++i) {
+    EXPECT_EQ(t.rows[i].plan, rows[i].plan);
+    EXPECT_EQ(t.rows[i].params.friction, rows[i].params.friction);
+    EXPECT_EQ(t.rows[i].failure, rows[i].failure);
+    EXPECT_EQ(t.rows[i].success, rows[i].success);
+    EXPECT_EQ(std::isnan(t.rows[i].first_goal_time_s), std::isnan(rows[i].first_goal_time_s));
+  }
+}
+
+class EvaluateCliTest : public testing::MujocoTest {
+ protected:
+  // Each test makes its own plans file: ctest runs tests as parallel processes.
+  static std::string Plans(const std::string& name) {
+    const std::string path = Temp("plans_" + name + ".h5");
+    fs::remove(path);
+    const ShellResult r = Shell(std::string(RCAP_PLAN_EXE) + " --method mbest --particles 3 --seed 8 " +
+                                "--draw-scale log-uniform --time-budget 0 --max-iterations 2500 --out " + path);
+    EXPECT_EQ(r.code, 0) << r.output;
+    return path;
+  }
+  static std::string Evaluate(const std::string& args) { return std::string(RCAP_EVALUATE_EXE) + " " + args; }
+};
+
+TEST_F(EvaluateCliTest, ResumeAfterAnInterruptionEqualsACleanRun) {
+  const std::string plans = Plans("resume");
+  const std::string clean = Temp("clean.h5"), resumed = Temp("resumed.h5");
+  fs::remove(clean);
+  fs::remove(resumed);
+  fs::remove(resumed + ".tmp");
+  const std::string common = "--plans " + plans + " --vary friction --executions 23 --seed 3 --block 5 ";
+  ShellResult r = Shell(Evaluate(common + "--out " + clean));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("[rcap-evaluate] peg mbest: "), std::string::npos) << r.output;
+  r = Shell(Evaluate(common + "--stop-after 12 --out " + resumed));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(resumed));
+  EXPECT_TRUE(fs::exists(resumed + ".tmp"));
+  // A resume with different inputs is refused, naming what differs.
+  r = Shell(Evaluate("--plans " + plans + " --vary friction --executions 23 --seed 4 --block 5 --resume --out " + resumed));
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("cannot resume: 'seed' differs"), std::string::npos) << r.output;
+  r = Shell(Evaluate(common + "--resume --out " + resumed));
+  ASSERT_EQ(r.code, 0) << r.output;
+
+  const OutcomeTable a = ReadOutcomeFile(clean), b = ReadOutcomeFile(resumed);
+  ASSERT_EQ(a.rows.size(), 23u);
+  ASSERT_EQ(b.rows.size(), a.rows.size());
+  for (size_t i = 0; i < a.rows.size(); ++i) {
+    EXPECT_EQ(a.rows[i].draw, b.rows[i].draw);
+    EXPECT_EQ(a.rows[i].goal_distance_m, b.rows[i].goal_distance_m) << i;
+    EXPECT_EQ(a.rows[i].params.friction, b.rows[i].params.friction);
+    EXPECT_EQ(a.rows[i].failure, b.rows[i].failure);
+  }
+  EXPECT_EQ(a.header.plans_hash, FileHash(plans));
+  EXPECT_EQ(a.header.vary, "friction");
+
+  // h5py and pandas read it without custom code.
+  const ShellResult py = Shell(
+      "/usr/bin/python3 -c \"import h5py, pandas as pd; f = h5py.File('" + clean +
+      "', 'r'); df = pd.DataFrame({k: f['outcomes'][k][:] for k in f['outcomes']}); "
+      "print(len(df), int(df['success'].sum()), f.attrs['format'].decode())\"");
+  ASSERT_EQ(py.code, 0) << py.output;
+  int successes = 0;
+  for (const ExecutionOutcome& o : a.rows) successes += o.success;
+  EXPECT_EQ(py.output, "23 " + std::to_string(successes) + " rcap-outcomes\n");
+}
+
+TEST_F(EvaluateCliTest, BadInputsFailCleanly) {
+  const std::string out = Temp("never.h5");
+  fs::remove(out);
+  ShellResult r = Shell(Evaluate("--plans " + Temp("missing.h5") + " --out " + out));
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("missing.h5: cannot open file"), std::string::npos) << r.output;
+  const std::string plans = Plans("bad_inputs");
+  r = Shell(Evaluate("--plans " + plans + " --vary stiffness --out " + out));
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("rigid part"), std::string::npos) << r.output;
+  r = Shell(Evaluate("--plans " + plans + " --executions 0 --out " + out));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(out + ".tmp"));
+}
+
+}  // namespace
+}  // namespace rcap

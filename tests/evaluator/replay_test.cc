@@ -1,0 +1,131 @@
+// The evaluator: draw streams, classification, replay fidelity, thread independence.
+#include "evaluator/replay.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include <gtest/gtest.h>
+
+#include "planner/est/assembly.h"
+#include "tests/support/peg_fixture.h"
+
+namespace rcap {
+namespace {
+
+class ReplayTest : public testing::MujocoTest {
+ protected:
+  Scenario scenario_ = LoadScenario("peg");
+};
+
+TEST_F(ReplayTest, DrawsAreStableConstants) {
+  // Regression constants: the evaluation's worlds must never change silently (they are shared by
+  // every stored outcome file). Computed once with Random123 Philox4x64-10.
+  const VarySpec all = ParseVary("all", scenario_);
+  const ModelParams d0 = DrawEvaluationParams(scenario_, all, 1, 0);
+  const ModelParams d7 = DrawEvaluationParams(scenario_, all, 1, 7);
+  const ModelParams s2 = DrawEvaluationParams(scenario_, all, 2, 0);
+  EXPECT_DOUBLE_EQ(d0.offset_x_m, -0.00060614375514078255);
+  EXPECT_DOUBLE_EQ(d0.offset_y_m, -0.00051677269768722199);
+  EXPECT_DOUBLE_EQ(d0.friction, 0.1060664193667039);
+  EXPECT_DOUBLE_EQ(d7.friction, 0.61511289311777551);
+  EXPECT_DOUBLE_EQ(s2.friction, 0.34271602538511931);
+}
+
+TEST_F(ReplayTest, DrawsAreLogUniformAndOnlyVariedParametersMove) {
+  const ScenarioConfig& c = scenario_.config();
+  const VarySpec friction = ParseVary("friction", scenario_), none = ParseVary("none", scenario_);
+  const int n = 40000;
+  std::vector<double> log_mu(n);
+  for (int d = 0; d < n; ++d) {
+    const ModelParams p = DrawEvaluationParams(scenario_, friction, 5, d);
+    log_mu[d] = std::log2(p.friction / c.friction.nominal);
+    EXPECT_GE(p.offset_x_m, c.grasp_offset.x_min_m);
+    EXPECT_LE(p.offset_y_m, c.grasp_offset.y_max_m);
+    if (d < 100) {
+      const ModelParams q = DrawEvaluationParams(scenario_, none, 5, d);
+      EXPECT_EQ(q.friction, c.friction.nominal);
+      EXPECT_EQ(q.offset_x_m, p.offset_x_m) << "the offset stream is the same whatever varies";
+    }
+  }
+  std::sort(log_mu.begin(), log_mu.end());
+  // log2(mu / nominal) is uniform on [-3, 3] (1/8 ... 8 x nominal).
+  EXPECT_GE(log_mu.front(), -3.0);
+  EXPECT_LE(log_mu.back(), 3.0);
+  for (double p : {0.05, 0.25, 0.5, 0.75, 0.95}) {
+    EXPECT_NEAR(log_mu[static_cast<int>(p * n)], -3 + 6 * p, 0.05) << "quantile " << p;
+  }
+  EXPECT_THROW(ParseVary("stiffness", scenario_), std::invalid_argument);  // PEG is rigid
+  EXPECT_THROW(ParseVary("frction", scenario_), std::invalid_argument);
+  EXPECT_EQ(ParseVary("all", scenario_).Name(), "friction");  // rigid: all = friction
+}
+
+TEST_F(ReplayTest, ClassificationPrecedence) {
+  PropagationResult r;
+  r.goal_distance_m = 0.0;
+  EXPECT_EQ(Classify(scenario_, r).failure, Failure::kNone);
+  EXPECT_TRUE(Classify(scenario_, r).success);
+  r.goal_distance_m = 0.002;  // d* is strict
+  EXPECT_EQ(Classify(scenario_, r).failure, Failure::kNotInserted);
+  r.peak_torque_ratio = 1.5;
+  EXPECT_EQ(Classify(scenario_, r).failure, Failure::kTorqueLimit);
+  r.max_penetration_m = 0.01;
+  EXPECT_EQ(Classify(scenario_, r).failure, Failure::kPenetration);
+  r.instability = kBadAcceleration;
+  EXPECT_EQ(Classify(scenario_, r).failure, Failure::kInstability);
+  EXPECT_FALSE(Classify(scenario_, r).success);
+}
+
+StoredPlan PlanMbest(const Scenario& s) {
+  PlanRequest req;
+  req.method = Method::kMbest;
+  req.particles = 3;
+  req.seed = 8;
+  req.time_budget_s = 0;
+  req.max_iterations = 2500;
+  req.scale = DrawScale::kLogUniform;
+  const PlannedTrajectory t = PlanTrajectory(s, req, 0);
+  EXPECT_EQ(t.result.status, PlannerStatus::kExactSolution);
+  return ToStoredPlan(t);
+}
+
+TEST_F(ReplayTest, ReplayReproducesThePlannersOwnOutcomes) {
+  const StoredPlan plan = PlanMbest(scenario_);
+  ParticleSimulator sim(scenario_);
+  const Reference executed = ExecutedReference(plan, 0.0);  // no extra settle: the planner's view
+  ASSERT_EQ(plan.final_goal_distance_m.size(), plan.particles.size());
+  for (size_t i = 0; i < plan.particles.size(); ++i) {
+    const PropagationResult r = sim.Simulate(Particle{InitialState(scenario_), plan.particles[i]}, executed);
+    EXPECT_EQ(std::memcmp(&r.goal_distance_m, &plan.final_goal_distance_m[i], sizeof(double)), 0) << "particle " << i;
+    EXPECT_TRUE(Classify(scenario_, r).success) << "particle " << i;
+  }
+  // The settle hold extends the reference at the plan's last setpoint.
+  const Reference settled = ExecutedReference(plan, 0.5);
+  EXPECT_EQ(settled.points.size(), plan.reference.points.size() + 100);
+  EXPECT_EQ(settled.points.back().q, plan.reference.points.back().q);
+}
+
+TEST_F(ReplayTest, OutcomesDoNotDependOnThreadsOrBlocks) {
+  const StoredPlan plan = PlanMbest(scenario_);
+  EvaluationConfig config;
+  config.executions_per_plan = 12;
+  config.seed = 4;
+  config.vary = ParseVary("friction", scenario_);
+  Evaluator one(scenario_, {plan, plan}, config, 1), two(scenario_, {plan, plan}, config, 2);
+  const std::vector<ExecutionOutcome> a = one.Run(0, 24);
+  std::vector<ExecutionOutcome> b = two.Run(0, 7);
+  const std::vector<ExecutionOutcome> rest = two.Run(7, 24);
+  b.insert(b.end(), rest.begin(), rest.end());
+  ASSERT_EQ(a.size(), 24u);
+  for (size_t e = 0; e < a.size(); ++e) {
+    EXPECT_EQ(a[e].draw, static_cast<std::int64_t>(e % 12));
+    EXPECT_EQ(std::memcmp(&a[e].goal_distance_m, &b[e].goal_distance_m, sizeof(double)), 0) << e;
+    EXPECT_EQ(a[e].failure, b[e].failure);
+    EXPECT_EQ(a[e].params.friction, b[e].params.friction);
+  }
+  // Common random numbers: the same draw is the same world for both copies of the plan.
+  for (size_t e = 0; e < 12; ++e) EXPECT_EQ(a[e].goal_distance_m, a[e + 12].goal_distance_m);
+}
+
+}  // namespace
+}  // namespace rcap
