@@ -8,6 +8,7 @@
 
 #include <omp.h>
 
+#include "planner/sim/parallel.h"
 #include "planner/sim/random.h"
 
 namespace rcap {
@@ -110,28 +111,16 @@ std::vector<ExecutionOutcome> Evaluator::Run(std::int64_t begin, std::int64_t en
   std::vector<ExecutionOutcome> out(end - begin);
   const SimState b0 = InitialState(scenario_);
   const std::int64_t m = config_.executions_per_plan;
-  bool failed = false;
-  std::string error;
-#pragma omp parallel for num_threads(static_cast<int>(workers_.size())) schedule(dynamic, 1)
-  for (std::int64_t e = begin; e < end; ++e) {
-    try {
-      const std::int64_t plan = e / m, draw = e % m;
-      const ModelParams params = DrawEvaluationParams(scenario_, config_.vary, config_.seed, draw);
-      const PropagationResult r = workers_[omp_get_thread_num()]->Simulate(Particle{b0, params}, references_[plan]);
-      ExecutionOutcome& o = out[e - begin];
-      o = Classify(scenario_, r);
-      o.plan = static_cast<std::int64_t>(plans_[plan].index);
-      o.draw = draw;
-      o.params = params;
-    } catch (const std::exception& ex) {
-#pragma omp critical(rcap_evaluate_error)
-      {
-        failed = true;
-        error = ex.what();
-      }
-    }
-  }
-  if (failed) throw std::runtime_error(error);
+  ParallelFor(begin, end, static_cast<int>(workers_.size()), [&](std::int64_t e, int thread) {
+    const std::int64_t plan = e / m, draw = e % m;
+    const ModelParams params = DrawEvaluationParams(scenario_, config_.vary, config_.seed, draw);
+    const PropagationResult r = workers_[thread]->Simulate(Particle{b0, params}, references_[plan]);
+    ExecutionOutcome& o = out[e - begin];
+    o = Classify(scenario_, r);
+    o.plan = static_cast<std::int64_t>(plans_[plan].index);
+    o.draw = draw;
+    o.params = params;
+  });
   return out;
 }
 

@@ -32,12 +32,7 @@ int main(int argc, char** argv) {
         "stop-after", po::value(&stop_after)->default_value(0), "stop after this many executions, leaving OUT.tmp (testing)")(
         "out", po::value(&out)->required(), "outcomes file (written to OUT.tmp, renamed when complete)");
     po::variables_map vm;
-    po::store(po::parse_command_line(argc, argv, desc), vm);
-    if (vm.count("help")) {
-      std::cout << desc << "\n";
-      return rcap::cli::kExitOk;
-    }
-    po::notify(vm);
+    if (!rcap::cli::ParseCommandLine(argc, argv, desc, &vm)) return rcap::cli::kExitOk;
     if (executions < 1) throw po::error("--executions must be >= 1");
     if (block < 1) throw po::error("--block must be >= 1");
 

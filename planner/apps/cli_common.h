@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <exception>
 #include <functional>
+#include <iostream>
 #include <string>
 
 #include <boost/program_options.hpp>
@@ -14,6 +15,20 @@ namespace rcap::cli {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;  ///< bad input or a failed run
 inline constexpr int kExitUsage = 2;    ///< bad command line
+
+/// Parses the command line into `vm`. Returns false after printing `desc` for --help (the caller
+/// exits 0); otherwise runs po::notify, so required options are enforced.
+inline bool ParseCommandLine(int argc, char** argv, const boost::program_options::options_description& desc,
+                             boost::program_options::variables_map* vm) {
+  namespace po = boost::program_options;
+  po::store(po::parse_command_line(argc, argv, desc), *vm);
+  if (vm->count("help")) {
+    std::cout << desc << "\n";
+    return false;
+  }
+  po::notify(*vm);
+  return true;
+}
 
 /// Runs `body`, turning exceptions into a message on stderr and a non-zero exit code.
 inline int Run(const char* tool, const std::function<int()>& body) {

@@ -18,12 +18,7 @@ int main(int argc, char** argv) {
         "out", po::value(&out)->required(), "CSV file to write")(
         "allow-unsolved", po::bool_switch(&allow_unsolved), "export a trajectory that did not reach the goal");
     po::variables_map vm;
-    po::store(po::parse_command_line(argc, argv, desc), vm);
-    if (vm.count("help")) {
-      std::cout << desc << "\n";
-      return rcap::cli::kExitOk;
-    }
-    po::notify(vm);
+    if (!rcap::cli::ParseCommandLine(argc, argv, desc, &vm)) return rcap::cli::kExitOk;
     const rcap::PlanFile file = rcap::ReadPlanFile(plans);
     for (const rcap::StoredPlan& p : file.plans) {
       if (p.index != trajectory) continue;

@@ -29,12 +29,7 @@ int main(int argc, char** argv) {
         "threads", po::value(&threads)->default_value(0), "OpenMP threads (0: default)")(
         "out", po::value(&out)->default_value("out/simulate"), "output directory");
     po::variables_map vm;
-    po::store(po::parse_command_line(argc, argv, desc), vm);
-    if (vm.count("help")) {
-      std::cout << desc << "\n";
-      return rcap::cli::kExitOk;
-    }
-    po::notify(vm);
+    if (!rcap::cli::ParseCommandLine(argc, argv, desc, &vm)) return rcap::cli::kExitOk;
     if (particles < 1 || particles > 100000) throw po::error("--particles must be in [1, 100000]");
     rcap::Uncertainty u;
     if (uncertainty == "nominal") u = rcap::Uncertainty::kNominal;

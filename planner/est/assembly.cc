@@ -7,24 +7,6 @@
 namespace rcap {
 namespace {
 
-struct Frame {
-  Eigen::Vector3d position;
-  Eigen::Matrix3d rotation;
-};
-
-// World frame of a site at the start pose (fixture sites are static).
-Frame SiteFrame(const Scenario& s, int site) {
-  const mjModel& m = s.model();
-  UniqueMjData d = MakeData(m);
-  mj_resetData(&m, d.get());
-  std::copy(s.config().initial_q_rad.data(), s.config().initial_q_rad.data() + kArmDof, d->qpos);
-  mj_kinematics(&m, d.get());
-  Frame f;
-  f.position = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * site);
-  f.rotation = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * site);
-  return f;
-}
-
 }  // namespace
 
 const char* MethodName(Method m) {
@@ -55,8 +37,8 @@ std::vector<ModelParams> MethodParticles(const Scenario& s, const PlanRequest& r
 
 CartesianControlSampler::CartesianControlSampler(const Scenario& s)
     : scenario_(s), ik_(s.model(), s.tip_site()) {
-  const Frame goal = SiteFrame(s, s.goal_site());
-  goal_position_m_ = goal.position;
+  const Pose goal = SitePoseAt(s.model(), s.goal_site(), s.config().initial_q_rad);
+  goal_position_m_ = goal.position_m;
   goal_rotation_ = goal.rotation;
   start_rotation_ = ik_.Forward(s.config().initial_q_rad).rotation;
 }
@@ -137,36 +119,41 @@ std::unique_ptr<ExpansiveTreePlanner> MakeAssemblyPlanner(const Scenario& s, int
       config);
 }
 
+namespace {
+
+// Calls f(d) with each particle's state and parameters loaded and mj_forward run.
+template <typename F>
+void ForEachParticleForward(const Scenario& s, const std::vector<Particle>& particles, F&& f) {
+  UniqueMjModel m = CopyModel(s.model());
+  UniqueMjData d = MakeData(*m);
+  for (const Particle& p : particles) {
+    s.ApplyParams(p.params, m.get());
+    ImpedanceState c;
+    p.state.Restore(*m, d.get(), &c);
+    mj_forward(m.get(), d.get());
+    f(*d);
+  }
+}
+
+}  // namespace
+
 BeliefNode MakeRootNode(const Scenario& s, const std::vector<ModelParams>& params) {
   BeliefNode root;
   root.particles = MakeParticles(s, params);
   root.q_reference_rad = s.config().initial_q_rad;
-  UniqueMjModel m = CopyModel(s.model());
-  UniqueMjData d = MakeData(*m);
-  for (const Particle& p : root.particles) {
-    s.ApplyParams(p.params, m.get());
-    ImpedanceState c;
-    p.state.Restore(*m, d.get(), &c);
-    mj_kinematics(m.get(), d.get());
-    root.mean_tip_m += Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * s.tip_site());
-  }
+  ForEachParticleForward(s, root.particles, [&](const mjData& d) {
+    root.mean_tip_m += Eigen::Map<const Eigen::Vector3d>(d.site_xpos + 3 * s.tip_site());
+  });
   root.mean_tip_m /= static_cast<double>(root.particles.size());
   return root;
 }
 
 bool StartIsValid(const Scenario& s, const BeliefNode& root) {
-  UniqueMjModel m = CopyModel(s.model());
-  UniqueMjData d = MakeData(*m);
-  for (const Particle& p : root.particles) {
-    s.ApplyParams(p.params, m.get());
-    ImpedanceState c;
-    p.state.Restore(*m, d.get(), &c);
-    mj_forward(m.get(), d.get());
-    for (int i = 0; i < d->ncon; ++i) {
-      if (-d->contact[i].dist > s.config().validity.penetration_max_m) return false;
-    }
-  }
-  return true;
+  bool valid = true;
+  ForEachParticleForward(s, root.particles, [&](const mjData& d) {
+    for (int i = 0; i < d.ncon; ++i) valid = valid && -d.contact[i].dist <= s.config().validity.penetration_max_m;
+  });
+  return valid;
 }
 
 PlannedTrajectory PlanTrajectory(const Scenario& s, const PlanRequest& req, std::uint64_t k,

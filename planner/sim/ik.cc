@@ -12,6 +12,11 @@ Eigen::Vector3d RotationError(const Eigen::Matrix3d& to, const Eigen::Matrix3d& 
   return aa.angle() * aa.axis();
 }
 
+Pose SitePoseAt(const mjModel& m, int site, const Vector7& q) {
+  IkSolver fk(m, site);
+  return fk.Forward(q);
+}
+
 IkSolver::IkSolver(const mjModel& m, int site_id, const IkConfig& config)
     : m_(m), site_(site_id), config_(config), d_(MakeData(m)) {
   for (int i = 0; i < kArmDof; ++i) {

@@ -31,6 +31,10 @@ struct IkResult {
   bool converged = false;
 };
 
+/// World pose of a site with the robot at configuration q and every other joint at qpos0 (fixture
+/// sites: their static pose).
+Pose SitePoseAt(const mjModel& m, int site, const Vector7& q);
+
 /// Rotation vector (world frame) that turns `from` into `to`.
 Eigen::Vector3d RotationError(const Eigen::Matrix3d& to, const Eigen::Matrix3d& from);
 

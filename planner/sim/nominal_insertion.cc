@@ -11,14 +11,9 @@ Reference MakeNominalInsertion(const Scenario& scenario, double entry_height_m,
   const Vector7 q0 = scenario.config().initial_q_rad;
   const Pose start = ik.Forward(q0);
 
-  // The goal site's world pose (static fixture): read from a kinematics pass at q0.
-  UniqueMjData d = MakeData(m);
-  std::copy(m.qpos0, m.qpos0 + m.nq, d->qpos);
-  std::copy(q0.data(), q0.data() + kArmDof, d->qpos);
-  mj_kinematics(&m, d.get());
-  const int g = scenario.goal_site();
-  const Eigen::Vector3d goal(d->site_xpos[3 * g], d->site_xpos[3 * g + 1], d->site_xpos[3 * g + 2]);
-  const Eigen::Vector3d axis(d->site_xmat[9 * g + 2], d->site_xmat[9 * g + 5], d->site_xmat[9 * g + 8]);
+  const Pose goal_pose = SitePoseAt(m, scenario.goal_site(), q0);  // a static fixture site
+  const Eigen::Vector3d goal = goal_pose.position_m;
+  const Eigen::Vector3d axis = goal_pose.rotation.col(2);
 
   const double dt = m.opt.timestep;
   const JointMotionLimits& limits = scenario.config().joint_limits;

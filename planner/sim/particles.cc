@@ -1,5 +1,7 @@
 #include "planner/sim/particles.h"
 
+#include "planner/sim/parallel.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -140,22 +142,9 @@ std::vector<PropagationResult> ParticlePropagator::Propagate(const std::vector<P
                                                              const Reference& ref) {
   std::vector<PropagationResult> results(particles.size());
   const int n = static_cast<int>(particles.size());
-  const int threads = std::min(this->threads(), std::max(1, n));
-  bool failed = false;
-  std::string error;
-#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
-  for (int i = 0; i < n; ++i) {
-    try {
-      results[i] = workers_[omp_get_thread_num()]->Simulate(particles[i], ref);
-    } catch (const std::exception& e) {
-#pragma omp critical(rcap_propagate_error)
-      {
-        failed = true;
-        error = e.what();
-      }
-    }
-  }
-  if (failed) throw std::runtime_error(error);
+  ParallelFor(0, n, std::min(threads(), std::max(1, n)), [&](std::int64_t i, int thread) {
+    results[i] = workers_[thread]->Simulate(particles[i], ref);
+  });
   return results;
 }
 

@@ -1,8 +1,6 @@
 // The outcomes file: round trip, resume equals a clean run, pandas reads it, bad inputs.
 #include "evaluator/outcome_file.h"
 
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <filesystem>
 
@@ -10,32 +8,17 @@
 
 #include "planner/est/assembly.h"
 #include "tests/support/peg_fixture.h"
+#include "tests/support/shell.h"
 
 namespace rcap {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string Temp(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / "rcap_outcome_file_test";
-  fs::create_directories(dir);
-  return (dir / name).string();
-}
+using testing::Shell;
+using testing::ShellResult;
 
-struct ShellResult {
-  int code;
-  std::string output;
-};
-
-ShellResult Shell(const std::string& cmd) {
-  ShellResult r{-1, ""};
-  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-  char buf[512];
-  while (fgets(buf, sizeof(buf), pipe)) r.output += buf;
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+std::string Temp(const std::string& name) { return testing::TempPath("outcome_file_test", name); }
 
 ExecutionOutcome Row(int i) {
   ExecutionOutcome o;

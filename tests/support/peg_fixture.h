@@ -12,12 +12,7 @@ namespace rcap::testing {
 
 /// World position of a site at the start pose (fixture sites are static).
 inline Eigen::Vector3d SitePosition(const Scenario& s, const char* site) {
-  UniqueMjData d = MakeData(s.model());
-  mj_resetData(&s.model(), d.get());
-  std::copy(s.config().initial_q_rad.data(), s.config().initial_q_rad.data() + kArmDof, d->qpos);
-  mj_kinematics(&s.model(), d.get());
-  const int id = RequireId(s.model(), mjOBJ_SITE, site, "site");
-  return Eigen::Vector3d(d->site_xpos[3 * id], d->site_xpos[3 * id + 1], d->site_xpos[3 * id + 2]);
+  return SitePoseAt(s.model(), RequireId(s.model(), mjOBJ_SITE, site, "site"), s.config().initial_q_rad).position_m;
 }
 
 /// Joint configuration that puts the nominal tip at `tip` with the start pose's orientation.

@@ -1,8 +1,6 @@
 // Plans file: round trip, bad files, and the rcap-plan / rcap-export command lines.
 #include "planner/io/plan_file.h"
 
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -11,32 +9,17 @@
 
 #include "planner/io/h5.h"
 #include "tests/support/peg_fixture.h"
+#include "tests/support/shell.h"
 
 namespace rcap {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string Temp(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / "rcap_plan_file_test";
-  fs::create_directories(dir);
-  return (dir / name).string();
-}
+using testing::Shell;
+using testing::ShellResult;
 
-struct ShellResult {
-  int code;
-  std::string output;
-};
-
-ShellResult Shell(const std::string& cmd) {
-  ShellResult r{-1, ""};
-  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-  char buf[512];
-  while (fgets(buf, sizeof(buf), pipe)) r.output += buf;
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+std::string Temp(const std::string& name) { return testing::TempPath("plan_file_test", name); }
 
 StoredPlan SamplePlan(std::uint64_t index, int controls, int points) {
   StoredPlan p;

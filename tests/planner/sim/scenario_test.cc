@@ -1,7 +1,5 @@
 #include "planner/sim/scenario.h"
 
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +9,7 @@
 
 #include "planner/sim/scenario_report.h"
 #include "tests/support/peg_fixture.h"
+#include "tests/support/shell.h"
 
 namespace rcap {
 namespace {
@@ -45,20 +44,8 @@ std::string WriteVariant(const std::string& name, const std::string& from, const
   return path;
 }
 
-struct CliResult {
-  int exit_code;
-  std::string output;
-};
-
-CliResult RunCheck(const std::string& arg) {
-  const std::string cmd = std::string(RCAP_SCENARIO_EXE) + " --check '" + arg + "' 2>&1";
-  CliResult r{-1, ""};
-  FILE* pipe = popen(cmd.c_str(), "r");
-  char buf[512];
-  while (fgets(buf, sizeof(buf), pipe)) r.output += buf;
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+testing::ShellResult RunCheck(const std::string& arg) {
+  return testing::Shell(std::string(RCAP_SCENARIO_EXE) + " --check '" + arg + "'");
 }
 
 class ScenarioTest : public MujocoTest {};
@@ -198,8 +185,8 @@ TEST_F(ScenarioTest, BadFilesNameFileAndField) {
       EXPECT_NE(msg.find("'" + std::string(c.field) + "'"), std::string::npos) << c.name << ": " << msg;
       EXPECT_NE(msg.find(c.problem), std::string::npos) << c.name << ": " << msg;
     }
-    const CliResult cli = RunCheck(path);
-    EXPECT_EQ(cli.exit_code, 1) << c.name << ": " << cli.output;
+    const testing::ShellResult cli = RunCheck(path);
+    EXPECT_EQ(cli.code, 1) << c.name << ": " << cli.output;
     EXPECT_NE(cli.output.find(c.field), std::string::npos) << c.name << ": " << cli.output;
   }
 }
@@ -212,8 +199,8 @@ TEST_F(ScenarioTest, MissingFileAndBadMjcf) {
   } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find(missing + ": cannot open"), std::string::npos) << e.what();
   }
-  CliResult cli = RunCheck(missing);
-  EXPECT_EQ(cli.exit_code, 1) << cli.output;
+  testing::ShellResult cli = RunCheck(missing);
+  EXPECT_EQ(cli.code, 1) << cli.output;
   EXPECT_NE(cli.output.find("cannot open scenario file"), std::string::npos) << cli.output;
 
   const fs::path dir = fs::temp_directory_path() / "rcap_scenario_test";
@@ -230,12 +217,12 @@ TEST_F(ScenarioTest, MissingFileAndBadMjcf) {
     EXPECT_NE(msg.find("MuJoCo could not load"), std::string::npos) << msg;
   }
   cli = RunCheck(ini);
-  EXPECT_EQ(cli.exit_code, 1) << cli.output;
+  EXPECT_EQ(cli.code, 1) << cli.output;
 }
 
 TEST_F(ScenarioTest, CheckAcceptsTheShippedScenario) {
-  const CliResult cli = RunCheck("peg");
-  EXPECT_EQ(cli.exit_code, 0) << cli.output;
+  const testing::ShellResult cli = RunCheck("peg");
+  EXPECT_EQ(cli.code, 0) << cli.output;
   EXPECT_NE(cli.output.find("peg.ini: OK"), std::string::npos) << cli.output;
   EXPECT_NE(cli.output.find("state 14"), std::string::npos) << cli.output;
 }
