@@ -1,7 +1,24 @@
 include(GoogleTest)
 
-# One executable per source directory, mirroring the source layout.
-add_executable(rcap_sim_tests
+# rcap_test_suite(NAME LIBS <libs> SOURCES <files> [EXES <targets whose paths the tests need>])
+# One GoogleTest executable per source directory, mirroring the source layout. Each EXES target is
+# passed as RCAP_<TARGET>_EXE (rcap-plan -> RCAP_PLAN_EXE) and built before the suite.
+function(rcap_test_suite name)
+  cmake_parse_arguments(ARG "" "" "LIBS;SOURCES;EXES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE RCAP_TEST_DATA_DIR="${RCAP_DATA_DIR}")
+  foreach(exe ${ARG_EXES})
+    string(REGEX REPLACE "^rcap-" "" short ${exe})
+    string(TOUPPER ${short} upper)
+    target_compile_definitions(${name} PRIVATE RCAP_${upper}_EXE="$<TARGET_FILE:${exe}>")
+    add_dependencies(${name} ${exe})
+  endforeach()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "RCAP_DATA_DIR=${RCAP_DATA_DIR};OMP_NUM_THREADS=2")
+endfunction()
+
+rcap_test_suite(rcap_sim_tests LIBS rcap_sim EXES rcap-scenario SOURCES
   planner/sim/controller_test.cc
   planner/sim/ik_test.cc
   planner/sim/particles_test.cc
@@ -10,38 +27,16 @@ add_executable(rcap_sim_tests
   planner/sim/reference_test.cc
   planner/sim/scenario_test.cc
 )
-target_link_libraries(rcap_sim_tests PRIVATE rcap_sim GTest::gtest_main)
-target_compile_definitions(rcap_sim_tests PRIVATE
-  RCAP_SCENARIO_EXE="$<TARGET_FILE:rcap-scenario>"
-  RCAP_TEST_DATA_DIR="${RCAP_DATA_DIR}")
-add_dependencies(rcap_sim_tests rcap-scenario)
-gtest_discover_tests(rcap_sim_tests DISCOVERY_TIMEOUT 60
-  PROPERTIES ENVIRONMENT "RCAP_DATA_DIR=${RCAP_DATA_DIR};OMP_NUM_THREADS=2")
-add_executable(rcap_planner_tests
+
+rcap_test_suite(rcap_planner_tests LIBS rcap_planner EXES rcap-plan rcap-export SOURCES
   planner/est/planner_test.cc
   planner/est/peg_planning_test.cc
   planner/io/plan_file_test.cc
 )
-target_link_libraries(rcap_planner_tests PRIVATE rcap_planner GTest::gtest_main)
-target_compile_definitions(rcap_planner_tests PRIVATE
-  RCAP_PLAN_EXE="$<TARGET_FILE:rcap-plan>"
-  RCAP_EXPORT_EXE="$<TARGET_FILE:rcap-export>"
-  RCAP_TEST_DATA_DIR="${RCAP_DATA_DIR}")
-add_dependencies(rcap_planner_tests rcap-plan rcap-export)
-gtest_discover_tests(rcap_planner_tests DISCOVERY_TIMEOUT 60
-  PROPERTIES ENVIRONMENT "RCAP_DATA_DIR=${RCAP_DATA_DIR};OMP_NUM_THREADS=2")
 
-add_subdirectory(stats)
-
-add_executable(rcap_evaluator_tests
+rcap_test_suite(rcap_evaluator_tests LIBS rcap_evaluator EXES rcap-plan rcap-evaluate SOURCES
   evaluator/replay_test.cc
   evaluator/outcome_file_test.cc
 )
-target_link_libraries(rcap_evaluator_tests PRIVATE rcap_evaluator GTest::gtest_main)
-target_compile_definitions(rcap_evaluator_tests PRIVATE
-  RCAP_PLAN_EXE="$<TARGET_FILE:rcap-plan>"
-  RCAP_EVALUATE_EXE="$<TARGET_FILE:rcap-evaluate>"
-  RCAP_TEST_DATA_DIR="${RCAP_DATA_DIR}")
-add_dependencies(rcap_evaluator_tests rcap-plan rcap-evaluate)
-gtest_discover_tests(rcap_evaluator_tests DISCOVERY_TIMEOUT 60
-  PROPERTIES ENVIRONMENT "RCAP_DATA_DIR=${RCAP_DATA_DIR};OMP_NUM_THREADS=2")
+
+add_subdirectory(stats)
