@@ -11,4 +11,4 @@ target_include_directories(rcap_stats PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rcap_stats PUBLIC rcap_sim PRIVATE Boost::headers)
 
 add_executable(rcap-stats apps/rcap_stats.cc)
-target_link_libraries(rcap-stats PRIVATE rcap_stats Boost::program_options)
+target_link_libraries(rcap-stats PRIVATE rcap_stats rcap_evaluator Boost::program_options)

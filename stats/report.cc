@@ -101,4 +101,23 @@ std::string FormatRateReport(const SuccessCount& count, double confidence) {
   return out.str();
 }
 
+std::string SuccessCurveCsvHeader(const std::string& parameter) {
+  return "# binned success rate over " + parameter +
+         " (log2-spaced bins); bands: Wilson 95 % per bin, bootstrap 95 % resampling whole plans\n"
+         "label,bin,left,right,count,successes,rate,wilson_lower,wilson_upper,bootstrap_lower,bootstrap_upper\n";
+}
+
+std::string SuccessCurveCsvRows(const std::string& label, const SuccessCurve& curve) {
+  std::ostringstream out;
+  char line[512];
+  for (std::size_t i = 0; i < curve.bins.size(); ++i) {
+    const SuccessBin& b = curve.bins[i];
+    std::snprintf(line, sizeof(line), "%s,%zu,%.9g,%.9g,%lld,%lld,%.6g,%.6g,%.6g,%.6g,%.6g\n", label.c_str(), i,
+                  b.left_edge, b.right_edge, static_cast<long long>(b.count), static_cast<long long>(b.successes),
+                  b.rate, b.wilson_lower, b.wilson_upper, b.bootstrap_lower, b.bootstrap_upper);
+    out << line;
+  }
+  return out.str();
+}
+
 }  // namespace rcap

@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "stats/binning.h"
 #include "stats/fisher.h"
 
 namespace rcap {
@@ -22,5 +23,11 @@ std::string FormatFisherReport(const SuccessCount& method_a, const SuccessCount&
 /// The report of `rcap-stats interval K/N`: the rate with its Wilson and Clopper-Pearson
 /// intervals at `confidence`. Throws std::invalid_argument for invalid counts or confidence.
 std::string FormatRateReport(const SuccessCount& count, double confidence = 0.95);
+
+/// The CSV header line of SuccessCurveCsvRows (with a units comment line before it).
+std::string SuccessCurveCsvHeader(const std::string& parameter);
+
+/// One CSV row per bin: label, bin edges, count, successes, rate, Wilson and bootstrap bands.
+std::string SuccessCurveCsvRows(const std::string& label, const SuccessCurve& curve);
 
 }  // namespace rcap

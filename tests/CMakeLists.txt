@@ -34,7 +34,7 @@ rcap_test_suite(rcap_planner_tests LIBS rcap_planner EXES rcap-plan rcap-export 
   planner/io/plan_file_test.cc
 )
 
-rcap_test_suite(rcap_evaluator_tests LIBS rcap_evaluator EXES rcap-plan rcap-evaluate SOURCES
+rcap_test_suite(rcap_evaluator_tests LIBS rcap_evaluator EXES rcap-plan rcap-evaluate rcap-stats SOURCES
   evaluator/replay_test.cc
   evaluator/outcome_file_test.cc
 )

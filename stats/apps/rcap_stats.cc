@@ -5,7 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "evaluator/outcome_file.h"
 #include "planner/apps/cli_common.h"
+#include "planner/sim/atomic_file.h"
 #include "stats/fisher.h"
 #include "stats/report.h"
 
@@ -16,11 +18,72 @@ constexpr const char* kUsage =
     "  rcap-stats fisher A B     Fisher's exact test of A against B, e.g. rcap-stats fisher 23/30 29/30\n"
     "                            (A and B are SUCCESSES/TRIALS; 'less' = A worse, 'greater' = A better)\n"
     "  rcap-stats interval K/N   Wilson and Clopper-Pearson 95% intervals of a success rate\n"
+    "  rcap-stats curve --param P [--bins 200] [--bootstrap 1000] [--seed 1] --out CURVE.csv OUTCOMES.h5...\n"
+    "                            binned success curves over P (friction, stiffness, damping) on the\n"
+    "                            scenario's evaluation interval, one labelled curve per outcomes file\n"
     "  rcap-stats --help         this help\n";
 
 int Usage(const std::string& problem) {
   std::fprintf(stderr, "rcap-stats: %s\n%s", problem.c_str(), kUsage);
   return rcap::cli::kExitUsage;
+}
+
+// rcap-stats curve: one success curve per outcomes file, on the scenario's evaluation interval.
+int Curve(int argc, char** argv) {
+  namespace po = boost::program_options;
+  std::string param, out;
+  int bins = 0, bootstrap = 0;
+  std::uint64_t seed = 0;
+  std::vector<std::string> inputs;
+  po::options_description desc("Usage: rcap-stats curve [options] OUTCOMES.h5...\nOptions");
+  desc.add_options()("help,h", "show this help")("param", po::value(&param)->required(),
+                                                "friction | stiffness | damping")(
+      "bins", po::value(&bins)->default_value(200), "bins on the log2 axis")(
+      "bootstrap", po::value(&bootstrap)->default_value(1000), "bootstrap resamples of whole plans (0: none)")(
+      "seed", po::value(&seed)->default_value(1), "seed of the bootstrap stream")(
+      "out", po::value(&out)->required(), "CSV file to write")("outcomes", po::value(&inputs)->required(), "");
+  po::positional_options_description positional;
+  positional.add("outcomes", -1);
+  po::variables_map vm;
+  po::store(po::command_line_parser(argc, argv).options(desc).positional(positional).run(), vm);
+  if (vm.count("help")) {
+    std::cout << desc << "\n";
+    return rcap::cli::kExitOk;
+  }
+  po::notify(vm);
+  if (param != "friction" && param != "stiffness" && param != "damping") {
+    throw po::error("--param must be friction, stiffness or damping, not '" + param + "'");
+  }
+  std::string csv = rcap::SuccessCurveCsvHeader(param);
+  for (const std::string& path : inputs) {
+    const rcap::OutcomeTable t = rcap::ReadOutcomeFile(path);
+    const rcap::Scenario s = rcap::LoadScenario(t.header.scenario);
+    const rcap::ScenarioConfig& c = s.config();
+    const rcap::ParameterRange* range = param == "friction"    ? &c.friction
+                                        : param == "stiffness" ? (c.stiffness_Nm_per_rad ? &*c.stiffness_Nm_per_rad : nullptr)
+                                                               : (c.damping_Nms_per_rad ? &*c.damping_Nms_per_rad : nullptr);
+    if (!range) throw std::runtime_error(path + ": scenario '" + s.name() + "' has no parameter '" + param + "'");
+    std::vector<double> x;
+    std::vector<bool> success;
+    std::vector<std::int64_t> cluster;
+    for (const rcap::ExecutionOutcome& o : t.rows) {
+      x.push_back(param == "friction" ? o.params.friction
+                  : param == "stiffness" ? o.params.stiffness_Nm_per_rad
+                                         : o.params.damping_Nms_per_rad);
+      success.push_back(o.success);
+      cluster.push_back(o.plan);
+    }
+    rcap::SuccessCurveConfig config;
+    config.lo = range->eval_min;
+    config.hi = range->eval_max;
+    config.num_bins = bins;
+    config.bootstrap_resamples = bootstrap;
+    const rcap::SuccessCurve curve = rcap::ComputeSuccessCurve(x, success, cluster, config, rcap::CounterRng(seed, 0));
+    csv += rcap::SuccessCurveCsvRows(t.header.method + "_N" + std::to_string(t.header.particles), curve);
+  }
+  rcap::WriteFileAtomically(out, csv);
+  std::cout << "wrote " << out << " (" << inputs.size() << " curves x " << bins << " bins)\n";
+  return rcap::cli::kExitOk;
 }
 
 }  // namespace
@@ -34,6 +97,7 @@ int main(int argc, char** argv) {
       return rcap::cli::kExitOk;
     }
     const std::string& command = args[0];
+    if (command == "curve") return Curve(argc - 1, argv + 1);
     const std::size_t want = command == "fisher" ? 3 : command == "interval" ? 2 : 0;
     if (want == 0) return Usage("unknown subcommand '" + command + "'");
     if (args.size() != want) {

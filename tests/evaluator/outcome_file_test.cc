@@ -3,6 +3,8 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -121,6 +123,31 @@ TEST_F(EvaluateCliTest, ResumeAfterAnInterruptionEqualsACleanRun) {
   int successes = 0;
   for (const ExecutionOutcome& o : a.rows) successes += o.success;
   EXPECT_EQ(py.output, "23 " + std::to_string(successes) + " rcap-outcomes\n");
+
+  // Its success curve: every execution lands in one of the bins, the counts add up.
+  const std::string curve = Temp("curve.csv");
+  const ShellResult c = Shell(std::string(RCAP_STATS_EXE) + " curve --param friction --bins 4 --bootstrap 50 --out " +
+                              curve + " " + clean);
+  ASSERT_EQ(c.code, 0) << c.output;
+  std::ifstream in(curve);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("# binned success rate over friction", 0), 0u) << line;
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("label,bin,left,right,count,successes,rate", 0), 0u) << line;
+  int rows = 0, count = 0, succ = 0;
+  while (std::getline(in, line)) {
+    std::stringstream fields(line);
+    std::string f[6];
+    for (std::string& x : f) std::getline(fields, x, ',');
+    EXPECT_EQ(f[0], "mbest_N3");
+    count += std::stoi(f[4]);
+    succ += std::stoi(f[5]);
+    ++rows;
+  }
+  EXPECT_EQ(rows, 4);
+  EXPECT_EQ(count, 23);
+  EXPECT_EQ(succ, successes);
 }
 
 TEST_F(EvaluateCliTest, BadInputsFailCleanly) {
