@@ -8,10 +8,11 @@ BUILD := build/release
 ASAN_BUILD := build/asan
 OUT ?= out/demo
 
-.PHONY: help setup build test asan-test demo bench clean
+.PHONY: help setup build test asan-test demo smoke bench clean
 
 help:
-	@echo "make demo       set-up, build, small PEG study; prints where its output is"
+	@echo "make demo       set-up, build, small PEG study (plan, evaluate, stats, report); prints where it is"
+	@echo "make smoke      the same pipeline at smoke scale (about a minute)"
 	@echo "make test       set-up, build, all tests (ctest)"
 	@echo "make asan-test  all tests under AddressSanitizer + UndefinedBehaviorSanitizer"
 	@echo "make bench      propagation benchmark vs mujoco-testspeed (docs/PERFORMANCE.md)"
@@ -33,8 +34,11 @@ asan-test: setup
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS)
 
 demo: build
-	@$(BUILD)/planner/rcap-simulate --scenario peg --particles 8 --uncertainty all --seed 1 --out $(OUT)
-	@echo "demo output: $(OUT)/"
+	@$(MAKE) --no-print-directory -f pipelines/study.mk PRESET=demo OUT=$(OUT) BIN=$(BUILD)
+	@echo "demo report: $(OUT)/report.md (figures and data next to it)"
+
+smoke: build
+	@$(MAKE) --no-print-directory -f pipelines/study.mk PRESET=smoke OUT=out/smoke BIN=$(BUILD)
 
 bench: build
 	@scripts/bench.sh

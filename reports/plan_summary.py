@@ -28,18 +28,25 @@ def row(path):
         med = f"{np.median(t[solved]):.1f}" if solved.any() else "-"
         mx = f"{t[solved].max():.1f}" if solved.any() else "-"
         rejected = sum(int(s[c].sum()) for c in s if c.startswith("rejected_"))
+        budget = " + ".join(b for b in (f"{float(f.attrs['time_budget_s']):g} s" if f.attrs["time_budget_s"] > 0 else "",
+                                         f"{int(f.attrs['max_iterations'])} it" if f.attrs["max_iterations"] > 0 else "")
+                            if b)
         return (f"| {text(f.attrs['scenario'])} | {text(f.attrs['method'])} | {int(f.attrs['particles'])} | {k} "
                 f"| {solved.sum()}/{k} ({100.0 * solved.mean():.0f} %) | {med} | {mx} "
                 f"| {np.median(s['iterations']):.0f} | {np.median(s['nodes']):.0f} | {rate:,.0f} | {rejected} "
-                f"| {float(f.attrs['time_budget_s']):g} |")
+                f"| {budget} |")
+
+
+HEADER = ("| scenario | method | N | K | solved | median s (solved) | max s (solved) | median iterations "
+          "| median nodes | particle-steps/s | rejected | budget |")
+RULE = "|---|---|---|---|---|---|---|---|---|---|---|---|"
 
 
 def main(paths):
     if not paths:
         raise SystemExit(__doc__)
-    print("| scenario | method | N | K | solved | median s (solved) | max s (solved) | median iterations "
-          "| median nodes | particle-steps/s | rejected | budget s |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print(HEADER)
+    print(RULE)
     for p in paths:
         print(row(p))
 

@@ -40,3 +40,10 @@ rcap_test_suite(rcap_evaluator_tests LIBS rcap_evaluator EXES rcap-plan rcap-eva
 )
 
 add_subdirectory(stats)
+
+# The study pipeline at smoke scale: plan -> evaluate -> stats -> report, with a figure.
+add_test(NAME pipeline.smoke_report
+  COMMAND bash -c "rm -rf '${CMAKE_BINARY_DIR}/pipeline_smoke' && make --no-print-directory -s -f pipelines/study.mk PRESET=smoke OUT='${CMAKE_BINARY_DIR}/pipeline_smoke' BIN='${CMAKE_BINARY_DIR}' && test -s '${CMAKE_BINARY_DIR}/pipeline_smoke/report_success_friction.png' && grep -q '^## Execution under model error' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^| est_N1 | 2 | 80 (40 per plan)' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && ! ls '${CMAKE_BINARY_DIR}/pipeline_smoke/'*.tmp 2>/dev/null"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(pipeline.smoke_report PROPERTIES
+  ENVIRONMENT "RCAP_DATA_DIR=${RCAP_DATA_DIR};OMP_NUM_THREADS=2" TIMEOUT 900)

@@ -47,7 +47,11 @@ int main(int argc, char** argv) {
     for (const rcap::StoredPlan& p : file.plans) {
       if (p.solved() || include_unsolved) plans.push_back(p);
     }
-    if (plans.empty()) throw std::runtime_error(plans_path + ": no solved plans to evaluate (see --include-unsolved)");
+    if (plans.empty()) {
+      // An empty result is a result: pipelines go on and reports show "no solved plans".
+      std::fprintf(stderr, "rcap-evaluate: warning: %s has no solved plans; writing an empty outcomes file "
+                           "(see --include-unsolved)\n", plans_path.c_str());
+    }
 
     rcap::EvaluationConfig config;
     config.executions_per_plan = executions;
@@ -86,7 +90,7 @@ int main(int argc, char** argv) {
       for (const rcap::ExecutionOutcome& o : rows) successes += o.success;
       writer.Append(rows);
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const double rate = (writer.completed() - start) / elapsed;
+      const double rate = (writer.completed() - start) / std::max(elapsed, 1e-9);
       char line[256];
       std::snprintf(line, sizeof(line), "%s %s: %lld/%lld executions (%.0f/s), %.1f %% successful this run, ETA %s",
                     s.name().c_str(), h.method.c_str(), static_cast<long long>(writer.completed()),

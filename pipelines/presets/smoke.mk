@@ -1,0 +1,12 @@
+# Smoke scale: a minute, for CI.
+SCENARIO := peg
+TRAJECTORIES := 2
+PARTICLES := 3
+TIME_BUDGET_S := 0
+MAX_ITERATIONS := 800
+MBEST_DRAW_SCALE := log-uniform
+EXECUTIONS := 40
+VARY := friction
+BINS := 8
+BOOTSTRAP := 100
+SEED := 1
