@@ -3,6 +3,7 @@ add_library(rcap_stats
   binning.cc
   fisher.cc
   intervals.cc
+  gate.cc
   report.cc
 )
 add_library(rcap::stats ALIAS rcap_stats)

@@ -9,6 +9,7 @@
 #include "planner/apps/cli_common.h"
 #include "planner/sim/atomic_file.h"
 #include "stats/fisher.h"
+#include "stats/gate.h"
 #include "stats/report.h"
 
 namespace {
@@ -21,6 +22,9 @@ constexpr const char* kUsage =
     "  rcap-stats curve --param P [--bins 200] [--bootstrap 1000] [--seed 1] --out CURVE.csv OUTCOMES.h5...\n"
     "                            binned success curves over P (friction, stiffness, damping) on the\n"
     "                            scenario's evaluation interval, one labelled curve per outcomes file\n"
+    "  rcap-stats gate --baseline B.h5... --current C.h5... [--alpha 0.05]\n"
+    "                            regression gate: exit 4 if any (scenario, method) success rate dropped\n"
+    "                            significantly (one-sided Fisher) or is missing from the current run\n"
     "  rcap-stats --help         this help\n";
 
 int Usage(const std::string& problem) {
@@ -86,6 +90,38 @@ int Curve(int argc, char** argv) {
   return rcap::cli::kExitOk;
 }
 
+// Pooled success counts per "scenario/method_NX" of outcomes files.
+std::vector<rcap::GateCount> GateCounts(const std::vector<std::string>& paths) {
+  std::vector<rcap::GateCount> counts;
+  for (const std::string& path : paths) {
+    const rcap::OutcomeTable t = rcap::ReadOutcomeFile(path);
+    rcap::GateCount c;
+    c.key = t.header.scenario + "/" + t.header.method + "_N" + std::to_string(t.header.particles);
+    for (const rcap::ExecutionOutcome& o : t.rows) c.count.successes += o.success;
+    c.count.trials = static_cast<std::int64_t>(t.rows.size());
+    counts.push_back(c);
+  }
+  return counts;
+}
+
+constexpr int kExitRegression = 4;
+
+int Gate(int argc, char** argv) {
+  namespace po = boost::program_options;
+  std::vector<std::string> baseline, current;
+  double alpha = 0;
+  po::options_description desc("Usage: rcap-stats gate --baseline B.h5... --current C.h5... [--alpha A]\nOptions");
+  desc.add_options()("help,h", "show this help")(
+      "baseline", po::value(&baseline)->multitoken()->required(), "outcomes files of the accepted run")(
+      "current", po::value(&current)->multitoken()->required(), "outcomes files of the run under test")(
+      "alpha", po::value(&alpha)->default_value(0.05), "significance level of the one-sided Fisher test");
+  po::variables_map vm;
+  if (!rcap::cli::ParseCommandLine(argc, argv, desc, &vm)) return rcap::cli::kExitOk;
+  const rcap::GateResult result = rcap::RegressionGate(GateCounts(baseline), GateCounts(current), alpha);
+  std::cout << rcap::FormatGate(result, alpha);
+  return result.regressed() ? kExitRegression : rcap::cli::kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -98,6 +134,7 @@ int main(int argc, char** argv) {
     }
     const std::string& command = args[0];
     if (command == "curve") return Curve(argc - 1, argv + 1);
+    if (command == "gate") return Gate(argc - 1, argv + 1);
     const std::size_t want = command == "fisher" ? 3 : command == "interval" ? 2 : 0;
     if (want == 0) return Usage("unknown subcommand '" + command + "'");
     if (args.size() != want) {

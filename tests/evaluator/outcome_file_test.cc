@@ -148,6 +148,14 @@ TEST_F(EvaluateCliTest, ResumeAfterAnInterruptionEqualsACleanRun) {
   EXPECT_EQ(rows, 4);
   EXPECT_EQ(count, 23);
   EXPECT_EQ(succ, successes);
+
+  // The regression gate on real files: a run against itself passes; a key the current run lacks fails.
+  const ShellResult same = Shell(std::string(RCAP_STATS_EXE) + " gate --baseline " + clean + " --current " + resumed);
+  EXPECT_EQ(same.code, 0) << same.output;
+  EXPECT_NE(same.output.find("peg/mbest_N3"), std::string::npos) << same.output;
+  EXPECT_NE(same.output.find("gate: passed"), std::string::npos) << same.output;
+  const ShellResult bad = Shell(std::string(RCAP_STATS_EXE) + " gate --baseline " + clean + " --current " + Temp("missing.h5"));
+  EXPECT_EQ(bad.code, 1) << bad.output;
 }
 
 TEST_F(EvaluateCliTest, BadInputsFailCleanly) {

@@ -1,0 +1,99 @@
+#include "stats/gate.h"
+
+#include <cstdio>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "stats/report.h"
+
+namespace rcap {
+namespace {
+
+// Sums counts per key, keeping first-seen order.
+std::vector<GateCount> Pool(const std::vector<GateCount>& in) {
+  std::vector<GateCount> out;
+  std::map<std::string, std::size_t> at;
+  for (const GateCount& c : in) {
+    auto [it, fresh] = at.emplace(c.key, out.size());
+    if (fresh) {
+      out.push_back(c);
+    } else {
+      out[it->second].count.successes += c.count.successes;
+      out[it->second].count.trials += c.count.trials;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+bool GateResult::regressed() const {
+  for (const GateRow& r : rows) {
+    if (r.regressed) return true;
+  }
+  return false;
+}
+
+GateResult RegressionGate(const std::vector<GateCount>& baseline, const std::vector<GateCount>& current, double alpha) {
+  if (!(alpha > 0.0 && alpha < 1.0)) throw std::invalid_argument("gate: alpha must be in (0, 1)");
+  const std::vector<GateCount> base = Pool(baseline), now = Pool(current);
+  GateResult result;
+  for (const GateCount& b : base) {
+    GateRow row;
+    row.key = b.key;
+    row.baseline = b.count;
+    const GateCount* match = nullptr;
+    for (const GateCount& c : now) {
+      if (c.key == b.key) match = &c;
+    }
+    if (!match) {
+      row.missing = row.regressed = true;
+    } else {
+      row.current = match->count;
+      if (row.current.trials > 0 && row.baseline.trials > 0) {
+        const FisherExactResult f = FisherExactTest(row.current, row.baseline);  // A = current
+        row.p_worse = f.p_less;
+        row.log10_p_worse = f.log10_p_less;
+        row.regressed = f.p_less < alpha;
+      } else {
+        row.regressed = row.baseline.successes > 0;  // nothing to replay now, successes before
+      }
+    }
+    result.rows.push_back(row);
+  }
+  return result;
+}
+
+std::string FormatGate(const GateResult& result, double alpha) {
+  std::ostringstream out;
+  char line[512];
+  std::snprintf(line, sizeof(line), "%-24s %14s %14s %16s  %s\n", "scenario/method", "baseline", "current",
+                "p (current worse)", "verdict");
+  out << line;
+  auto rate = [](const SuccessCount& c) {
+    char b[64];
+    if (c.trials == 0) return std::string("-");
+    std::snprintf(b, sizeof(b), "%lld/%lld %.1f%%", static_cast<long long>(c.successes),
+                  static_cast<long long>(c.trials), 100.0 * c.successes / c.trials);
+    return std::string(b);
+  };
+  for (const GateRow& r : result.rows) {
+    const std::string p = r.missing ? "-" : FormatProbability(r.p_worse, r.log10_p_worse);
+    std::snprintf(line, sizeof(line), "%-24s %14s %14s %16s  %s\n", r.key.c_str(), rate(r.baseline).c_str(),
+                  r.missing ? "missing" : rate(r.current).c_str(), p.c_str(), r.regressed ? "REGRESSED" : "ok");
+    out << line;
+  }
+  for (const GateRow& r : result.rows) {
+    if (!r.regressed) continue;
+    out << "REGRESSION " << r.key << ": "
+        << (r.missing ? std::string("missing from the current run")
+                      : rate(r.baseline) + " -> " + rate(r.current) + " (one-sided Fisher p = " +
+                            FormatProbability(r.p_worse, r.log10_p_worse) + " < alpha " + std::to_string(alpha) + ")")
+        << "\n";
+  }
+  out << (result.regressed() ? "gate: FAILED\n" : "gate: passed (one-sided Fisher, alpha " + std::to_string(alpha) + ")\n");
+  return out.str();
+}
+
+}  // namespace rcap

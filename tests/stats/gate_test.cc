@@ -1,0 +1,50 @@
+// The regression gate's verdicts on hand-made counts.
+#include "stats/gate.h"
+
+#include <gtest/gtest.h>
+
+namespace rcap {
+namespace {
+
+GateCount C(const std::string& key, std::int64_t k, std::int64_t n) { return GateCount{key, SuccessCount{k, n}}; }
+
+TEST(GateTest, SignificantDropIsARegressionAndIsNamed) {
+  const GateResult r = RegressionGate({C("peg/mbest_N10", 29, 30), C("peg/best_N10", 23, 30)},
+                                      {C("peg/mbest_N10", 23, 30), C("peg/best_N10", 22, 30)}, 0.05);
+  ASSERT_EQ(r.rows.size(), 2u);
+  // 23/30 against 29/30: one-sided p = 0.0261574 (STATS_REFERENCE.md, A worse).
+  EXPECT_NEAR(r.rows[0].p_worse, 0.02615742193, 1e-9);
+  EXPECT_TRUE(r.rows[0].regressed);
+  EXPECT_FALSE(r.rows[1].regressed);  // 22/30 vs 23/30: no evidence of a drop
+  EXPECT_TRUE(r.regressed());
+  const std::string text = FormatGate(r, 0.05);
+  EXPECT_NE(text.find("REGRESSION peg/mbest_N10: 29/30 96.7% -> 23/30 76.7%"), std::string::npos) << text;
+  EXPECT_EQ(text.find("REGRESSION peg/best_N10"), std::string::npos) << text;
+  EXPECT_NE(text.find("gate: FAILED"), std::string::npos);
+}
+
+TEST(GateTest, AlphaDecidesAndImprovementsPass) {
+  const std::vector<GateCount> base = {C("peg/mbest_N10", 29, 30)};
+  EXPECT_FALSE(RegressionGate(base, {C("peg/mbest_N10", 23, 30)}, 0.01).regressed());  // p = 0.026 > 0.01
+  const GateResult better = RegressionGate({C("peg/est_N1", 10, 30)}, {C("peg/est_N1", 30, 30)}, 0.05);
+  EXPECT_FALSE(better.regressed());
+  EXPECT_GT(better.rows[0].p_worse, 0.99);
+  EXPECT_NE(FormatGate(better, 0.05).find("gate: passed"), std::string::npos);
+  EXPECT_THROW(RegressionGate(base, base, 0.0), std::invalid_argument);
+  EXPECT_THROW(RegressionGate(base, base, 1.0), std::invalid_argument);
+}
+
+TEST(GateTest, MissingKeysFailNewKeysAreIgnoredAndCountsPool) {
+  const GateResult r = RegressionGate({C("peg/best_N5", 10, 20), C("gear/best_N5", 5, 10)},
+                                      {C("peg/best_N5", 6, 10), C("peg/best_N5", 4, 10), C("puzzle/est_N1", 0, 9)}, 0.05);
+  ASSERT_EQ(r.rows.size(), 2u);
+  EXPECT_EQ(r.rows[0].current.successes, 10);  // 6 + 4 pooled
+  EXPECT_EQ(r.rows[0].current.trials, 20);
+  EXPECT_FALSE(r.rows[0].regressed);
+  EXPECT_TRUE(r.rows[1].missing);
+  EXPECT_TRUE(r.rows[1].regressed);
+  EXPECT_NE(FormatGate(r, 0.05).find("REGRESSION gear/best_N5: missing from the current run"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace rcap
