@@ -9,7 +9,7 @@ namespace {
 
 const char* const kDoubles[] = {"offset_x_m", "offset_y_m", "friction", "stiffness_Nm_per_rad", "damping_Nms_per_rad",
                                 "goal_distance_m", "peak_torque_ratio", "max_penetration_m", "first_goal_time_s"};
-const char* const kInts[] = {"plan", "draw", "failure"};
+const char* const kInts[] = {"plan", "draw", "failure", "condition"};
 
 double Field(const ExecutionOutcome& o, int i) {
   switch (i) {
@@ -37,6 +37,8 @@ void WriteHeader(const h5::Node& f, const OutcomeFileHeader& h) {
   f.SetAttr("seed", static_cast<std::int64_t>(h.seed));
   f.SetAttr("vary", h.vary);
   f.SetAttr("executions_per_plan", h.executions_per_plan);
+  f.SetAttr("conditions", h.conditions);
+  f.SetAttr("executions_per_condition", h.executions_per_condition);
   f.SetAttr("settle_time_s", h.settle_time_s);
   f.SetAttr("total", h.total);
   f.SetAttr("command_line", h.command_line);
@@ -48,7 +50,11 @@ OutcomeFileHeader ReadHeader(const h5::Node& f) {
   if (!f.HasAttr("format") || f.StringAttr("format") != kOutcomesFormat) {
     f.Fail("not an rcap outcomes file (root attribute 'format' is not '" + std::string(kOutcomesFormat) + "')");
   }
-  if (f.IntAttr("format_version") != kOutcomesFormatVersion) f.Fail("unsupported outcomes format version");
+  const std::int64_t version = f.IntAttr("format_version");
+  if (version != kOutcomesFormatVersion) {
+    f.Fail("unsupported outcomes format version " + std::to_string(version) + " (this rcap reads version " +
+           std::to_string(kOutcomesFormatVersion) + "; re-run rcap-evaluate)");
+  }
   OutcomeFileHeader h;
   h.scenario = f.StringAttr("scenario");
   h.scenario_ini = f.StringAttr("scenario_ini");
@@ -59,6 +65,8 @@ OutcomeFileHeader ReadHeader(const h5::Node& f) {
   h.seed = static_cast<std::uint64_t>(f.IntAttr("seed"));
   h.vary = f.StringAttr("vary");
   h.executions_per_plan = f.IntAttr("executions_per_plan");
+  h.conditions = f.StringAttr("conditions");
+  h.executions_per_condition = f.IntAttr("executions_per_condition");
   h.settle_time_s = f.DoubleAttr("settle_time_s");
   h.total = f.IntAttr("total");
   h.command_line = f.StringAttr("command_line");
@@ -82,6 +90,7 @@ OutcomeWriter::OutcomeWriter(const std::string& path, const OutcomeFileHeader& h
     same(old.seed == h.seed, "seed");
     same(old.vary == h.vary, "vary");
     same(old.executions_per_plan == h.executions_per_plan, "executions_per_plan");
+    same(old.conditions == h.conditions, "conditions");
     same(old.settle_time_s == h.settle_time_s, "settle_time_s");
     same(old.total == h.total, "total");
     completed_ = file_->IntAttr("completed");
@@ -111,17 +120,19 @@ void OutcomeWriter::Append(const std::vector<ExecutionOutcome>& block) {
     for (const ExecutionOutcome& o : block) v.push_back(Field(o, i));
     outcomes_->Append(kDoubles[i], v);
   }
-  std::vector<std::int64_t> plan, draw, failure;
+  std::vector<std::int64_t> plan, draw, failure, condition;
   std::vector<std::uint8_t> success;
   for (const ExecutionOutcome& o : block) {
     plan.push_back(o.plan);
     draw.push_back(o.draw);
     failure.push_back(static_cast<std::int64_t>(o.failure));
+    condition.push_back(o.condition);
     success.push_back(o.success);
   }
   outcomes_->Append("plan", plan);
   outcomes_->Append("draw", draw);
   outcomes_->Append("failure", failure);
+  outcomes_->Append("condition", condition);
   outcomes_->Append("success", success);
   completed_ += static_cast<std::int64_t>(block.size());
   file_->SetAttr("completed", completed_);
@@ -148,7 +159,8 @@ OutcomeTable ReadOutcomeFile(const std::string& path) {
   }
   const std::vector<std::int64_t> plan = g.ReadInts("plan"), draw = g.ReadInts("draw"), failure = g.ReadInts("failure");
   const std::vector<std::int64_t> success = g.ReadInts("success");
-  if (plan.size() != n || draw.size() != n || failure.size() != n || success.size() != n) {
+  const std::vector<std::int64_t> condition = g.ReadInts("condition");
+  if (plan.size() != n || draw.size() != n || failure.size() != n || success.size() != n || condition.size() != n) {
     g.Fail("datasets have the wrong length (incomplete file?)");
   }
   t.rows.resize(n);
@@ -163,6 +175,7 @@ OutcomeTable ReadOutcomeFile(const std::string& path) {
     o.first_goal_time_s = d[8][i];
     o.failure = static_cast<Failure>(failure[i]);
     o.success = success[i] != 0;
+    o.condition = condition[i];
   }
   return t;
 }

@@ -12,7 +12,9 @@
 namespace rcap {
 
 inline constexpr const char* kOutcomesFormat = "rcap-outcomes";
-inline constexpr std::int64_t kOutcomesFormatVersion = 1;
+/// Version 2 added the `condition` column and the `conditions` / `executions_per_condition`
+/// attributes.
+inline constexpr std::int64_t kOutcomesFormatVersion = 2;
 
 struct OutcomeFileHeader {
   std::string scenario;
@@ -23,7 +25,9 @@ struct OutcomeFileHeader {
   std::int64_t particles = 0;
   std::uint64_t seed = 0;
   std::string vary;
-  std::int64_t executions_per_plan = 0;
+  std::int64_t executions_per_plan = 0;  ///< all executions of one plan (over every condition)
+  std::string conditions;                ///< CSV text of the named conditions (FormatConditions), or ""
+  std::int64_t executions_per_condition = 0;  ///< per plan and condition, 0 without conditions
   double settle_time_s = 0.0;
   std::int64_t total = 0;  ///< executions in the finished file
   std::string command_line;

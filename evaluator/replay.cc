@@ -1,5 +1,6 @@
 #include "evaluator/replay.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -8,6 +9,7 @@
 
 #include <omp.h>
 
+#include "planner/io/csv.h"
 #include "planner/sim/parallel.h"
 #include "planner/sim/random.h"
 
@@ -62,6 +64,50 @@ ModelParams DrawEvaluationParams(const Scenario& s, const VarySpec& vary, std::u
   return p;
 }
 
+std::vector<Condition> ParseConditions(const std::string& text, const std::string& path, const Scenario& s) {
+  const CsvTable t = ParseCsv(text, path);
+  const int name = t.Column("condition"), friction = t.Column("friction");
+  const int note = t.HasColumn("note") ? t.Column("note") : -1;
+  const ParameterRange& range = s.config().friction;
+  std::vector<Condition> out;
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    Condition c;
+    c.name = t.rows[i][name];
+    if (c.name.empty()) throw std::runtime_error(t.Where(i, name) + "empty condition name");
+    for (const Condition& other : out) {
+      if (other.name == c.name) throw std::runtime_error(t.Where(i, name) + "duplicate condition '" + c.name + "'");
+    }
+    c.friction = t.Number(i, friction);
+    if (!(c.friction >= range.eval_min && c.friction <= range.eval_max)) {
+      throw std::runtime_error(t.Where(i, friction) + std::to_string(c.friction) + " is outside scenario '" + s.name() +
+                               "''s friction evaluation interval [" + std::to_string(range.eval_min) + ", " +
+                               std::to_string(range.eval_max) + "]");
+    }
+    if (note >= 0) c.note = t.rows[i][note];
+    out.push_back(c);
+  }
+  if (out.empty()) throw std::runtime_error(path + ": no conditions (expected rows of condition,friction)");
+  return out;
+}
+
+std::vector<Condition> ReadConditionsFile(const std::string& path, const Scenario& s) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseConditions(text.str(), path, s);
+}
+
+std::string FormatConditions(const std::vector<Condition>& conditions) {
+  std::string out = "condition,friction,note\n";
+  for (const Condition& c : conditions) {
+    char v[64];
+    std::snprintf(v, sizeof(v), "%.17g", c.friction);
+    out += c.name + "," + v + "," + c.note + "\n";
+  }
+  return out;
+}
+
 const char* FailureName(Failure f) {
   switch (f) {
     case Failure::kNone: return "none";
@@ -101,6 +147,9 @@ Reference ExecutedReference(const StoredPlan& plan, double settle_time_s) {
 Evaluator::Evaluator(const Scenario& s, std::vector<StoredPlan> plans, const EvaluationConfig& config, int threads)
     : scenario_(s), plans_(std::move(plans)), config_(config) {
   if (config.executions_per_plan < 1) throw std::invalid_argument("executions per plan must be >= 1");
+  if (!config.conditions.empty() && config.vary.friction) {
+    throw std::invalid_argument("named conditions fix the friction: --vary must not include friction");
+  }
   for (const StoredPlan& p : plans_) references_.push_back(ExecutedReference(p, config.settle_time_s));
   const int n = threads > 0 ? threads : omp_get_max_threads();
   for (int i = 0; i < n; ++i) workers_.push_back(std::make_unique<ParticleSimulator>(s));
@@ -110,18 +159,25 @@ std::vector<ExecutionOutcome> Evaluator::Run(std::int64_t begin, std::int64_t en
   if (begin < 0 || end > total() || begin > end) throw std::invalid_argument("Evaluator::Run: bad range");
   std::vector<ExecutionOutcome> out(end - begin);
   const SimState b0 = InitialState(scenario_);
-  const std::int64_t m = config_.executions_per_plan;
+  const std::int64_t m = draws_per_plan();
   ParallelFor(begin, end, static_cast<int>(workers_.size()), [&](std::int64_t e, int thread) {
     const std::int64_t plan = e / m, draw = e % m;
-    const ModelParams params = DrawEvaluationParams(scenario_, config_.vary, config_.seed, draw);
+    ModelParams params = DrawEvaluationParams(scenario_, config_.vary, config_.seed, draw);
+    const std::int64_t condition = config_.conditions.empty() ? -1 : draw / config_.executions_per_plan;
+    if (condition >= 0) params.friction = config_.conditions[condition].friction;
     const PropagationResult r = workers_[thread]->Simulate(Particle{b0, params}, references_[plan]);
     ExecutionOutcome& o = out[e - begin];
     o = Classify(scenario_, r);
     o.plan = static_cast<std::int64_t>(plans_[plan].index);
     o.draw = draw;
     o.params = params;
+    o.condition = condition;
   });
   return out;
+}
+
+std::int64_t Evaluator::draws_per_plan() const {
+  return config_.executions_per_plan * std::max<std::int64_t>(1, static_cast<std::int64_t>(config_.conditions.size()));
 }
 
 std::string FileHash(const std::string& path) {

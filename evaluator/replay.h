@@ -23,6 +23,21 @@ struct VarySpec {
 /// Stiffness/damping need an elastic scenario.
 VarySpec ParseVary(const std::string& text, const Scenario& scenario);
 
+/// A named execution condition that fixes the friction, e.g. a surface material (the paper's
+/// Table I: lubricated plastic, plastic, paper, sandpaper).
+struct Condition {
+  std::string name;
+  double friction = 0.0;
+  std::string note;  ///< free text (e.g. where the value comes from)
+};
+/// Parses a conditions CSV (`condition,friction[,note]`, docs/EVALUATION.md): names non-empty,
+/// unique and without commas, friction within the scenario's evaluation interval. Throws
+/// std::runtime_error naming the file, line and column. `path` is used in messages.
+std::vector<Condition> ParseConditions(const std::string& text, const std::string& path, const Scenario& s);
+std::vector<Condition> ReadConditionsFile(const std::string& path, const Scenario& s);
+/// The CSV text of conditions (what ParseConditions reads); stored in outcomes files.
+std::string FormatConditions(const std::vector<Condition>& conditions);
+
 /// The counter stream of evaluation draws: parameter p of draw d is Uniform01(d, p) of the key
 /// (seed, kEvaluationStream). The same draw index gives the same world to every plan and method.
 inline constexpr std::uint64_t kEvaluationStream = 0x65766131;  // "eva1"
@@ -46,6 +61,7 @@ struct ExecutionOutcome {
   double peak_torque_ratio = 0.0;
   double max_penetration_m = 0.0;
   double first_goal_time_s = 0.0;  ///< NaN if never
+  std::int64_t condition = -1;     ///< index into the run's conditions, -1 without conditions
 };
 
 /// Success and failure reason of one simulated execution. Precedence: instability, then
@@ -57,18 +73,24 @@ ExecutionOutcome Classify(const Scenario& s, const PropagationResult& r);
 Reference ExecutedReference(const StoredPlan& plan, double settle_time_s);
 
 struct EvaluationConfig {
+  /// Executions per plan; with conditions, per plan and condition.
   std::int64_t executions_per_plan = 4000;
   std::uint64_t seed = 1;
   VarySpec vary;
   double settle_time_s = 0.5;
+  /// Named conditions (empty: none). Each fixes the friction of executions_per_plan executions of
+  /// every plan; `vary` must then not include friction.
+  std::vector<Condition> conditions;
 };
 
-/// Executes plans[e / M] under draw e % M for every e in [begin, end), in parallel; results in
-/// order of e, independent of the thread count.
+/// Executes plans[e / P] under draw e % P for every e in [begin, end), in parallel, where P is
+/// draws_per_plan() (M, or M times the number of conditions: draw d runs condition d / M); results
+/// in order of e, independent of the thread count.
 class Evaluator {
  public:
   Evaluator(const Scenario& s, std::vector<StoredPlan> plans, const EvaluationConfig& config, int threads = 0);
-  std::int64_t total() const { return static_cast<std::int64_t>(plans_.size()) * config_.executions_per_plan; }
+  std::int64_t draws_per_plan() const;
+  std::int64_t total() const { return static_cast<std::int64_t>(plans_.size()) * draws_per_plan(); }
   std::vector<ExecutionOutcome> Run(std::int64_t begin, std::int64_t end);
   const std::vector<StoredPlan>& plans() const { return plans_; }
 

@@ -32,7 +32,7 @@ add_executable(rcap-bench-propagate bench/bench_propagate.cc)
 target_link_libraries(rcap-bench-propagate PRIVATE rcap_sim Boost::program_options)
 
 # Planners: the expansive-tree search over particle beliefs (EST, B-EST, MB-EST).
-add_library(rcap_planner est/planner.cc est/assembly.cc io/h5.cc io/plan_file.cc)
+add_library(rcap_planner est/planner.cc est/assembly.cc io/h5.cc io/plan_file.cc io/csv.cc)
 add_library(rcap::planner ALIAS rcap_planner)
 target_link_libraries(rcap_planner PUBLIC rcap_sim hdf5::hdf5)
 

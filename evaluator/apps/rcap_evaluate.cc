@@ -11,7 +11,7 @@ namespace po = boost::program_options;
 
 int main(int argc, char** argv) {
   return rcap::cli::Run("rcap-evaluate", [&] {
-    std::string plans_path, scenario_name, vary, out;
+    std::string plans_path, scenario_name, vary, out, conditions_path;
     std::int64_t executions = 0, block = 0, stop_after = 0;
     std::uint64_t seed = 0;
     int threads = 0;
@@ -22,7 +22,10 @@ int main(int argc, char** argv) {
         "scenario", po::value(&scenario_name), "scenario (default: the one the plans were made for)")(
         "vary", po::value(&vary)->default_value("friction"),
         "parameters drawn per execution: friction | stiffness,damping | all | none (the grasp offset always varies)")(
-        "executions", po::value(&executions)->default_value(4000), "executions M per plan")(
+        "executions", po::value(&executions)->default_value(4000), "executions M per plan (and condition)")(
+        "conditions", po::value(&conditions_path),
+        "named conditions CSV (condition,friction[,note]): M executions of every plan per condition, friction "
+        "fixed to the condition's (e.g. data/conditions/peg_materials.csv; --vary then defaults to none)")(
         "seed", po::value(&seed)->default_value(1), "seed of the draw stream (same seed: same worlds for every plan)")(
         "settle-time", po::value(&settle), "hold after the plan before success is judged, s (default: goal.settle_time_s)")(
         "include-unsolved", po::bool_switch(&include_unsolved), "also replay plans that did not reach the goal")(
@@ -56,7 +59,15 @@ int main(int argc, char** argv) {
     rcap::EvaluationConfig config;
     config.executions_per_plan = executions;
     config.seed = seed;
+    // With named conditions the friction is the condition's; --vary then defaults to none.
+    if (!conditions_path.empty() && vm["vary"].defaulted()) vary = "none";
     config.vary = rcap::ParseVary(vary, s);
+    if (!conditions_path.empty()) {
+      config.conditions = rcap::ReadConditionsFile(conditions_path, s);
+      if (config.vary.friction) {
+        throw po::error("--conditions fixes the friction of each execution: pass --vary none (or stiffness,damping)");
+      }
+    }
     config.settle_time_s = settle >= 0 ? settle : s.config().goal.settle_time_s;
     rcap::Evaluator evaluator(s, plans, config, threads);
 
@@ -69,7 +80,11 @@ int main(int argc, char** argv) {
     h.particles = file.header.particles;
     h.seed = seed;
     h.vary = config.vary.Name();
-    h.executions_per_plan = executions;
+    h.executions_per_plan = evaluator.draws_per_plan();
+    if (!config.conditions.empty()) {
+      h.conditions = rcap::FormatConditions(config.conditions);
+      h.executions_per_condition = executions;
+    }
     h.settle_time_s = config.settle_time_s;
     h.total = evaluator.total();
     for (int i = 0; i < argc; ++i) h.command_line += (i ? " " : "") + std::string(argv[i]);

@@ -1,4 +1,5 @@
 // rcap-stats: statistics for comparing planners (Fisher's exact test, binomial intervals).
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <stdexcept>
@@ -8,6 +9,7 @@
 #include "evaluator/outcome_file.h"
 #include "planner/apps/cli_common.h"
 #include "planner/sim/atomic_file.h"
+#include "stats/condition_table.h"
 #include "stats/fisher.h"
 #include "stats/gate.h"
 #include "stats/report.h"
@@ -22,6 +24,12 @@ constexpr const char* kUsage =
     "  rcap-stats curve --param P [--bins 200] [--bootstrap 1000] [--seed 1] --out CURVE.csv OUTCOMES.h5...\n"
     "                            binned success curves over P (friction, stiffness, damping) on the\n"
     "                            scenario's evaluation interval, one labelled curve per outcomes file\n"
+    "  rcap-stats heatmap --x P --y Q [--bins 50] --out GRID.csv OUTCOMES.h5...\n"
+    "                            2-D success grid over two parameters (e.g. --x stiffness --y damping)\n"
+    "  rcap-stats table [--reference M] [--out TABLE.md] [--csv TABLE.csv] OUTCOMES.h5... | --trials LOG.csv\n"
+    "                            success per named condition and method with Fisher tests (Table I), from\n"
+    "                            outcomes files evaluated with --conditions or from a trial log\n"
+    "                            (CSV columns method,condition,success)\n"
     "  rcap-stats gate --baseline B.h5... --current C.h5... [--alpha 0.05]\n"
     "                            regression gate: exit 4 if any (scenario, method) success rate dropped\n"
     "                            significantly (one-sided Fisher) or is missing from the current run\n"
@@ -31,6 +39,30 @@ int Usage(const std::string& problem) {
   std::fprintf(stderr, "rcap-stats: %s\n%s", problem.c_str(), kUsage);
   return rcap::cli::kExitUsage;
 }
+
+void CheckParam(const std::string& option, const std::string& param) {
+  if (param != "friction" && param != "stiffness" && param != "damping") {
+    throw boost::program_options::error(option + " must be friction, stiffness or damping, not '" + param + "'");
+  }
+}
+
+// The evaluation interval of a parameter in the scenario an outcomes file was made for.
+const rcap::ParameterRange& RangeOf(const rcap::Scenario& s, const std::string& param, const std::string& path) {
+  const rcap::ScenarioConfig& c = s.config();
+  const rcap::ParameterRange* range = param == "friction"    ? &c.friction
+                                      : param == "stiffness" ? (c.stiffness_Nm_per_rad ? &*c.stiffness_Nm_per_rad : nullptr)
+                                                             : (c.damping_Nms_per_rad ? &*c.damping_Nms_per_rad : nullptr);
+  if (!range) throw std::runtime_error(path + ": scenario '" + s.name() + "' has no parameter '" + param + "'");
+  return *range;
+}
+
+double ValueOf(const rcap::ExecutionOutcome& o, const std::string& param) {
+  return param == "friction" ? o.params.friction
+         : param == "stiffness" ? o.params.stiffness_Nm_per_rad
+                                : o.params.damping_Nms_per_rad;
+}
+
+std::string LabelOf(const rcap::OutcomeTable& t) { return t.header.method + "_N" + std::to_string(t.header.particles); }
 
 // rcap-stats curve: one success curve per outcomes file, on the scenario's evaluation interval.
 int Curve(int argc, char** argv) {
@@ -55,38 +87,182 @@ int Curve(int argc, char** argv) {
     return rcap::cli::kExitOk;
   }
   po::notify(vm);
-  if (param != "friction" && param != "stiffness" && param != "damping") {
-    throw po::error("--param must be friction, stiffness or damping, not '" + param + "'");
-  }
+  CheckParam("--param", param);
   std::string csv = rcap::SuccessCurveCsvHeader(param);
   for (const std::string& path : inputs) {
     const rcap::OutcomeTable t = rcap::ReadOutcomeFile(path);
     const rcap::Scenario s = rcap::LoadScenario(t.header.scenario);
-    const rcap::ScenarioConfig& c = s.config();
-    const rcap::ParameterRange* range = param == "friction"    ? &c.friction
-                                        : param == "stiffness" ? (c.stiffness_Nm_per_rad ? &*c.stiffness_Nm_per_rad : nullptr)
-                                                               : (c.damping_Nms_per_rad ? &*c.damping_Nms_per_rad : nullptr);
-    if (!range) throw std::runtime_error(path + ": scenario '" + s.name() + "' has no parameter '" + param + "'");
+    const rcap::ParameterRange& range = RangeOf(s, param, path);
     std::vector<double> x;
     std::vector<bool> success;
     std::vector<std::int64_t> cluster;
     for (const rcap::ExecutionOutcome& o : t.rows) {
-      x.push_back(param == "friction" ? o.params.friction
-                  : param == "stiffness" ? o.params.stiffness_Nm_per_rad
-                                         : o.params.damping_Nms_per_rad);
+      x.push_back(ValueOf(o, param));
       success.push_back(o.success);
       cluster.push_back(o.plan);
     }
     rcap::SuccessCurveConfig config;
-    config.lo = range->eval_min;
-    config.hi = range->eval_max;
+    config.lo = range.eval_min;
+    config.hi = range.eval_max;
     config.num_bins = bins;
     config.bootstrap_resamples = bootstrap;
     const rcap::SuccessCurve curve = rcap::ComputeSuccessCurve(x, success, cluster, config, rcap::CounterRng(seed, 0));
-    csv += rcap::SuccessCurveCsvRows(t.header.method + "_N" + std::to_string(t.header.particles), curve);
+    csv += rcap::SuccessCurveCsvRows(LabelOf(t), curve);
   }
   rcap::WriteFileAtomically(out, csv);
   std::cout << "wrote " << out << " (" << inputs.size() << " curves x " << bins << " bins)\n";
+  return rcap::cli::kExitOk;
+}
+
+// rcap-stats heatmap: a 2-D success grid per outcomes file (the paper's Fig. 7).
+int Heatmap(int argc, char** argv) {
+  namespace po = boost::program_options;
+  std::string px, py, out;
+  int bins = 0, ybins = 0;
+  std::vector<std::string> inputs;
+  po::options_description desc("Usage: rcap-stats heatmap --x P --y Q [options] --out GRID.csv OUTCOMES.h5...\nOptions");
+  desc.add_options()("help,h", "show this help")("x", po::value(&px)->required(), "friction | stiffness | damping")(
+      "y", po::value(&py)->required(), "friction | stiffness | damping")(
+      "bins", po::value(&bins)->default_value(50), "bins per axis (log2)")(
+      "y-bins", po::value(&ybins)->default_value(0), "bins on the y axis (0: --bins)")(
+      "out", po::value(&out)->required(), "CSV file to write")("outcomes", po::value(&inputs)->required(), "");
+  po::positional_options_description positional;
+  positional.add("outcomes", -1);
+  po::variables_map vm;
+  po::store(po::command_line_parser(argc, argv).options(desc).positional(positional).run(), vm);
+  if (vm.count("help")) {
+    std::cout << desc << "\n";
+    return rcap::cli::kExitOk;
+  }
+  po::notify(vm);
+  CheckParam("--x", px);
+  CheckParam("--y", py);
+  if (px == py) throw po::error("--x and --y must differ");
+  if (bins < 1 || ybins < 0) throw po::error("--bins must be >= 1 and --y-bins >= 0");
+  std::string csv = "# success per cell of a log2 grid; x = " + px + ", y = " + py +
+                    " (friction dimensionless, stiffness N m/rad, damping N m s/rad); rate empty where count = 0\n"
+                    "label,x_left,x_right,y_left,y_right,count,successes,rate\n";
+  for (const std::string& path : inputs) {
+    const rcap::OutcomeTable t = rcap::ReadOutcomeFile(path);
+    const rcap::Scenario s = rcap::LoadScenario(t.header.scenario);
+    const rcap::ParameterRange& rx = RangeOf(s, px, path);
+    const rcap::ParameterRange& ry = RangeOf(s, py, path);
+    std::vector<double> x, y;
+    std::vector<bool> success;
+    for (const rcap::ExecutionOutcome& o : t.rows) {
+      x.push_back(ValueOf(o, px));
+      y.push_back(ValueOf(o, py));
+      success.push_back(o.success);
+    }
+    rcap::SuccessGridConfig config;
+    config.x_lo = rx.eval_min;
+    config.x_hi = rx.eval_max;
+    config.num_x_bins = bins;
+    config.y_lo = ry.eval_min;
+    config.y_hi = ry.eval_max;
+    config.num_y_bins = ybins > 0 ? ybins : bins;
+    const rcap::SuccessGrid g = rcap::ComputeSuccessGrid(x, y, success, config);
+    for (int iy = 0; iy < g.num_y_bins; ++iy) {
+      for (int ix = 0; ix < g.num_x_bins; ++ix) {
+        const std::size_t k = g.index(ix, iy);
+        char line[512];
+        std::snprintf(line, sizeof(line), "%s,%.17g,%.17g,%.17g,%.17g,%lld,%lld,", LabelOf(t).c_str(), g.x_edges[ix],
+                      g.x_edges[ix + 1], g.y_edges[iy], g.y_edges[iy + 1], static_cast<long long>(g.count[k]),
+                      static_cast<long long>(g.successes[k]));
+        csv += line;
+        if (g.count[k] > 0) {
+          std::snprintf(line, sizeof(line), "%.17g", g.rate[k]);
+          csv += line;
+        }
+        csv += "\n";
+      }
+    }
+  }
+  rcap::WriteFileAtomically(out, csv);
+  std::cout << "wrote " << out << " (" << inputs.size() << " grids)\n";
+  return rcap::cli::kExitOk;
+}
+
+// Trials of outcomes files evaluated under named conditions; `table` gets their frictions.
+std::vector<rcap::Trial> ConditionTrials(const std::vector<std::string>& paths, rcap::ConditionTable* names) {
+  std::vector<rcap::Trial> trials;
+  std::vector<rcap::Condition> first;
+  for (const std::string& path : paths) {
+    const rcap::OutcomeTable t = rcap::ReadOutcomeFile(path);
+    if (t.header.conditions.empty()) {
+      throw std::runtime_error(path + ": not evaluated under named conditions (rcap-evaluate --conditions FILE)");
+    }
+    const rcap::Scenario s = rcap::LoadScenario(t.header.scenario);
+    const std::vector<rcap::Condition> conditions =
+        rcap::ParseConditions(t.header.conditions, path + " (attribute 'conditions')", s);
+    if (first.empty()) {
+      first = conditions;
+    } else {
+      for (const rcap::Condition& c : conditions) {
+        for (const rcap::Condition& f : first) {
+          if (f.name == c.name && f.friction != c.friction) {
+            throw std::runtime_error(path + ": condition '" + c.name + "' has friction " + std::to_string(c.friction) +
+                                     ", " + paths.front() + " has " + std::to_string(f.friction));
+          }
+        }
+      }
+    }
+    for (const rcap::Condition& c : conditions) {
+      if (std::find(names->conditions.begin(), names->conditions.end(), c.name) == names->conditions.end()) {
+        names->conditions.push_back(c.name);
+        names->friction.push_back(c.friction);
+      }
+    }
+    for (const rcap::ExecutionOutcome& o : t.rows) {
+      if (o.condition < 0 || o.condition >= static_cast<std::int64_t>(conditions.size())) {
+        throw std::runtime_error(path + ": execution of draw " + std::to_string(o.draw) + " has condition index " +
+                                 std::to_string(o.condition) + " outside the file's conditions");
+      }
+      trials.push_back(rcap::Trial{LabelOf(t), conditions[o.condition].name, o.success});
+    }
+  }
+  return trials;
+}
+
+int Table(int argc, char** argv) {
+  namespace po = boost::program_options;
+  std::string trials_path, reference, out, csv_out;
+  std::vector<std::string> inputs;
+  po::options_description desc(
+      "Usage: rcap-stats table [options] OUTCOMES.h5...   or   rcap-stats table --trials LOG.csv [options]\nOptions");
+  desc.add_options()("help,h", "show this help")(
+      "trials", po::value(&trials_path), "trial log CSV with columns method,condition,success (e.g. real-robot runs)")(
+      "reference", po::value(&reference),
+      "method every other is tested against (default: the last method, e.g. mbest_N10)")(
+      "out", po::value(&out), "Markdown file to write (default: print it)")(
+      "csv", po::value(&csv_out), "also write the numbers as CSV")("outcomes", po::value(&inputs), "");
+  po::positional_options_description positional;
+  positional.add("outcomes", -1);
+  po::variables_map vm;
+  po::store(po::command_line_parser(argc, argv).options(desc).positional(positional).run(), vm);
+  if (vm.count("help")) {
+    std::cout << desc << "\n";
+    return rcap::cli::kExitOk;
+  }
+  po::notify(vm);
+  if (trials_path.empty() == inputs.empty()) throw po::error("give either --trials LOG.csv or outcomes files");
+  rcap::ConditionTable order;
+  const std::vector<rcap::Trial> trials = trials_path.empty() ? ConditionTrials(inputs, &order) : rcap::ReadTrialLog(trials_path);
+  rcap::ConditionTable table = rcap::TabulateTrials(trials, order.conditions);
+  for (std::size_t c = 0; c < order.friction.size(); ++c) table.friction[c] = order.friction[c];
+  if (reference.empty()) reference = table.methods.back();
+  if (table.MethodIndex(reference) < 0) throw po::error("--reference '" + reference + "' is not one of the table's methods");
+  const std::string md = "Success per condition; p: Fisher's exact test against " + reference +
+                         " (one-sided: the method is worse; two-sided: they differ).\n\n" +
+                         rcap::FormatConditionTableMarkdown(table, reference);
+  if (!csv_out.empty()) rcap::WriteFileAtomically(csv_out, rcap::FormatConditionTableCsv(table, reference));
+  if (out.empty()) {
+    std::cout << md;
+  } else {
+    rcap::WriteFileAtomically(out, md);
+    std::cout << "wrote " << out << " (" << table.conditions.size() << " conditions x " << table.methods.size()
+              << " methods)\n";
+  }
   return rcap::cli::kExitOk;
 }
 
@@ -96,7 +272,7 @@ std::vector<rcap::GateCount> GateCounts(const std::vector<std::string>& paths) {
   for (const std::string& path : paths) {
     const rcap::OutcomeTable t = rcap::ReadOutcomeFile(path);
     rcap::GateCount c;
-    c.key = t.header.scenario + "/" + t.header.method + "_N" + std::to_string(t.header.particles);
+    c.key = t.header.scenario + "/" + LabelOf(t);
     for (const rcap::ExecutionOutcome& o : t.rows) c.count.successes += o.success;
     c.count.trials = static_cast<std::int64_t>(t.rows.size());
     counts.push_back(c);
@@ -135,6 +311,8 @@ int main(int argc, char** argv) {
     const std::string& command = args[0];
     if (command == "curve") return Curve(argc - 1, argv + 1);
     if (command == "gate") return Gate(argc - 1, argv + 1);
+    if (command == "heatmap") return Heatmap(argc - 1, argv + 1);
+    if (command == "table") return Table(argc - 1, argv + 1);
     const std::size_t want = command == "fisher" ? 3 : command == "interval" ? 2 : 0;
     if (want == 0) return Usage("unknown subcommand '" + command + "'");
     if (args.size() != want) {

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -33,6 +34,7 @@ ExecutionOutcome Row(int i) {
   o.peak_torque_ratio = 0.5;
   o.max_penetration_m = 2e-5;
   o.first_goal_time_s = i % 2 ? NAN : 1.5;
+  o.condition = i % 2;
   return o;
 }
 
@@ -43,6 +45,8 @@ TEST(OutcomeFileTest, RoundTripAndAtomicRename) {
   h.plans_hash = "0123456789abcdef";
   h.vary = "friction";
   h.executions_per_plan = 3;
+  h.conditions = "condition,friction,note\nwet,0.1,\ndry,0.5,\n";
+  h.executions_per_condition = 2;
   h.total = 7;
   const std::string path = Temp("round_trip.h5");
   fs::remove(path);
@@ -57,12 +61,15 @@ TEST(OutcomeFileTest, RoundTripAndAtomicRename) {
   EXPECT_FALSE(fs::exists(path + ".tmp"));
   const OutcomeTable t = ReadOutcomeFile(path);
   EXPECT_EQ(t.header.plans_hash, h.plans_hash);
+  EXPECT_EQ(t.header.conditions, h.conditions);
+  EXPECT_EQ(t.header.executions_per_condition, 2);
   ASSERT_EQ(t.rows.size(), 7u);
   for (int i = 0; i < 7; ++i) {
     EXPECT_EQ(t.rows[i].plan, rows[i].plan);
     EXPECT_EQ(t.rows[i].params.friction, rows[i].params.friction);
     EXPECT_EQ(t.rows[i].failure, rows[i].failure);
     EXPECT_EQ(t.rows[i].success, rows[i].success);
+    EXPECT_EQ(t.rows[i].condition, rows[i].condition);
     EXPECT_EQ(std::isnan(t.rows[i].first_goal_time_s), std::isnan(rows[i].first_goal_time_s));
   }
 }
@@ -156,6 +163,52 @@ TEST_F(EvaluateCliTest, ResumeAfterAnInterruptionEqualsACleanRun) {
   EXPECT_NE(same.output.find("gate: passed"), std::string::npos) << same.output;
   const ShellResult bad = Shell(std::string(RCAP_STATS_EXE) + " gate --baseline " + clean + " --current " + Temp("missing.h5"));
   EXPECT_EQ(bad.code, 1) << bad.output;
+}
+
+TEST_F(EvaluateCliTest, NamedConditionsGiveATableOneI) {
+  const std::string plans = Plans("conditions");
+  const std::string out = Temp("conditions.h5"), table = Temp("table.md"), csv = Temp("table.csv");
+  fs::remove(out);
+  const std::string materials = std::string(RCAP_TEST_DATA_DIR) + "/conditions/peg_materials.csv";
+  ShellResult r = Shell(Evaluate("--plans " + plans + " --conditions " + materials + " --executions 5 --out " + out));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const OutcomeTable t = ReadOutcomeFile(out);
+  ASSERT_EQ(t.rows.size(), 20u);  // one plan, 4 conditions x 5
+  EXPECT_EQ(t.header.vary, "none");
+  EXPECT_EQ(t.header.executions_per_condition, 5);
+  EXPECT_EQ(t.header.executions_per_plan, 20);
+  const double frictions[] = {0.1, 0.5, 0.8, 2.0};
+  int successes[4] = {0, 0, 0, 0};
+  for (const ExecutionOutcome& o : t.rows) {
+    ASSERT_GE(o.condition, 0);
+    ASSERT_LT(o.condition, 4);
+    EXPECT_EQ(o.params.friction, frictions[o.condition]);
+    successes[o.condition] += o.success;
+  }
+  // Table I from the file: a row per material with its counts, and the pooled row.
+  r = Shell(std::string(RCAP_STATS_EXE) + " table --out " + table + " --csv " + csv + " " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream md(table);
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  const char* names[] = {"lubricated_plastic", "plastic", "paper", "sandpaper"};
+  for (int c = 0; c < 4; ++c) {
+    const std::string count = std::to_string(successes[c]) + "/5";
+    EXPECT_NE(text.find("| " + std::string(names[c]) + " | " + (c == 3 ? "2" : c == 0 ? "0.1" : c == 1 ? "0.5" : "0.8") +
+                        " | " + count), std::string::npos) << text;
+  }
+  const int total = successes[0] + successes[1] + successes[2] + successes[3];
+  EXPECT_NE(text.find("| **all** |  | " + std::to_string(total) + "/20"), std::string::npos) << text;
+  EXPECT_TRUE(fs::exists(csv));
+  // A file evaluated without conditions cannot make the table; nor can --vary friction be combined.
+  const std::string plain = Temp("no_conditions.h5");
+  fs::remove(plain);
+  ASSERT_EQ(Shell(Evaluate("--plans " + plans + " --executions 2 --out " + plain)).code, 0);
+  r = Shell(std::string(RCAP_STATS_EXE) + " table " + plain);
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("not evaluated under named conditions"), std::string::npos) << r.output;
+  r = Shell(Evaluate("--plans " + plans + " --conditions " + materials + " --vary friction --out " + Temp("x.h5")));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--conditions fixes the friction"), std::string::npos) << r.output;
 }
 
 TEST_F(EvaluateCliTest, BadInputsFailCleanly) {

@@ -127,5 +127,66 @@ TEST_F(ReplayTest, OutcomesDoNotDependOnThreadsOrBlocks) {
   for (size_t e = 0; e < 12; ++e) EXPECT_EQ(a[e].goal_distance_m, a[e + 12].goal_distance_m);
 }
 
+TEST_F(ReplayTest, NamedConditionsFixTheFrictionBlockByBlock) {
+  const std::vector<Condition> conditions = ParseConditions(
+      "# materials\ncondition,friction,note\nslippery, 0.1 ,oil\nrough,2.0,\n", "mem.csv", scenario_);
+  ASSERT_EQ(conditions.size(), 2u);
+  EXPECT_EQ(conditions[0].name, "slippery");
+  EXPECT_EQ(conditions[0].note, "oil");
+  EXPECT_EQ(conditions[1].friction, 2.0);
+  // The stored text parses back to the same conditions.
+  const std::vector<Condition> again = ParseConditions(FormatConditions(conditions), "attr", scenario_);
+  ASSERT_EQ(again.size(), 2u);
+  EXPECT_EQ(again[1].name, "rough");
+  EXPECT_EQ(again[0].friction, 0.1);
+
+  const StoredPlan plan = PlanMbest(scenario_);
+  EvaluationConfig config;
+  config.executions_per_plan = 3;  // per plan and condition
+  config.seed = 4;
+  config.vary = ParseVary("none", scenario_);
+  config.conditions = conditions;
+  Evaluator evaluator(scenario_, {plan}, config, 2);
+  EXPECT_EQ(evaluator.draws_per_plan(), 6);
+  const std::vector<ExecutionOutcome> out = evaluator.Run(0, evaluator.total());
+  ASSERT_EQ(out.size(), 6u);
+  for (std::int64_t d = 0; d < 6; ++d) {
+    EXPECT_EQ(out[d].condition, d / 3);
+    EXPECT_EQ(out[d].params.friction, conditions[d / 3].friction);
+    // The offset is the draw's, as without conditions.
+    EXPECT_EQ(out[d].params.offset_x_m, DrawEvaluationParams(scenario_, config.vary, 4, d).offset_x_m);
+  }
+  config.vary = ParseVary("friction", scenario_);
+  EXPECT_THROW(Evaluator(scenario_, {plan}, config, 1), std::invalid_argument);
+}
+
+TEST_F(ReplayTest, BadConditionFilesNameFileLineAndColumn) {
+  struct Case {
+    const char* text;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"condition,friction\na,0.5\na,0.6\n", "c.csv:3: column 'condition': duplicate condition 'a'"},
+      {"condition,friction\na,9\n", "c.csv:2: column 'friction': 9.000000 is outside scenario 'peg''s friction"},
+      {"condition,friction\na,abc\n", "c.csv:2: column 'friction': 'abc' is not a finite number"},
+      {"condition,friction\na,0.5,extra\n", "c.csv:2: 3 fields, the header has 2"},
+      {"name,friction\na,0.5\n", "c.csv: missing column 'condition'"},
+      {"condition,friction\n", "c.csv: no conditions"},
+      {"", "c.csv: empty CSV file"},
+      {"condition,friction\n\"a\",0.5\n", "c.csv:2: quoted fields are not supported"},
+  };
+  for (const Case& c : cases) {
+    try {
+      ParseConditions(c.text, "c.csv", scenario_);
+      ADD_FAILURE() << "accepted: " << c.text;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(c.message), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(ReadConditionsFile("/nonexistent/c.csv", scenario_), std::runtime_error);
+  // The shipped materials file is valid for PEG.
+  EXPECT_EQ(ReadConditionsFile(std::string(RCAP_TEST_DATA_DIR) + "/conditions/peg_materials.csv", scenario_).size(), 4u);
+}
+
 }  // namespace
 }  // namespace rcap

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -122,6 +125,41 @@ TEST(StatsCliTest, MalformedArgumentsFailWithAMessage) {
     EXPECT_NE(r.output.find(c.message), std::string::npos) << "'" << c.args << "': " << r.output;
     EXPECT_NE(r.output.find("Usage:"), std::string::npos) << "'" << c.args << "': " << r.output;
   }
+}
+
+TEST(StatsCliTest, TableFromARealRobotTrialLog) {
+  // Two materials of the paper's Table I as a trial log: 23/30 vs 29/30 and 21/30 vs 28/30.
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "rcap_stats_cli";
+  std::filesystem::create_directories(dir);
+  const std::string log = (dir / "trials.csv").string(), md = (dir / "table.md").string();
+  std::filesystem::remove(md);
+  {
+    std::ofstream f(log);
+    f << "method,condition,success\n";
+    for (int i = 0; i < 30; ++i) {
+      f << "B-EST,plastic," << (i < 23) << "\nMB-EST,plastic," << (i < 29) << "\n";
+      f << "B-EST,paper," << (i < 21) << "\nMB-EST,paper," << (i < 28) << "\n";
+    }
+  }
+  CliResult r = RunStats("table --trials " + log + " --out " + md);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream in(md);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("| plastic | 23/30 (76.7 %) | 29/30 (96.7 %) | 0.0261574 | 0.0523148 |"), std::string::npos) << text;
+  EXPECT_NE(text.find("| paper | 21/30 (70.0 %) | 28/30 (93.3 %) | 0.0209501 | 0.0419001 |"), std::string::npos) << text;
+  EXPECT_NE(text.find("| **all** | 44/60 (73.3 %) | 57/60 (95.0 %) |"), std::string::npos) << text;
+  // Bad input: an unknown reference and a malformed log exit 1 or 2 with a message, writing nothing.
+  std::filesystem::remove(md);
+  r = RunStats("table --trials " + log + " --reference EST --out " + md);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--reference 'EST' is not one of the table's methods"), std::string::npos) << r.output;
+  std::ofstream(log) << "method,condition,success\nB-EST,paper,2\n";
+  r = RunStats("table --trials " + log + " --out " + md);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find(log + ":2: column 'success'"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(md));
+  r = RunStats("table");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
 }
 
 TEST(StatsCliTest, HelpExitsZero) {
