@@ -8,7 +8,11 @@ BUILD := build/release
 ASAN_BUILD := build/asan
 OUT ?= out/demo
 
-.PHONY: help setup build test asan-test demo smoke bench clean
+BENCHMARK_OUT ?= out/benchmark
+BASELINE ?= data/baselines/benchmark_peg.csv
+GATE_ALPHA ?= 0.01
+
+.PHONY: help setup build test asan-test demo smoke bench robustness-benchmark clean
 
 help:
 	@echo "make demo       set-up, build, small PEG study (plan, evaluate, stats, report); prints where it is"
@@ -16,6 +20,9 @@ help:
 	@echo "make test       set-up, build, all tests (ctest)"
 	@echo "make asan-test  all tests under AddressSanitizer + UndefinedBehaviorSanitizer"
 	@echo "make bench      propagation benchmark vs mujoco-testspeed (docs/PERFORMANCE.md)"
+	@echo "make robustness-benchmark"
+	@echo "                the scheduled benchmark: preset 'benchmark', report, regression gate against"
+	@echo "                \$$(BASELINE) (exit 4 on a significant drop; BENCHMARK_OUT, GATE_ALPHA)"
 
 setup:
 	@scripts/setup.sh
@@ -42,6 +49,13 @@ smoke: build
 
 bench: build
 	@scripts/bench.sh
+
+# The report is made first, so it exists (e.g. as a CI artifact) whatever the gate decides.
+robustness-benchmark: build
+	@$(MAKE) --no-print-directory -f pipelines/study.mk PRESET=benchmark OUT=$(BENCHMARK_OUT) BIN=$(BUILD)
+	@set -o pipefail; $(BUILD)/stats/rcap-stats gate --alpha $(GATE_ALPHA) --baseline $(BASELINE) \
+	  --current $(BENCHMARK_OUT)/outcomes_*.h5 --write-counts $(BENCHMARK_OUT)/gate_counts.csv \
+	  | tee $(BENCHMARK_OUT)/gate.txt
 
 clean:
 	rm -rf build out

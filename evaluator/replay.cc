@@ -126,6 +126,7 @@ ExecutionOutcome Classify(const Scenario& s, const PropagationResult& r) {
   o.peak_torque_ratio = r.peak_torque_ratio;
   o.max_penetration_m = r.max_penetration_m;
   o.first_goal_time_s = r.first_goal_time_s;
+  o.steps = r.steps;
   if (!r.stable()) o.failure = Failure::kInstability;
   else if (r.max_penetration_m > c.validity.penetration_max_m) o.failure = Failure::kPenetration;
   else if (r.peak_torque_ratio > c.validity.torque_ratio_max) o.failure = Failure::kTorqueLimit;

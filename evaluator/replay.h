@@ -62,6 +62,7 @@ struct ExecutionOutcome {
   double max_penetration_m = 0.0;
   double first_goal_time_s = 0.0;  ///< NaN if never
   std::int64_t condition = -1;     ///< index into the run's conditions, -1 without conditions
+  std::int64_t steps = 0;          ///< simulated steps (for rates; not stored in the outcomes file)
 };
 
 /// Success and failure reason of one simulated execution. Precedence: instability, then
@@ -93,6 +94,7 @@ class Evaluator {
   std::int64_t total() const { return static_cast<std::int64_t>(plans_.size()) * draws_per_plan(); }
   std::vector<ExecutionOutcome> Run(std::int64_t begin, std::int64_t end);
   const std::vector<StoredPlan>& plans() const { return plans_; }
+  int threads() const { return static_cast<int>(workers_.size()); }
 
  private:
   const Scenario& scenario_;

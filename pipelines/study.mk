@@ -4,8 +4,9 @@
 #   make -f pipelines/study.mk PRESET=smoke OUT=/tmp/s
 #
 # Every output is written by its tool to NAME.tmp and renamed when complete; .DELETE_ON_ERROR removes
-# a target whose recipe failed. Presets (pipelines/presets/*.mk) and the scenario file are
-# prerequisites, so changing them re-runs what depends on them.
+# a target whose recipe failed. Presets (pipelines/presets/*.mk), the scenario file and the conditions
+# file are prerequisites, so changing them re-runs what depends on them. pipelines/README.md lists
+# the variables.
 .DELETE_ON_ERROR:
 .SUFFIXES:
 SHELL := /bin/bash
@@ -18,29 +19,78 @@ BIN ?= build/release
 OUT ?= out/$(PRESET)
 SCENARIO_INI := data/scenarios/$(SCENARIO)/$(SCENARIO).ini
 METHODS ?= est best mbest
+# Particle-count ablation (the paper's Fig. 8): extra MB-EST plan sets with these N (empty: none).
+ABLATION_PARTICLES ?=
+ABLATION_TRAJECTORIES ?= $(TRAJECTORIES)
+# Named friction conditions for the Table-I table (empty: no table), executions per plan and condition.
+CONDITIONS ?=
+CONDITION_EXECUTIONS ?= 10
+# Parameter of the success curves (friction, stiffness or damping).
+CURVE_PARAM ?= friction
+# Heat map over two varied parameters, e.g. "stiffness damping" (empty: none).
+HEATMAP ?=
+HEATMAP_BINS ?= 16
+
+PLAN = $(BIN)/planner/rcap-plan --scenario $(SCENARIO) --seed $(SEED) --time-budget $(TIME_BUDGET_S) \
+  --max-iterations $(MAX_ITERATIONS)
+EVALUATE = $(BIN)/evaluator/rcap-evaluate --seed $(SEED)
+STATS = $(BIN)/stats/rcap-stats
+
 PLANS := $(foreach m,$(METHODS),$(OUT)/plans_$(m).h5)
 OUTCOMES := $(foreach m,$(METHODS),$(OUT)/outcomes_$(m).h5)
+ABLATION_PLANS := $(foreach n,$(ABLATION_PARTICLES),$(OUT)/ablation/plans_mbest_N$(n).h5)
+ABLATION_OUTCOMES := $(foreach n,$(ABLATION_PARTICLES),$(OUT)/ablation/outcomes_mbest_N$(n).h5)
+CONDITION_OUTCOMES := $(if $(CONDITIONS),$(foreach m,$(METHODS),$(OUT)/conditions_$(m).h5))
 CONFIG := $(SCENARIO_INI) $(PRESET_FILE) pipelines/study.mk
+HEATMAP_X := $(word 1,$(HEATMAP))
+HEATMAP_Y := $(word 2,$(HEATMAP))
+HEATMAP_CSV := $(if $(HEATMAP),$(OUT)/heatmap_$(HEATMAP_X)_$(HEATMAP_Y).csv)
+CURVE_CSV := $(OUT)/curve_$(CURVE_PARAM).csv
+ABLATION_CSV := $(if $(ABLATION_PARTICLES),$(OUT)/ablation_$(CURVE_PARAM).csv)
+TABLE_MD := $(if $(CONDITIONS),$(OUT)/table_conditions.md)
 
 .PHONY: all
 all: $(OUT)/report.md
 
-$(OUT):
+$(OUT) $(OUT)/ablation:
 	mkdir -p $@
 
 # EST plans with one nominal particle; the belief planners with N particles.
 $(OUT)/plans_%.h5: $(CONFIG) | $(OUT)
-	$(BIN)/planner/rcap-plan --scenario $(SCENARIO) --method $* --particles $(PARTICLES) \
-	  --trajectories $(TRAJECTORIES) --seed $(SEED) --time-budget $(TIME_BUDGET_S) --max-iterations $(MAX_ITERATIONS) \
+	$(PLAN) --method $* --particles $(PARTICLES) --trajectories $(TRAJECTORIES) \
 	  $(if $(filter mbest,$*),--draw-scale $(MBEST_DRAW_SCALE)) --out $@
 
+$(OUT)/ablation/plans_mbest_N%.h5: $(CONFIG) | $(OUT)/ablation
+	$(PLAN) --method mbest --particles $* --trajectories $(ABLATION_TRAJECTORIES) \
+	  --draw-scale $(MBEST_DRAW_SCALE) --out $@
+
 $(OUT)/outcomes_%.h5: $(OUT)/plans_%.h5
-	$(BIN)/evaluator/rcap-evaluate --plans $< --vary $(VARY) --executions $(EXECUTIONS) --seed $(SEED) --out $@
+	$(EVALUATE) --plans $< --vary $(VARY) --executions $(EXECUTIONS) --out $@
 
-$(OUT)/curve_friction.csv: $(OUTCOMES)
-	$(BIN)/stats/rcap-stats curve --param friction --bins $(BINS) --bootstrap $(BOOTSTRAP) --seed $(SEED) \
-	  --out $@ $^
+$(OUT)/ablation/outcomes_%.h5: $(OUT)/ablation/plans_%.h5
+	$(EVALUATE) --plans $< --vary $(VARY) --executions $(EXECUTIONS) --out $@
 
-$(OUT)/report.md: $(OUT)/curve_friction.csv $(PLANS) $(OUTCOMES) reports/report.py reports/plan_summary.py
-	/usr/bin/python3 reports/report.py --out $@ --curve $< --rcap-stats $(BIN)/stats/rcap-stats \
-	  --plans $(PLANS) --outcomes $(OUTCOMES)
+$(OUT)/conditions_%.h5: $(OUT)/plans_%.h5 $(CONDITIONS)
+	$(EVALUATE) --plans $< --conditions $(CONDITIONS) --executions $(CONDITION_EXECUTIONS) --out $@
+
+$(CURVE_CSV): $(OUTCOMES)
+	$(STATS) curve --param $(CURVE_PARAM) --bins $(BINS) --bootstrap $(BOOTSTRAP) --seed $(SEED) --out $@ $^
+
+# The ablation compares MB-EST plan sets of different N: the main one and the extra ones.
+$(ABLATION_CSV): $(filter %/outcomes_mbest.h5,$(OUTCOMES)) $(ABLATION_OUTCOMES)
+	$(STATS) curve --param $(CURVE_PARAM) --bins $(BINS) --bootstrap $(BOOTSTRAP) --seed $(SEED) --out $@ $^
+
+$(OUT)/table_conditions.md: $(CONDITION_OUTCOMES)
+	$(STATS) table --out $@ --csv $(OUT)/table_conditions.csv $^
+
+$(HEATMAP_CSV): $(OUTCOMES)
+	$(STATS) heatmap --x $(HEATMAP_X) --y $(HEATMAP_Y) --bins $(HEATMAP_BINS) --out $@ $^
+
+REPORT_INPUTS := $(CURVE_CSV) $(ABLATION_CSV) $(TABLE_MD) $(HEATMAP_CSV) $(PLANS) $(OUTCOMES) \
+  $(ABLATION_PLANS) reports/report.py reports/plan_summary.py
+
+$(OUT)/report.md: $(REPORT_INPUTS)
+	/usr/bin/python3 reports/report.py --out $@ --curve $(CURVE_CSV) --parameter $(CURVE_PARAM) --rcap-stats $(STATS) \
+	  --plans $(PLANS) --outcomes $(OUTCOMES) \
+	  $(if $(ABLATION_CSV),--ablation $(ABLATION_CSV) --ablation-plans $(ABLATION_PLANS)) \
+	  $(if $(TABLE_MD),--table $(TABLE_MD)) $(if $(HEATMAP_CSV),--heatmap $(HEATMAP_CSV))

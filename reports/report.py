@@ -1,10 +1,13 @@
 #!/usr/bin/python3
-"""Markdown report of a study: planner table, success rates with Fisher tests, success curves.
+"""Markdown report of a study: planner figures and table, success rates with Fisher tests, success
+curves, and (when given) the particle-count ablation, the named-conditions table and heat maps.
 
 usage: /usr/bin/python3 reports/report.py --out REPORT.md --curve CURVE.csv --rcap-stats BIN
-                                          --plans P1.h5 ... --outcomes O1.h5 ...
-Plans and outcomes files pair up in order (one per method). Figures are written next to the report.
-Fisher's exact tests come from `rcap-stats fisher` (one implementation, tested against R).
+           --plans P1.h5 ... --outcomes O1.h5 ... [--ablation ABLATION.csv --ablation-plans A1.h5 ...]
+           [--table TABLE.md] [--heatmap GRID.csv]
+Plans and outcomes files pair up in order (one per method). Figures are written next to the report
+(REPORT_*.png). Fisher's exact tests come from `rcap-stats fisher` (one implementation, tested
+against R); the CSV inputs come from `rcap-stats curve`, `table` and `heatmap`.
 """
 import argparse
 import csv
@@ -40,6 +43,12 @@ def outcome_counts(path):
         return int(s.sum()), int(len(s)), plans, text(f.attrs["vary"]), int(f.attrs["executions_per_plan"])
 
 
+def wilson(k, n, z=1.959963984540054):
+    c = (k + z * z / 2) / (n + z * z)
+    h = z * math.sqrt(k * (n - k) / n + z * z / 4) / (n + z * z)
+    return c - h, c + h
+
+
 def fisher_less(rcap_stats, a, b):
     """One-sided p (A worse than B) and two-sided p from rcap-stats fisher."""
     out = subprocess.run([rcap_stats, "fisher", f"{a[0]}/{a[1]}", f"{b[0]}/{b[1]}"], check=True,
@@ -52,11 +61,14 @@ def fisher_less(rcap_stats, a, b):
     return p["less"], p["two"]
 
 
+def csv_rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(r for r in f if not r.startswith("#")))
+
+
 def read_curves(path):
     curves = {}
-    with open(path) as f:
-        rows = [r for r in f if not r.startswith("#")]
-    for r in csv.DictReader(rows):
+    for r in csv_rows(path):
         c = curves.setdefault(r["label"], {k: [] for k in ("left", "right", "rate", "lo", "hi", "count")})
         c["left"].append(float(r["left"]))
         c["right"].append(float(r["right"]))
@@ -67,8 +79,9 @@ def read_curves(path):
     return curves
 
 
-def plot_curves(curves, path, parameter):
+def plot_curves(curves, path, parameter, title):
     fig, ax = plt.subplots(figsize=(7, 4))
+    drawn = 0
     for name, c in curves.items():
         x = np.sqrt(np.array(c["left"]) * np.array(c["right"]))
         rate = np.array(c["rate"])
@@ -76,16 +89,85 @@ def plot_curves(curves, path, parameter):
             continue
         ax.plot(x, rate, marker=".", label=name)
         ax.fill_between(x, np.array(c["lo"]), np.array(c["hi"]), alpha=0.2)
+        drawn += 1
     ax.set_xscale("log", base=2)
     ax.set_ylim(-0.02, 1.02)
     ax.set_xlabel(f"{parameter} during execution (log2 axis)")
     ax.set_ylabel("success rate")
-    ax.set_title("Success rate over the varied parameter (bands: bootstrap over plans, 95 %)")
+    ax.set_title(title)
     ax.grid(True, alpha=0.3)
-    ax.legend()
+    if drawn:
+        ax.legend()
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
+
+
+def plan_metrics(path):
+    with h5py.File(path, "r") as f:
+        s = {k: f["summary"][k][:] for k in f["summary"]}
+    return s["solved"].astype(bool), s["wall_time_s"], s["nodes"]
+
+
+def plot_planning(plans, path):
+    """Solved rate, planning time and tree size per method (the planners' benchmark figures)."""
+    names = [label(p) for p in plans]
+    metrics = [plan_metrics(p) for p in plans]
+    fig, axes = plt.subplots(1, 3, figsize=(11, 3.6))
+    x = np.arange(len(names))
+    axes[0].bar(x, [100.0 * m[0].mean() if len(m[0]) else 0 for m in metrics], color="tab:blue")
+    axes[0].set_ylabel("solved trajectories (%)")
+    axes[0].set_ylim(0, 105)
+    for ax, idx, ylabel in ((axes[1], 1, "planning wall time (s)"), (axes[2], 2, "tree nodes")):
+        for i, m in enumerate(metrics):
+            jitter = (np.arange(len(m[idx])) % 7 - 3) * 0.04
+            ax.scatter(i + jitter[m[0]], m[idx][m[0]], marker="o", color="tab:green", s=18,
+                       label="solved" if i == 0 else None)
+            ax.scatter(i + jitter[~m[0]], m[idx][~m[0]], marker="x", color="tab:red", s=18,
+                       label="unsolved (budget)" if i == 0 else None)
+        ax.set_ylabel(ylabel)
+    axes[1].legend(fontsize=8)
+    for ax in axes:
+        ax.set_xticks(x)
+        ax.set_xticklabels(names, rotation=20)
+        ax.grid(True, axis="y", alpha=0.3)
+    fig.suptitle("Planning per method (one marker per trajectory)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+UNITS = {"stiffness": "N m/rad", "damping": "N m s/rad", "friction": "1"}
+
+
+def plot_heatmaps(path, figure):
+    rows = csv_rows(path)
+    labels = list(dict.fromkeys(r["label"] for r in rows))
+    with open(path) as f:
+        comment = f.readline()
+    xname = comment.split("x = ")[1].split(",")[0].strip()
+    yname = comment.split("y = ")[1].split(" ")[0].strip()
+    fig, axes = plt.subplots(1, len(labels), figsize=(4.2 * len(labels) + 1, 3.8), squeeze=False,
+                             constrained_layout=True)
+    mesh = None
+    for ax, name in zip(axes[0], labels):
+        cells = [r for r in rows if r["label"] == name]
+        xe = sorted({float(r["x_left"]) for r in cells} | {float(r["x_right"]) for r in cells})
+        ye = sorted({float(r["y_left"]) for r in cells} | {float(r["y_right"]) for r in cells})
+        grid = np.full((len(ye) - 1, len(xe) - 1), np.nan)
+        for r in cells:
+            if r["rate"] != "":
+                grid[ye.index(float(r["y_left"])), xe.index(float(r["x_left"]))] = float(r["rate"])
+        mesh = ax.pcolormesh(xe, ye, grid, vmin=0, vmax=1, cmap="viridis")
+        ax.set_xscale("log", base=2)
+        ax.set_yscale("log", base=2)
+        ax.set_xlabel(f"{xname} ({UNITS.get(xname, '1')}, log2 axis)")
+        ax.set_ylabel(f"{yname} ({UNITS.get(yname, '1')}, log2 axis)")
+        ax.set_title(name)
+    fig.colorbar(mesh, ax=axes[0].tolist(), label="success rate")
+    fig.savefig(figure, dpi=120)
+    plt.close(fig)
+    return xname, yname
 
 
 def main():
@@ -96,14 +178,18 @@ def main():
     ap.add_argument("--plans", nargs="+", required=True)
     ap.add_argument("--outcomes", nargs="+", required=True)
     ap.add_argument("--parameter", default="friction")
+    ap.add_argument("--ablation", help="rcap-stats curve CSV of MB-EST plan sets with different N")
+    ap.add_argument("--ablation-plans", nargs="*", default=[])
+    ap.add_argument("--table", help="rcap-stats table Markdown (named conditions)")
+    ap.add_argument("--heatmap", help="rcap-stats heatmap CSV")
     args = ap.parse_args()
     if len(args.plans) != len(args.outcomes):
         raise SystemExit("report.py: --plans and --outcomes must pair up")
 
     out_dir = os.path.dirname(os.path.abspath(args.out))
-    figure = os.path.splitext(args.out)[0] + f"_success_{args.parameter}.png"
-    curves = read_curves(args.curve)
-    plot_curves(curves, figure, args.parameter)
+    stem = os.path.splitext(args.out)[0]
+    rel = lambda p: os.path.relpath(p, out_dir)  # noqa: E731
+    figures = []
 
     with h5py.File(args.plans[0], "r") as f:
         scenario, version = text(f.attrs["scenario"]), text(f.attrs["rcap_version"])
@@ -111,7 +197,13 @@ def main():
     lines = [f"# rcap study: {scenario}", "",
              f"rcap {version}, MuJoCo {mujoco}. Made by `reports/report.py` from the files listed below.", "",
              "## Planning", ""]
-    lines += [plan_summary.HEADER, plan_summary.RULE] + [plan_summary.row(p) for p in args.plans]
+    all_plans = args.plans + args.ablation_plans
+    lines += [plan_summary.HEADER, plan_summary.RULE] + [plan_summary.row(p) for p in all_plans]
+    planning_png = stem + "_planning.png"
+    plot_planning(all_plans, planning_png)
+    figures.append(planning_png)
+    lines += ["", f"![planning per method]({rel(planning_png)})"]
+
     counts = {}
     lines += ["", "## Execution under model error", ""]
     lines += ["| method | plans replayed | executions | successes | success rate | Wilson 95 % | varied |",
@@ -122,11 +214,9 @@ def main():
         if n == 0:
             lines.append(f"| {label(p)} | 0 | 0 | - | no solved plans | - | {vary} + grasp offset |")
             continue
-        z = 1.959963984540054
-        c = (k + z * z / 2) / (n + z * z)
-        h = z * math.sqrt(k * (n - k) / n + z * z / 4) / (n + z * z)
+        lo, hi = wilson(k, n)
         lines.append(f"| {label(p)} | {plans} | {n} ({per} per plan) | {k} | {100.0 * k / n:.1f} % "
-                     f"| [{100 * (c - h):.1f}, {100 * (c + h):.1f}] % | {vary} + grasp offset |")
+                     f"| [{100 * lo:.1f}, {100 * hi:.1f}] % | {vary} + grasp offset |")
     names = [m for m in counts if counts[m][1] > 0]
     if len(names) >= 2:
         lines += ["", "Fisher's exact test on the pooled executions: one-sided (A worse than B) and two-sided, "
@@ -137,16 +227,58 @@ def main():
             for b in names[i + 1:]:
                 less, two = fisher_less(args.rcap_stats, counts[a], counts[b])
                 lines.append(f"| {a} | {b} | {less} | {two} |")
+
+    curve_png = stem + f"_success_{args.parameter}.png"
+    plot_curves(read_curves(args.curve), curve_png, args.parameter,
+                "Success rate over the varied parameter (bands: bootstrap over plans, 95 %)")
+    figures.append(curve_png)
     lines += ["", f"## Success rate over {args.parameter}", "",
-              f"![success over {args.parameter}]({os.path.relpath(figure, out_dir)})", "",
-              f"Data: `{os.path.relpath(args.curve, out_dir)}` (log2 bins; Wilson and bootstrap bands).", "",
-              "## Inputs", ""]
+              f"![success over {args.parameter}]({rel(curve_png)})", "",
+              f"Data: `{rel(args.curve)}` (log2 bins; Wilson and bootstrap bands)."]
+
+    if args.ablation:
+        ablation_png = stem + "_ablation.png"
+        plot_curves(read_curves(args.ablation), ablation_png, args.parameter,
+                    "MB-EST success over the varied parameter, by particle count N")
+        figures.append(ablation_png)
+        lines += ["", "## Particle-count ablation", "",
+                  "MB-EST plan sets made with different particle counts N, replayed on the same draws.", "",
+                  "| N | executions | success rate | Wilson 95 % |", "|---|---|---|---|"]
+        per_label = {}
+        for r in csv_rows(args.ablation):
+            k, n = per_label.get(r["label"], (0, 0))
+            per_label[r["label"]] = (k + int(r["successes"]), n + int(r["count"]))
+        for name, (k, n) in sorted(per_label.items(), key=lambda kv: int(kv[0].split("_N")[1])):
+            if n == 0:
+                lines.append(f"| {name.split('_N')[1]} | 0 | no solved plans | - |")
+                continue
+            lo, hi = wilson(k, n)
+            lines.append(f"| {name.split('_N')[1]} | {n} | {100.0 * k / n:.1f} % | [{100 * lo:.1f}, {100 * hi:.1f}] % |")
+        lines += ["", f"![ablation]({rel(ablation_png)})", "", f"Data: `{rel(args.ablation)}`."]
+
+    if args.table:
+        with open(args.table) as f:
+            table = f.read().strip()
+        lines += ["", "## Named conditions (Table I)", "",
+                  "Every plan executed under each named friction condition (grasp offset drawn per execution); "
+                  "the conditions file maps names to friction values.", "", table, "",
+                  f"Data: `{rel(args.table)}` and its CSV."]
+
+    if args.heatmap:
+        heat_png = stem + "_heatmap.png"
+        xname, yname = plot_heatmaps(args.heatmap, heat_png)
+        figures.append(heat_png)
+        lines += ["", f"## Success over {xname} x {yname}", "", f"![heat map]({rel(heat_png)})", "",
+                  f"Data: `{rel(args.heatmap)}` (log2 cells; empty cells had no executions)."]
+
+    lines += ["", "## Inputs", ""]
     lines += [f"- `{p}`, `{o}`" for p, o in zip(args.plans, args.outcomes)]
+    lines += [f"- `{p}`" for p in args.ablation_plans]
     tmp = args.out + ".tmp"
     with open(tmp, "w") as f:
         f.write("\n".join(lines) + "\n")
     os.replace(tmp, args.out)
-    print(f"wrote {args.out} and {figure}")
+    print(f"wrote {args.out} and {len(figures)} figures")
 
 
 if __name__ == "__main__":

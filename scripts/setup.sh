@@ -13,6 +13,7 @@ PACKAGES=(
   libgtest-dev googletest
   librandom123-dev
   python3-matplotlib python3-h5py python3-numpy python3-pandas
+  python3-yaml                         # tests/ci: the scheduled workflow file is checked
 )
 
 missing=()

@@ -1,5 +1,11 @@
 #include "stats/gate.h"
 
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "planner/io/csv.h"
+
 #include <cstdio>
 #include <map>
 #include <sstream>
@@ -63,6 +69,42 @@ GateResult RegressionGate(const std::vector<GateCount>& baseline, const std::vec
     result.rows.push_back(row);
   }
   return result;
+}
+
+std::string FormatGateCounts(const std::vector<GateCount>& counts) {
+  std::vector<GateCount> pooled;
+  for (const GateCount& c : counts) {
+    auto it = std::find_if(pooled.begin(), pooled.end(), [&](const GateCount& p) { return p.key == c.key; });
+    if (it == pooled.end()) {
+      pooled.push_back(c);
+    } else {
+      it->count.successes += c.count.successes;
+      it->count.trials += c.count.trials;
+    }
+  }
+  std::string out = "# rcap-stats gate counts: pooled successes per (scenario, method)\nkey,successes,trials\n";
+  for (const GateCount& c : pooled) {
+    out += c.key + "," + std::to_string(c.count.successes) + "," + std::to_string(c.count.trials) + "\n";
+  }
+  return out;
+}
+
+std::vector<GateCount> ReadGateCounts(const std::string& path) {
+  const CsvTable t = ReadCsvFile(path);
+  const int key = t.Column("key"), successes = t.Column("successes"), trials = t.Column("trials");
+  std::vector<GateCount> out;
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    GateCount c;
+    c.key = t.rows[i][key];
+    if (c.key.empty()) throw std::runtime_error(t.Where(i, key) + "empty key");
+    const double k = t.Number(i, successes), n = t.Number(i, trials);
+    if (k != std::floor(k) || k < 0) throw std::runtime_error(t.Where(i, successes) + "not a non-negative integer");
+    if (n != std::floor(n) || n < k) throw std::runtime_error(t.Where(i, trials) + "not an integer >= successes");
+    c.count.successes = static_cast<std::int64_t>(k);
+    c.count.trials = static_cast<std::int64_t>(n);
+    out.push_back(c);
+  }
+  return out;
 }
 
 std::string FormatGate(const GateResult& result, double alpha) {

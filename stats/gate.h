@@ -35,6 +35,12 @@ struct GateResult {
 GateResult RegressionGate(const std::vector<GateCount>& baseline, const std::vector<GateCount>& current,
                           double alpha);
 
+/// Counts pooled by key (first-appearance order) as CSV `key,successes,trials`: a baseline that
+/// can be committed and reviewed instead of outcomes files.
+std::string FormatGateCounts(const std::vector<GateCount>& counts);
+/// Reads FormatGateCounts' CSV; throws std::runtime_error naming the file, line and column.
+std::vector<GateCount> ReadGateCounts(const std::string& path);
+
 /// The gate's table and verdict as text; regressions are named on lines starting "REGRESSION".
 std::string FormatGate(const GateResult& result, double alpha);
 

@@ -20,6 +20,7 @@ endfunction()
 
 rcap_test_suite(rcap_sim_tests LIBS rcap_sim EXES rcap-scenario SOURCES
   planner/sim/controller_test.cc
+  planner/sim/elastic_physics_test.cc
   planner/sim/ik_test.cc
   planner/sim/particles_test.cc
   planner/sim/peg_physics_test.cc
@@ -44,7 +45,17 @@ add_subdirectory(stats)
 
 # The study pipeline at smoke scale: plan -> evaluate -> stats -> report, with a figure.
 add_test(NAME pipeline.smoke_report
-  COMMAND bash -c "rm -rf '${CMAKE_BINARY_DIR}/pipeline_smoke' && make --no-print-directory -s -f pipelines/study.mk PRESET=smoke OUT='${CMAKE_BINARY_DIR}/pipeline_smoke' BIN='${CMAKE_BINARY_DIR}' && test -s '${CMAKE_BINARY_DIR}/pipeline_smoke/report_success_friction.png' && grep -q '^## Execution under model error' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^| est_N1 | 2 | 80 (40 per plan)' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && ! ls '${CMAKE_BINARY_DIR}/pipeline_smoke/'*.tmp 2>/dev/null"
+  COMMAND bash -c "rm -rf '${CMAKE_BINARY_DIR}/pipeline_smoke' && make --no-print-directory -s -f pipelines/study.mk PRESET=smoke OUT='${CMAKE_BINARY_DIR}/pipeline_smoke' BIN='${CMAKE_BINARY_DIR}' && test -s '${CMAKE_BINARY_DIR}/pipeline_smoke/report_success_friction.png' && grep -q '^## Execution under model error' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^| est_N1 | 2 | 80 (40 per plan)' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && test -s '${CMAKE_BINARY_DIR}/pipeline_smoke/report_planning.png' && test -s '${CMAKE_BINARY_DIR}/pipeline_smoke/report_ablation.png' && grep -q '^## Particle-count ablation' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^| lubricated_plastic | 0.1 | [0-9]*/6 ' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^| \\*\\*all\\*\\* |' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && ! ls '${CMAKE_BINARY_DIR}/pipeline_smoke/'*.tmp 2>/dev/null"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# ELASTIC at smoke scale: replays over stiffness x damping, a heat map figure in the report.
+add_test(NAME pipeline.smoke_heatmap
+  COMMAND bash -c "rm -rf '${CMAKE_BINARY_DIR}/pipeline_heatmap' && make --no-print-directory -s -f pipelines/study.mk PRESET=smoke_elastic OUT='${CMAKE_BINARY_DIR}/pipeline_heatmap' BIN='${CMAKE_BINARY_DIR}' && test -s '${CMAKE_BINARY_DIR}/pipeline_heatmap/report_heatmap.png' && grep -q '^## Success over stiffness x damping' '${CMAKE_BINARY_DIR}/pipeline_heatmap/report.md' && test $(grep -c '^est_N1,' '${CMAKE_BINARY_DIR}/pipeline_heatmap/heatmap_stiffness_damping.csv') -eq 16 && ! ls '${CMAKE_BINARY_DIR}/pipeline_heatmap/'*.tmp 2>/dev/null"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(pipeline.smoke_heatmap PROPERTIES
+  ENVIRONMENT "RCAP_DATA_DIR=${RCAP_DATA_DIR};OMP_NUM_THREADS=2" TIMEOUT 900)
 set_tests_properties(pipeline.smoke_report PROPERTIES
   ENVIRONMENT "RCAP_DATA_DIR=${RCAP_DATA_DIR};OMP_NUM_THREADS=2" TIMEOUT 900)
+
+# The scheduled robustness workflow and the make target, preset and baseline it relies on.
+add_test(NAME ci.robustness_workflow
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/ci/check_workflow.py ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})

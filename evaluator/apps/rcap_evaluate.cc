@@ -95,14 +95,17 @@ int main(int argc, char** argv) {
     rcap::cli::ProgressLine progress("rcap-evaluate");
     const auto t0 = std::chrono::steady_clock::now();
     const std::int64_t start = writer.completed();
-    std::int64_t successes = 0;
+    std::int64_t successes = 0, steps = 0;
     while (writer.completed() < evaluator.total()) {
       const std::int64_t begin = writer.completed();
       std::int64_t end = std::min(evaluator.total(), begin + block);
       if (stop_after > 0) end = std::min(end, start + stop_after);
       if (end <= begin) break;
       const std::vector<rcap::ExecutionOutcome> rows = evaluator.Run(begin, end);
-      for (const rcap::ExecutionOutcome& o : rows) successes += o.success;
+      for (const rcap::ExecutionOutcome& o : rows) {
+        successes += o.success;
+        steps += o.steps;
+      }
       writer.Append(rows);
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double rate = (writer.completed() - start) / std::max(elapsed, 1e-9);
@@ -122,8 +125,16 @@ int main(int argc, char** argv) {
       return rcap::cli::kExitOk;
     }
     writer.Finish();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("%lld executions of %zu plans; wrote %s\n", static_cast<long long>(evaluator.total()), plans.size(),
                 out.c_str());
+    if (writer.completed() > start) {
+      std::fprintf(stderr, "rcap-evaluate: %lld executions, %lld simulated steps in %.1f s: %.1f executions/s, "
+                           "%.0f steps/s on %d threads\n",
+                   static_cast<long long>(writer.completed() - start), static_cast<long long>(steps), seconds,
+                   (writer.completed() - start) / std::max(seconds, 1e-9), steps / std::max(seconds, 1e-9),
+                   evaluator.threads());
+    }
     return rcap::cli::kExitOk;
   });
 }

@@ -12,3 +12,9 @@ VARY := friction
 BINS := 12
 BOOTSTRAP := 500
 SEED := 1
+# Fig. 8 ablation: MB-EST with 1 and 5 particles next to the main N = 3 (2 plans each).
+ABLATION_PARTICLES := 1 5
+ABLATION_TRAJECTORIES := 2
+# Table I: the four named PEG materials, 8 executions per plan and material.
+CONDITIONS := data/conditions/peg_materials.csv
+CONDITION_EXECUTIONS := 8

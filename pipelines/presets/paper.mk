@@ -10,3 +10,10 @@ VARY := friction
 BINS := 200
 BOOTSTRAP := 1000
 SEED := 1
+# Fig. 8 ablation: MB-EST with N = 1, 3, 5 next to the main N = 10.
+ABLATION_PARTICLES := 1 3 5
+ABLATION_TRAJECTORIES := 50
+# Table I: every plan runs each material once, 50 executions per material and method (the paper's
+# robot ran 30).
+CONDITIONS := data/conditions/peg_materials.csv
+CONDITION_EXECUTIONS := 1

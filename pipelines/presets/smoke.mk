@@ -10,3 +10,7 @@ VARY := friction
 BINS := 8
 BOOTSTRAP := 100
 SEED := 1
+ABLATION_PARTICLES := 1
+ABLATION_TRAJECTORIES := 1
+CONDITIONS := data/conditions/peg_materials.csv
+CONDITION_EXECUTIONS := 3

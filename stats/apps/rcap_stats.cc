@@ -30,7 +30,7 @@ constexpr const char* kUsage =
     "                            success per named condition and method with Fisher tests (Table I), from\n"
     "                            outcomes files evaluated with --conditions or from a trial log\n"
     "                            (CSV columns method,condition,success)\n"
-    "  rcap-stats gate --baseline B.h5... --current C.h5... [--alpha 0.05]\n"
+    "  rcap-stats gate --baseline B.h5|B.csv... --current C.h5... [--alpha 0.05] [--write-counts NEW.csv]\n"
     "                            regression gate: exit 4 if any (scenario, method) success rate dropped\n"
     "                            significantly (one-sided Fisher) or is missing from the current run\n"
     "  rcap-stats --help         this help\n";
@@ -266,10 +266,14 @@ int Table(int argc, char** argv) {
   return rcap::cli::kExitOk;
 }
 
-// Pooled success counts per "scenario/method_NX" of outcomes files.
+// Pooled success counts per "scenario/method_NX" of outcomes files (or counts CSV files).
 std::vector<rcap::GateCount> GateCounts(const std::vector<std::string>& paths) {
   std::vector<rcap::GateCount> counts;
   for (const std::string& path : paths) {
+    if (path.size() > 4 && path.substr(path.size() - 4) == ".csv") {
+      for (const rcap::GateCount& c : rcap::ReadGateCounts(path)) counts.push_back(c);
+      continue;
+    }
     const rcap::OutcomeTable t = rcap::ReadOutcomeFile(path);
     rcap::GateCount c;
     c.key = t.header.scenario + "/" + LabelOf(t);
@@ -285,15 +289,21 @@ constexpr int kExitRegression = 4;
 int Gate(int argc, char** argv) {
   namespace po = boost::program_options;
   std::vector<std::string> baseline, current;
+  std::string write_counts;
   double alpha = 0;
-  po::options_description desc("Usage: rcap-stats gate --baseline B.h5... --current C.h5... [--alpha A]\nOptions");
+  po::options_description desc("Usage: rcap-stats gate --baseline B.h5|B.csv... --current C.h5... [--alpha A] [--write-counts NEW.csv]\nOptions");
   desc.add_options()("help,h", "show this help")(
-      "baseline", po::value(&baseline)->multitoken()->required(), "outcomes files of the accepted run")(
+      "baseline", po::value(&baseline)->multitoken()->required(),
+      "outcomes files (.h5) or counts files (.csv, see --write-counts) of the accepted run")(
       "current", po::value(&current)->multitoken()->required(), "outcomes files of the run under test")(
+      "write-counts", po::value(&write_counts),
+      "write the current run's pooled counts as CSV (key,successes,trials): the next baseline")(
       "alpha", po::value(&alpha)->default_value(0.05), "significance level of the one-sided Fisher test");
   po::variables_map vm;
   if (!rcap::cli::ParseCommandLine(argc, argv, desc, &vm)) return rcap::cli::kExitOk;
-  const rcap::GateResult result = rcap::RegressionGate(GateCounts(baseline), GateCounts(current), alpha);
+  const std::vector<rcap::GateCount> now = GateCounts(current);
+  const rcap::GateResult result = rcap::RegressionGate(GateCounts(baseline), now, alpha);
+  if (!write_counts.empty()) rcap::WriteFileAtomically(write_counts, rcap::FormatGateCounts(now));
   std::cout << rcap::FormatGate(result, alpha);
   return result.regressed() ? kExitRegression : rcap::cli::kExitOk;
 }

@@ -161,6 +161,17 @@ TEST_F(EvaluateCliTest, ResumeAfterAnInterruptionEqualsACleanRun) {
   EXPECT_EQ(same.code, 0) << same.output;
   EXPECT_NE(same.output.find("peg/mbest_N3"), std::string::npos) << same.output;
   EXPECT_NE(same.output.find("gate: passed"), std::string::npos) << same.output;
+  // The counts it writes serve as a committed baseline: the same run passes against them.
+  const std::string counts = Temp("counts.csv");
+  fs::remove(counts);
+  const ShellResult wrote = Shell(std::string(RCAP_STATS_EXE) + " gate --baseline " + clean + " --current " + clean +
+                                  " --write-counts " + counts);
+  ASSERT_EQ(wrote.code, 0) << wrote.output;
+  std::ifstream counts_in(counts);
+  const std::string counts_text((std::istreambuf_iterator<char>(counts_in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(counts_text.find("peg/mbest_N3," + std::to_string(successes) + ",23\n"), std::string::npos) << counts_text;
+  const ShellResult from_csv = Shell(std::string(RCAP_STATS_EXE) + " gate --baseline " + counts + " --current " + resumed);
+  EXPECT_EQ(from_csv.code, 0) << from_csv.output;
   const ShellResult bad = Shell(std::string(RCAP_STATS_EXE) + " gate --baseline " + clean + " --current " + Temp("missing.h5"));
   EXPECT_EQ(bad.code, 1) << bad.output;
 }

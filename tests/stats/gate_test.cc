@@ -1,6 +1,10 @@
 // The regression gate's verdicts on hand-made counts.
 #include "stats/gate.h"
 
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
 #include <gtest/gtest.h>
 
 namespace rcap {
@@ -44,6 +48,29 @@ TEST(GateTest, MissingKeysFailNewKeysAreIgnoredAndCountsPool) {
   EXPECT_TRUE(r.rows[1].missing);
   EXPECT_TRUE(r.rows[1].regressed);
   EXPECT_NE(FormatGate(r, 0.05).find("REGRESSION gear/best_N5: missing from the current run"), std::string::npos);
+}
+
+TEST(GateTest, CountsCsvRoundTripPoolsByKey) {
+  const std::string csv = FormatGateCounts({C("peg/est_N1", 3, 10), C("peg/mbest_N3", 7, 8), C("peg/est_N1", 2, 10)});
+  EXPECT_EQ(csv, "# rcap-stats gate counts: pooled successes per (scenario, method)\n"
+                 "key,successes,trials\npeg/est_N1,5,20\npeg/mbest_N3,7,8\n");
+  const std::string path = (std::filesystem::temp_directory_path() / "rcap_gate_counts.csv").string();
+  std::ofstream(path) << csv;
+  const std::vector<GateCount> back = ReadGateCounts(path);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0].key, "peg/est_N1");
+  EXPECT_EQ(back[0].count.successes, 5);
+  EXPECT_EQ(back[1].count.trials, 8);
+  std::ofstream(path) << "key,successes,trials\npeg/est_N1,9,8\n";
+  try {
+    ReadGateCounts(path);
+    ADD_FAILURE() << "accepted 9/8";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ":2: column 'trials': not an integer >= successes"), std::string::npos)
+        << e.what();
+  }
+  std::ofstream(path) << "key,successes,trials\npeg/est_N1,1.5,8\n";
+  EXPECT_THROW(ReadGateCounts(path), std::runtime_error);
 }
 
 }  // namespace

@@ -1,0 +1,17 @@
+# Scheduled robustness benchmark (make robustness-benchmark, .github/workflows/robustness.yml):
+# PEG, three methods, iteration budgets instead of wall time so the plans do not depend on the
+# machine's speed, and enough executions for the regression gate (rcap-stats gate) to see a drop.
+# A few minutes on 2 cores. The gate's baseline is data/baselines/benchmark_peg.csv.
+SCENARIO := peg
+TRAJECTORIES := 6
+PARTICLES := 3
+TIME_BUDGET_S := 0
+MAX_ITERATIONS := 3000
+MBEST_DRAW_SCALE := log-uniform
+EXECUTIONS := 300
+VARY := friction
+BINS := 16
+BOOTSTRAP := 500
+SEED := 1
+CONDITIONS := data/conditions/peg_materials.csv
+CONDITION_EXECUTIONS := 10
