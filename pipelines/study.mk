@@ -14,6 +14,11 @@ SHELL := /bin/bash
 PRESET ?= demo
 PRESET_FILE := pipelines/presets/$(PRESET).mk
 include $(PRESET_FILE)
+# Scenario-specific settings (what varies, which figures), e.g. pipelines/scenarios/elastic.mk.
+SCENARIO_SETTINGS := $(wildcard pipelines/scenarios/$(SCENARIO).mk)
+ifneq ($(SCENARIO_SETTINGS),)
+include $(SCENARIO_SETTINGS)
+endif
 
 BIN ?= build/release
 OUT ?= out/$(PRESET)
@@ -41,7 +46,7 @@ OUTCOMES := $(foreach m,$(METHODS),$(OUT)/outcomes_$(m).h5)
 ABLATION_PLANS := $(foreach n,$(ABLATION_PARTICLES),$(OUT)/ablation/plans_mbest_N$(n).h5)
 ABLATION_OUTCOMES := $(foreach n,$(ABLATION_PARTICLES),$(OUT)/ablation/outcomes_mbest_N$(n).h5)
 CONDITION_OUTCOMES := $(if $(CONDITIONS),$(foreach m,$(METHODS),$(OUT)/conditions_$(m).h5))
-CONFIG := $(SCENARIO_INI) $(PRESET_FILE) pipelines/study.mk
+CONFIG := $(SCENARIO_INI) $(PRESET_FILE) $(SCENARIO_SETTINGS) pipelines/study.mk
 HEATMAP_X := $(word 1,$(HEATMAP))
 HEATMAP_Y := $(word 2,$(HEATMAP))
 HEATMAP_CSV := $(if $(HEATMAP),$(OUT)/heatmap_$(HEATMAP_X)_$(HEATMAP_Y).csv)

@@ -47,11 +47,12 @@ add_subdirectory(stats)
 add_test(NAME pipeline.smoke_report
   COMMAND bash -c "rm -rf '${CMAKE_BINARY_DIR}/pipeline_smoke' && make --no-print-directory -s -f pipelines/study.mk PRESET=smoke OUT='${CMAKE_BINARY_DIR}/pipeline_smoke' BIN='${CMAKE_BINARY_DIR}' && test -s '${CMAKE_BINARY_DIR}/pipeline_smoke/report_success_friction.png' && grep -q '^## Execution under model error' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^| est_N1 | 2 | 80 (40 per plan)' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && test -s '${CMAKE_BINARY_DIR}/pipeline_smoke/report_planning.png' && test -s '${CMAKE_BINARY_DIR}/pipeline_smoke/report_ablation.png' && grep -q '^## Particle-count ablation' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^| lubricated_plastic | 0.1 | [0-9]*/6 ' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^| \\*\\*all\\*\\* |' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && ! ls '${CMAKE_BINARY_DIR}/pipeline_smoke/'*.tmp 2>/dev/null"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-# ELASTIC at smoke scale: replays over stiffness x damping, a heat map figure in the report.
-add_test(NAME pipeline.smoke_heatmap
-  COMMAND bash -c "rm -rf '${CMAKE_BINARY_DIR}/pipeline_heatmap' && make --no-print-directory -s -f pipelines/study.mk PRESET=smoke_elastic OUT='${CMAKE_BINARY_DIR}/pipeline_heatmap' BIN='${CMAKE_BINARY_DIR}' && test -s '${CMAKE_BINARY_DIR}/pipeline_heatmap/report_heatmap.png' && grep -q '^## Success over stiffness x damping' '${CMAKE_BINARY_DIR}/pipeline_heatmap/report.md' && test $(grep -c '^est_N1,' '${CMAKE_BINARY_DIR}/pipeline_heatmap/heatmap_stiffness_damping.csv') -eq 16 && ! ls '${CMAKE_BINARY_DIR}/pipeline_heatmap/'*.tmp 2>/dev/null"
+# The suite pipeline on ELASTIC at smoke scale: replays over stiffness x damping, the heat map figure
+# in the scenario's report, and the suite's index.
+add_test(NAME pipeline.suite_smoke_elastic
+  COMMAND bash -c "rm -rf '${CMAKE_BINARY_DIR}/pipeline_suite' && make --no-print-directory -s -f pipelines/suite.mk PRESET=smoke SCENARIOS=elastic OUT='${CMAKE_BINARY_DIR}/pipeline_suite' BIN='${CMAKE_BINARY_DIR}' && test -s '${CMAKE_BINARY_DIR}/pipeline_suite/elastic/report_heatmap.png' && grep -q '^## Success over stiffness x damping' '${CMAKE_BINARY_DIR}/pipeline_suite/elastic/report.md' && test $(grep -c '^est_N1,' '${CMAKE_BINARY_DIR}/pipeline_suite/elastic/heatmap_stiffness_damping.csv') -eq 256 && grep -q '^| elastic | est | 1 | 2/2 |' '${CMAKE_BINARY_DIR}/pipeline_suite/index.md' && ! ls '${CMAKE_BINARY_DIR}/pipeline_suite/elastic/'*.tmp 2>/dev/null"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(pipeline.smoke_heatmap PROPERTIES
+set_tests_properties(pipeline.suite_smoke_elastic PROPERTIES
   ENVIRONMENT "RCAP_DATA_DIR=${RCAP_DATA_DIR};OMP_NUM_THREADS=2" TIMEOUT 900)
 set_tests_properties(pipeline.smoke_report PROPERTIES
   ENVIRONMENT "RCAP_DATA_DIR=${RCAP_DATA_DIR};OMP_NUM_THREADS=2" TIMEOUT 900)

@@ -5,8 +5,10 @@
      i - 1: 8 joints, 16 DoF. Stiffness and damping are the per-particle parameters (jnt_stiffness and
      dof_damping, written by rcap); the values here are the nominal ones. The clamp's body frame is
      the grasp frame: the grasp offset shifts its body_pos in x and y. Part geoms (class part) do not
-     collide with each other. The joints set armature 0 explicitly: the arm's childclass would give
-     them its 0.1 kg m^2 rotor stand-in. -->
+     collide with each other. Every hinge has an armature of 0.003 kg m^2, set explicitly (the arm's
+     childclass would give it the arm's 0.1 rotor stand-in): it gives the 2 g segments enough effective
+     mass for the soft contacts to hold the clearance and keeps the explicit springs stable at 5 ms
+     (docs/SCENARIOS.md, ELASTIC). -->
 <mujoco>
   <body name="wire" pos="0 0 0">
     <geom name="clamp" class="part" type="box" pos="0 0 0.004" size="0.006 0.006 0.004" mass="0.01"/>
