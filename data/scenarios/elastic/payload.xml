@@ -1,6 +1,6 @@
 <!-- rcap ELASTIC: the grasped part, a wire of eight 9 mm capsule segments (radius 3 mm, 2 g each)
-     hanging from an 8 mm clamp at the flange, ending in a 5 x 5 x 5 mm square ferrule (its flat end
-     spreads a push over four contacts); the tip is 80 mm from the flange, as PEG's. Joint i (two
+     hanging from an 8 mm clamp at the flange, ending in a 3.5 x 3.5 x 2 mm square nose (its flat end
+     spreads a push over four contacts; the last capsule's round end above it acts as a chamfer); the tip is 80 mm from the flange, as PEG's. Joint i (two
      hinges about x and y at the segment's top end) joins segment i to the clamp (i = 1) or to segment
      i - 1: 8 joints, 16 DoF. Stiffness and damping are the per-particle parameters (jnt_stiffness and
      dof_damping, written by rcap); the values here are the nominal ones. The clamp's body frame is
@@ -44,7 +44,7 @@
                     <joint name="wire_8_x" type="hinge" axis="1 0 0" limited="false" armature="0.003" stiffness="1" damping="0.25"/>
                     <joint name="wire_8_y" type="hinge" axis="0 1 0" limited="false" armature="0.003" stiffness="1" damping="0.25"/>
                     <geom name="wire_8" class="part" type="capsule" fromto="0 0 0.003 0 0 0.004" size="0.003" mass="0.0015"/>
-                  <geom name="ferrule" class="part" type="box" pos="0 0 0.0065" size="0.0025 0.0025 0.0025" mass="0.0005"/>
+                  <geom name="nose" class="part" type="box" pos="0 0 0.008" size="0.00175 0.00175 0.001" mass="0.0005"/>
                     <site name="wire_tip" pos="0 0 0.009" size="0.002"/>
                   </body>
                 </body>

@@ -67,6 +67,21 @@ TEST_F(ElasticPhysicsTest, NominalInsertionReachesTheGoal) {
   EXPECT_LT(r.peak_torque_ratio, scenario_.config().validity.torque_ratio_max);
 }
 
+TEST_F(ElasticPhysicsTest, TheWireSelfAlignsWithinTheClearance) {
+  // The straight-down insertion succeeds with offsets of 1.5 mm (beyond the 1 mm radial clearance):
+  // the round capsule end above the nose acts as a chamfer and the compliant wire follows the hole.
+  ParticleSimulator sim(scenario_);
+  const Reference ref = MakeNominalInsertion(scenario_, 0.02);
+  for (double offset : {0.0015, -0.0015}) {
+    ModelParams p = scenario_.NominalParams();
+    p.offset_x_m = offset;
+    p.offset_y_m = 0.5 * offset;
+    const PropagationResult r = sim.Simulate(Particle{InitialState(scenario_), p}, ref);
+    ASSERT_TRUE(r.stable());
+    EXPECT_LT(r.goal_distance_m, scenario_.config().goal.threshold_m) << "offset " << offset;
+  }
+}
+
 TEST_F(ElasticPhysicsTest, StableAtEveryCornerOfTheParameterBoxAndBoundChecked) {
   const ScenarioConfig& c = scenario_.config();
   const Reference ref = MakeNominalInsertion(scenario_, 0.02);
