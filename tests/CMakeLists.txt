@@ -21,6 +21,8 @@ endfunction()
 rcap_test_suite(rcap_sim_tests LIBS rcap_sim EXES rcap-scenario SOURCES
   planner/sim/controller_test.cc
   planner/sim/elastic_physics_test.cc
+  planner/sim/gear_physics_test.cc
+  planner/sim/puzzle_physics_test.cc
   planner/sim/ik_test.cc
   planner/sim/particles_test.cc
   planner/sim/peg_physics_test.cc
