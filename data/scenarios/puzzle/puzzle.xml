@@ -5,7 +5,7 @@
        (2) slide it 30 mm along +y in the channel (16 mm wide, 10 mm high: 2 mm lateral and vertical
            clearance) under the top plate, the neck running in a 10 mm slit (2 mm clearance);
        (3) drop it down a 15 x 15 mm, 10 mm deep hole B in the channel floor (1 mm clearance), whose far
-           wall is flush with the channel's end wall.
+           wall is flush with the channel's end wall and whose -x wall is flush with the channel's.
      Fixture frame (world axes): A's centre on the top surface is the origin, at PEG's hole axis and
      top surface, so the start pose holds the foot 20 mm above A. Layers: top plate z -6..0 mm,
      channel -16..-6, floor with hole B (centre y = 30 mm) -26..-16, bottom plate -31..-26. The outer
@@ -30,14 +30,16 @@
       <geom name="channel_nx" class="fixture" pos="-0.014 0.015 -0.011" size="0.006 0.035 0.005"/>
       <geom name="channel_front" class="fixture" pos="0 -0.014 -0.011" size="0.008 0.006 0.005"/>
       <geom name="channel_end" class="fixture" pos="0 0.04375 -0.011" size="0.008 0.00625 0.005"/>
-      <!-- Floor with hole B: x in [-7.5, 7.5] mm, y in [22.5, 37.5]. -->
+      <!-- Floor with hole B: x in [-8, 7] mm, y in [22.5, 37.5]: flush with the channel's -x side wall
+           and its end wall, so a foot pushed into that corner of the channel is over B whatever its
+           grasp offset (a funnel; the other two sides leave 1 mm). -->
       <geom name="floor_front" class="fixture" pos="0 0.00125 -0.021" size="0.02 0.02125 0.005"/>
       <geom name="floor_back" class="fixture" pos="0 0.04375 -0.021" size="0.02 0.00625 0.005"/>
-      <geom name="floor_px" class="fixture" pos="0.01375 0.03 -0.021" size="0.00625 0.0075 0.005"/>
-      <geom name="floor_nx" class="fixture" pos="-0.01375 0.03 -0.021" size="0.00625 0.0075 0.005"/>
+      <geom name="floor_px" class="fixture" pos="0.0135 0.03 -0.021" size="0.0065 0.0075 0.005"/>
+      <geom name="floor_nx" class="fixture" pos="-0.014 0.03 -0.021" size="0.006 0.0075 0.005"/>
       <geom name="bottom" class="fixture" pos="0 0.015 -0.0285" size="0.02 0.035 0.0025"/>
       <!-- Goal: the foot's bottom face at the bottom of hole B (+z up). -->
-      <site name="puzzle_goal" pos="0 0.03 -0.026" size="0.002"/>
+      <site name="puzzle_goal" pos="-0.0005 0.03 -0.026" size="0.002"/>
       <site name="entry_top" pos="0 0 0" size="0.002"/>
       <site name="channel_a" pos="0 0 -0.016" size="0.002"/>
       <site name="channel_b" pos="0 0.03 -0.016" size="0.002"/>

@@ -81,10 +81,11 @@ TEST_F(PuzzlePhysicsTest, RigidKeyMakesAFourteenDimensionalState) {
   EXPECT_EQ(scenario_.actuation_dim(), 7);
   EXPECT_EQ(scenario_.state_dim(), 14);
   EXPECT_EQ(scenario_.model().nv, 7);
-  // The layout the docs state: channel floor 16 mm down, B 30 mm along +y and 10 mm deep.
+  // The layout the docs state: channel floor 16 mm down, B 30 mm along +y and 10 mm deep, its centre
+  // 0.5 mm toward -x (flush with the channel's -x wall).
   EXPECT_NEAR((floor_a_ - entry_ - Eigen::Vector3d(0, 0, -0.016)).norm(), 0.0, 1e-9);
   EXPECT_NEAR((floor_b_ - floor_a_ - Eigen::Vector3d(0, 0.030, 0)).norm(), 0.0, 1e-9);
-  EXPECT_NEAR((goal_ - floor_b_ - Eigen::Vector3d(0, 0, -0.010)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((goal_ - floor_b_ - Eigen::Vector3d(-0.0005, 0, -0.010)).norm(), 0.0, 1e-9);  // B: x -8..7 mm
   // Start: the foot 20 mm above A's centre.
   EXPECT_NEAR((SitePosition(scenario_, "key_tip") - entry_ - Eigen::Vector3d(0, 0, 0.020)).norm(), 0.0, 1e-5);
   // Every waypoint of the solution lies in the planners' task box (goal-site frame).
