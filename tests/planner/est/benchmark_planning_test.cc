@@ -1,0 +1,86 @@
+// EST on GEAR, ELASTIC and PUZZLE from fixed seeds and iteration budgets: it solves, the plan replays
+// to the planner's outcome, and the PUZZLE plan really makes the three joins in order.
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include <gtest/gtest.h>
+
+#include "planner/est/assembly.h"
+#include "tests/support/peg_fixture.h"
+
+namespace rcap {
+namespace {
+
+using testing::EndTip;
+using testing::SitePosition;
+
+PlanRequest EstRequest(std::int64_t iterations) {
+  PlanRequest r;
+  r.method = Method::kEst;
+  r.particles = 1;
+  r.seed = 1;
+  r.time_budget_s = 0;
+  r.max_iterations = iterations;
+  return r;
+}
+
+class BenchmarkPlanningTest : public testing::MujocoTest, public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(BenchmarkPlanningTest, EstSolvesAndItsPlanReplaysToThePlannersOutcome) {
+  const Scenario s = LoadScenario(GetParam());
+  const PlannedTrajectory t = PlanTrajectory(s, EstRequest(4000), 0);
+  ASSERT_EQ(t.result.status, PlannerStatus::kExactSolution) << GetParam();
+  ParticleSimulator sim(s);
+  const PropagationResult r = sim.Simulate(Particle{InitialState(s), t.particles[0]}, t.result.reference);
+  EXPECT_TRUE(BitwiseEqual(r.end_state, t.result.final_results[0].end_state));
+  EXPECT_LT(r.goal_distance_m, s.config().goal.threshold_m);
+  EXPECT_TRUE(r.stable());
+  EXPECT_LT(r.peak_torque_ratio, s.config().validity.torque_ratio_max);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenarios, BenchmarkPlanningTest, ::testing::Values("gear", "elastic"));
+
+class PuzzlePlanningTest : public testing::MujocoTest {};
+
+TEST_F(PuzzlePlanningTest, ThePlanMakesTheThreeJoinsInOrder) {
+  const Scenario s = LoadScenario("puzzle");
+  const PlannedTrajectory t = PlanTrajectory(s, EstRequest(4000), 0);
+  ASSERT_EQ(t.result.status, PlannerStatus::kExactSolution);
+  // Replay in 10-step chunks (resuming from each chunk's end state is bitwise the whole replay) and
+  // follow the foot: fixture frame = world axes with A's centre on the top surface at the origin.
+  const Eigen::Vector3d entry = SitePosition(s, "entry_top");
+  const Reference& ref = t.result.reference;
+  ParticleSimulator sim(s);
+  Particle p{InitialState(s), t.particles[0]};
+  int stage = 0;  // 1: in the channel under A; 2: in the channel over B; 3: down B (the goal)
+  int first[4] = {-1, -1, -1, -1};
+  for (std::size_t k = 0; k < ref.points.size(); k += 10) {
+    Reference chunk;
+    chunk.dt_s = ref.dt_s;
+    chunk.points.assign(ref.points.begin() + k, ref.points.begin() + std::min(ref.points.size(), k + 10));
+    const PropagationResult r = sim.Simulate(p, chunk);
+    ASSERT_TRUE(r.stable());
+    p.state = r.end_state;
+    const Eigen::Vector3d f = EndTip(s, r, p.params) - entry;
+    const bool in_channel = f.z() < -0.006 && f.z() > -0.0165;
+    int now = 0;
+    if (in_channel && std::abs(f.y()) < 0.008) now = 1;
+    if (in_channel && f.y() > 0.0225) now = 2;
+    if (f.z() < -0.017 && f.y() > 0.0225) now = 3;
+    if (now > 0 && first[now] < 0) first[now] = static_cast<int>(k);
+    stage = std::max(stage, now);
+  }
+  EXPECT_EQ(stage, 3);
+  // The chunked replay ends where the planner's own simulation did.
+  EXPECT_TRUE(BitwiseEqual(p.state, t.result.final_results[0].end_state));
+  ASSERT_GE(first[1], 0) << "never in the channel under A";
+  ASSERT_GE(first[2], 0) << "never in the channel over B";
+  EXPECT_LT(first[1], first[2]);
+  EXPECT_LT(first[2], first[3]);
+  std::printf("puzzle EST plan: join 1 at %.2f s, join 2 at %.2f s, join 3 at %.2f s of %.2f s\n", first[1] * ref.dt_s,
+              first[2] * ref.dt_s, first[3] * ref.dt_s, ref.duration_s());
+}
+
+}  // namespace
+}  // namespace rcap
