@@ -50,10 +50,12 @@ SuccessCount ConditionTable::Pooled(std::size_t method) const {
 
 int ConditionTable::MethodIndex(const std::string& method) const { return IndexOf(methods, method); }
 
-ConditionTable TabulateTrials(const std::vector<Trial>& trials, const std::vector<std::string>& condition_order) {
+ConditionTable TabulateTrials(const std::vector<Trial>& trials, const std::vector<std::string>& condition_order,
+                              const std::vector<std::string>& method_order) {
   if (trials.empty()) throw std::invalid_argument("no trials to tabulate");
   ConditionTable t;
   t.conditions = condition_order;
+  t.methods = method_order;
   for (const Trial& trial : trials) {
     if (trial.method.empty() || trial.condition.empty()) {
       throw std::invalid_argument("a trial has an empty method or condition name");

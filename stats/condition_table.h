@@ -20,7 +20,7 @@ struct Trial {
 };
 
 struct ConditionTable {
-  std::vector<std::string> methods;     ///< column order: first appearance in the trials
+  std::vector<std::string> methods;     ///< column order: `method_order`, then first appearance
   std::vector<std::string> conditions;  ///< row order: `condition_order`, then first appearance
   /// Friction of each condition where known (simulated conditions), NaN otherwise.
   std::vector<double> friction;
@@ -32,9 +32,11 @@ struct ConditionTable {
 };
 
 /// Tabulates trials. Conditions listed in `condition_order` come first, in that order (they need
-/// not all occur); others follow in order of first appearance. Throws std::invalid_argument for
-/// an empty trial list or an empty method or condition name.
-ConditionTable TabulateTrials(const std::vector<Trial>& trials, const std::vector<std::string>& condition_order = {});
+/// not all occur), and likewise methods in `method_order` (a method without trials, e.g. one that
+/// solved no plan, gets a column of "-"); others follow in order of first appearance. Throws
+/// std::invalid_argument for an empty trial list or an empty method or condition name.
+ConditionTable TabulateTrials(const std::vector<Trial>& trials, const std::vector<std::string>& condition_order = {},
+                              const std::vector<std::string>& method_order = {});
 
 /// Reads a trial log CSV with columns `method`, `condition`, `success` (others are ignored):
 /// success is 1/0, true/false, yes/no or success/failure (any case). Throws std::runtime_error

@@ -192,6 +192,9 @@ std::vector<rcap::Trial> ConditionTrials(const std::vector<std::string>& paths, 
     if (t.header.conditions.empty()) {
       throw std::runtime_error(path + ": not evaluated under named conditions (rcap-evaluate --conditions FILE)");
     }
+    if (std::find(names->methods.begin(), names->methods.end(), LabelOf(t)) == names->methods.end()) {
+      names->methods.push_back(LabelOf(t));  // also a method without trials (no solved plans)
+    }
     const rcap::Scenario s = rcap::LoadScenario(t.header.scenario);
     const std::vector<rcap::Condition> conditions =
         rcap::ParseConditions(t.header.conditions, path + " (attribute 'conditions')", s);
@@ -248,9 +251,18 @@ int Table(int argc, char** argv) {
   if (trials_path.empty() == inputs.empty()) throw po::error("give either --trials LOG.csv or outcomes files");
   rcap::ConditionTable order;
   const std::vector<rcap::Trial> trials = trials_path.empty() ? ConditionTrials(inputs, &order) : rcap::ReadTrialLog(trials_path);
-  rcap::ConditionTable table = rcap::TabulateTrials(trials, order.conditions);
+  if (trials.empty()) throw std::runtime_error("no executions in the outcomes files (no solved plans?)");
+  rcap::ConditionTable table = rcap::TabulateTrials(trials, order.conditions, order.methods);
   for (std::size_t c = 0; c < order.friction.size(); ++c) table.friction[c] = order.friction[c];
-  if (reference.empty()) reference = table.methods.back();
+  if (reference.empty()) {
+    // The last method that has trials (a method without solved plans cannot be the reference).
+    for (std::size_t m = table.methods.size(); m-- > 0;) {
+      if (table.Pooled(m).trials > 0) {
+        reference = table.methods[m];
+        break;
+      }
+    }
+  }
   if (table.MethodIndex(reference) < 0) throw po::error("--reference '" + reference + "' is not one of the table's methods");
   const std::string md = "Success per condition; p: Fisher's exact test against " + reference +
                          " (one-sided: the method is worse; two-sided: they differ).\n\n" +

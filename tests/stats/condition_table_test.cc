@@ -63,6 +63,12 @@ TEST(ConditionTableTest, OrderMissingCellsAndReference) {
   EXPECT_NE(md.find("p one-sided (b worse than a)"), std::string::npos) << md;
   EXPECT_NE(md.find("p one-sided (c worse than a)"), std::string::npos) << md;
   EXPECT_THROW(FormatConditionTableMarkdown(t, "z"), std::invalid_argument);
+  // A method without trials (no solved plans) keeps its column.
+  const ConditionTable u = TabulateTrials(trials, {}, {"none", "a"});
+  EXPECT_EQ(u.methods, (std::vector<std::string>{"none", "a", "b", "c"}));
+  EXPECT_EQ(u.Pooled(0).trials, 0);
+  EXPECT_NE(FormatConditionTableMarkdown(u, "a").find("| dry | - | 1/1 (100.0 %) | - | 1/1 (100.0 %) | - | - | - | - | 1 | 1 |"), std::string::npos)
+      << FormatConditionTableMarkdown(u, "a");
   EXPECT_THROW(TabulateTrials({}), std::invalid_argument);
   EXPECT_THROW(TabulateTrials({{"", "dry", true}}), std::invalid_argument);
 }
