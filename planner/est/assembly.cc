@@ -46,11 +46,33 @@ CartesianControlSampler::CartesianControlSampler(const Scenario& s)
 bool CartesianControlSampler::Sample(const BeliefNode& from, RandomStream& rng, Control* u) {
   const SamplerConfig& c = scenario_.config().sampler;
   // Every draw happens in a fixed order, whichever branch is taken, so streams stay aligned.
-  const bool plunge = rng.Uniform01() < c.goal_bias;
+  const double branch = rng.Uniform01();
+  const bool plunge = branch < c.goal_bias;
   Eigen::Vector3d local, rotvec;
   for (int i = 0; i < 3; ++i) local[i] = rng.Uniform(c.task_box_min_m[i], c.task_box_max_m[i]);
   for (int i = 0; i < 3; ++i) rotvec[i] = rng.Uniform(-c.orientation_tolerance_rad, c.orientation_tolerance_rad);
   const double duration = rng.Uniform(c.duration_min_s, c.duration_max_s);
+  if (c.local_bias > 0.0) {  // the local move's draws (only drawn when enabled: old streams unchanged)
+    Eigen::Vector3d step, turn;
+    for (int i = 0; i < 3; ++i) step[i] = rng.Uniform(-c.local_step_m[i], c.local_step_m[i]);
+    for (int i = 0; i < 3; ++i) turn[i] = rng.Uniform(-c.local_rotation_rad, c.local_rotation_rad);
+    if (!plunge && branch < c.goal_bias + c.local_bias) {
+      const Eigen::Vector3d here = goal_rotation_.transpose() * (ik_.Forward(from.q_reference_rad).position_m - goal_position_m_);
+      local = (here + step).cwiseMax(c.task_box_min_m).cwiseMin(c.task_box_max_m);
+      rotvec = (from.control.target_rotation_vector + turn)
+                   .cwiseMax(Eigen::Vector3d::Constant(-c.orientation_tolerance_rad))
+                   .cwiseMin(Eigen::Vector3d::Constant(c.orientation_tolerance_rad));
+    }
+  }
+  if (c.search_bias > 0.0) {  // the search move's draws (only drawn when enabled)
+    Eigen::Vector2d lateral;
+    for (int i = 0; i < 2; ++i) lateral[i] = rng.Uniform(c.task_box_min_m[i], c.task_box_max_m[i]);
+    const double lo = c.goal_bias + c.local_bias;
+    if (branch >= lo && branch < lo + c.search_bias) {
+      local = Eigen::Vector3d(lateral[0], lateral[1], c.search_height_m);
+      rotvec.setZero();
+    }
+  }
   if (plunge) {
     local = Eigen::Vector3d(0, 0, -c.plunge_depth_m);
     rotvec.setZero();
@@ -113,6 +135,9 @@ std::unique_ptr<ExpansiveTreePlanner> MakeAssemblyPlanner(const Scenario& s, int
   PlannerConfig config;
   config.grid_cell_m = s.config().sampler.grid_cell_m;
   config.settle_time_s = s.config().goal.settle_time_s;
+  config.progress_bias = s.config().sampler.progress_bias;
+  config.progress_pool = s.config().sampler.progress_pool;
+  config.progress_distance_m = s.config().sampler.progress_distance_m;
   return std::make_unique<ExpansiveTreePlanner>(
       std::make_unique<CartesianControlSampler>(s), std::make_unique<ParticleStatePropagator>(s, threads),
       std::make_unique<AssemblyValidityChecker>(s.config().validity), std::make_unique<AssemblyGoal>(s.config().goal),
@@ -143,8 +168,11 @@ BeliefNode MakeRootNode(const Scenario& s, const std::vector<ModelParams>& param
   root.q_reference_rad = s.config().initial_q_rad;
   ForEachParticleForward(s, root.particles, [&](const mjData& d) {
     root.mean_tip_m += Eigen::Map<const Eigen::Vector3d>(d.site_xpos + 3 * s.tip_site());
+    root.mean_goal_distance_m += s.GoalDistance(d);
+    root.near_count += s.GoalDistance(d) < s.config().sampler.progress_distance_m;
   });
   root.mean_tip_m /= static_cast<double>(root.particles.size());
+  root.mean_goal_distance_m /= static_cast<double>(root.particles.size());
   return root;
 }
 

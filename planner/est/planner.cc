@@ -1,5 +1,6 @@
 #include "planner/est/planner.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -77,6 +78,8 @@ ExpansiveTreePlanner::ExpansiveTreePlanner(std::unique_ptr<ControlSampler> sampl
       config_(config) {
   if (!sampler_ || !propagator_ || !validity_ || !goal_) throw std::invalid_argument("planner component missing");
   if (!(config.settle_time_s >= 0)) throw std::invalid_argument("settle time must be >= 0");
+  if (!(config.progress_bias >= 0 && config.progress_bias <= 1)) throw std::invalid_argument("progress bias in [0, 1]");
+  if (config.progress_pool < 1) throw std::invalid_argument("progress pool must be >= 1");
 }
 
 BeliefNode ExpansiveTreePlanner::MakeChild(int parent, const Control& u, Propagation&& p) const {
@@ -96,6 +99,12 @@ BeliefNode ExpansiveTreePlanner::MakeChild(int parent, const Control& u, Propaga
   }
   child.mean_tip_m /= static_cast<double>(from.particles.size());
   child.goal_fraction = goal_->Fraction(p.results);
+  child.mean_goal_distance_m = 0.0;
+  for (const PropagationResult& r : p.results) {
+    child.mean_goal_distance_m += r.goal_distance_m;
+    child.near_count += r.goal_distance_m < config_.progress_distance_m;
+  }
+  child.mean_goal_distance_m /= static_cast<double>(p.results.size());
   return child;
 }
 
@@ -123,6 +132,21 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
   nodes_[0].depth = 0;
   GridNodeSelector grid(config_.grid_cell_m);
   grid.Add(0, root.mean_tip_m);
+  // The progress pool: the nodes with the most progress, best first (a short sorted list).
+  auto better = [&](int a, int b) {
+    const BeliefNode& na = nodes_[a];
+    const BeliefNode& nb = nodes_[b];
+    if (na.near_count != nb.near_count) return na.near_count > nb.near_count;
+    if (na.goal_fraction != nb.goal_fraction) return na.goal_fraction > nb.goal_fraction;
+    if (na.mean_goal_distance_m != nb.mean_goal_distance_m) return na.mean_goal_distance_m < nb.mean_goal_distance_m;
+    return a < b;
+  };
+  std::vector<int> pool{0};
+  auto add_to_pool = [&](int node) {
+    if (config_.progress_bias <= 0.0) return;
+    pool.insert(std::upper_bound(pool.begin(), pool.end(), node, better), node);
+    if (static_cast<int>(pool.size()) > config_.progress_pool) pool.pop_back();
+  };
 
   PlannerResult result;
   PlannerMetrics& m = result.metrics;
@@ -147,7 +171,12 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
       last_report = elapsed();
       progress(m.iterations, static_cast<std::int64_t>(nodes_.size()), last_report);
     }
-    const int from = grid.Select(rng);
+    int from = -1;
+    if (config_.progress_bias > 0.0 && rng.Uniform01() < config_.progress_bias) {
+      from = pool[rng.Index(pool.size())];
+    } else {
+      from = grid.Select(rng);
+    }
     Control u;
     if (!sampler_->Sample(nodes_[from], rng, &u)) {
       ++m.rejected[static_cast<int>(Rejection::kIkFailure)];
@@ -164,6 +193,7 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
     nodes_.push_back(MakeChild(from, u, std::move(p)));
     const int child = static_cast<int>(nodes_.size()) - 1;
     grid.Add(child, nodes_[child].mean_tip_m);
+    add_to_pool(child);
     if (nodes_[child].goal_fraction > nodes_[best].goal_fraction) {
       best = child;
       best_results = results;

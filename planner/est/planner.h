@@ -39,6 +39,8 @@ struct BeliefNode {
   Vector7 q_reference_rad = Vector7::Zero();  ///< the reference's end (at rest)
   Eigen::Vector3d mean_tip_m = Eigen::Vector3d::Zero();
   double goal_fraction = 0.0;
+  double mean_goal_distance_m = 0.0;  ///< mean dist(q) of the particles (progress ranking)
+  int near_count = 0;                 ///< particles with dist(q) < PlannerConfig::progress_distance_m
   int depth = 0;
   double time_s = 0.0;
 };
@@ -155,6 +157,13 @@ struct PlannerConfig {
   /// Confirm a goal node by holding its reference this long; the hold becomes the plan's final
   /// control, so a replay ends exactly where the planner judged success. 0 disables.
   double settle_time_s = 0.5;
+  /// With this probability a node is selected uniformly among the `progress_pool` nodes with the
+  /// most progress instead of by the grid. Progress ranks nodes by the number of particles with
+  /// dist(q) < progress_distance_m (e.g. past an entry surface), then by the goal fraction, then by
+  /// the smallest mean dist(q). 0 disables (and draws nothing extra from the stream).
+  double progress_bias = 0.0;
+  int progress_pool = 10;
+  double progress_distance_m = 0.0;  ///< 0: the first key is unused
 };
 
 /// Reports progress: (iterations, nodes, elapsed seconds). Called about once a second.

@@ -32,7 +32,9 @@ const char* const kKeys[] = {
     "validity.torque_ratio_max", "validity.penetration_max_m", "validity.contact_force_max_N",
     "sampler.task_box_min_m", "sampler.task_box_max_m", "sampler.orientation_tolerance_rad",
     "sampler.duration_min_s", "sampler.duration_max_s", "sampler.max_tip_speed_m_per_s", "sampler.goal_bias",
-    "sampler.plunge_depth_m", "sampler.grid_cell_m",
+    "sampler.plunge_depth_m", "sampler.grid_cell_m", "sampler.local_bias", "sampler.local_step_m",
+    "sampler.local_rotation_rad", "sampler.search_bias", "sampler.search_height_m", "sampler.progress_bias",
+    "sampler.progress_pool", "sampler.progress_distance_m",
     "grasp_offset.x_min_m", "grasp_offset.x_max_m", "grasp_offset.y_min_m", "grasp_offset.y_max_m",
     "friction.nominal", "friction.plan_min", "friction.plan_max", "friction.eval_min", "friction.eval_max",
     "stiffness.nominal", "stiffness.plan_min", "stiffness.plan_max", "stiffness.eval_min", "stiffness.eval_max",
@@ -245,8 +247,30 @@ ScenarioConfig LoadScenarioConfig(const std::string& ini_path) {
   ini.InRange("sampler.goal_bias", sm.goal_bias, 0.0, 1.0);
   sm.plunge_depth_m = ini.Number("sampler.plunge_depth_m", sm.plunge_depth_m);
   ini.InRange("sampler.plunge_depth_m", sm.plunge_depth_m, -0.1, 0.1);
+  sm.local_bias = ini.Number("sampler.local_bias", sm.local_bias);
+  ini.InRange("sampler.local_bias", sm.local_bias, 0.0, 1.0);
+  if (sm.goal_bias + sm.local_bias > 1.0) ini.Fail("sampler.local_bias", "goal_bias + local_bias > 1");
+  sm.local_step_m = ini.Vector3("sampler.local_step_m", sm.local_step_m);
+  for (int i = 0; i < 3; ++i) ini.InRange("sampler.local_step_m", sm.local_step_m[i], 0.0, 0.5);
+  sm.local_rotation_rad = ini.Number("sampler.local_rotation_rad", sm.local_rotation_rad);
+  ini.InRange("sampler.local_rotation_rad", sm.local_rotation_rad, 0.0, 0.5);
+  sm.search_bias = ini.Number("sampler.search_bias", sm.search_bias);
+  ini.InRange("sampler.search_bias", sm.search_bias, 0.0, 1.0);
+  if (sm.goal_bias + sm.local_bias + sm.search_bias > 1.0) {
+    ini.Fail("sampler.search_bias", "goal_bias + local_bias + search_bias > 1");
+  }
+  sm.search_height_m = ini.Number("sampler.search_height_m", sm.search_height_m);
+  ini.InRange("sampler.search_height_m", sm.search_height_m, -0.5, 0.5);
+  sm.progress_distance_m = ini.Number("sampler.progress_distance_m", sm.progress_distance_m);
+  ini.InRange("sampler.progress_distance_m", sm.progress_distance_m, 0.0, 1.0);
   sm.grid_cell_m = ini.Number("sampler.grid_cell_m", sm.grid_cell_m);
   ini.InRange("sampler.grid_cell_m", sm.grid_cell_m, 1e-5, 1.0);
+  sm.progress_bias = ini.Number("sampler.progress_bias", sm.progress_bias);
+  ini.InRange("sampler.progress_bias", sm.progress_bias, 0.0, 1.0);
+  const double pool = ini.Number("sampler.progress_pool", sm.progress_pool);
+  ini.InRange("sampler.progress_pool", pool, 1.0, 1e6);
+  if (pool != std::floor(pool)) ini.Fail("sampler.progress_pool", "must be an integer");
+  sm.progress_pool = static_cast<int>(pool);
 
   GraspOffsetBounds& g = c.grasp_offset;
   g.x_min_m = ini.Number("grasp_offset.x_min_m", g.x_min_m);

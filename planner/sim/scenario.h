@@ -64,8 +64,28 @@ struct SamplerConfig {
   /// Probability of a plunge: the target on the goal axis, plunge_depth_m below the goal site.
   double goal_bias = 0.1;
   double plunge_depth_m = 0.003;
+  /// Probability of a local move: the target is the node's reference tip position displaced by
+  /// up to +-local_step_m per axis (goal frame, clamped to the task box), and the orientation the
+  /// node's target orientation turned by up to +-local_rotation_rad per axis (clamped to the
+  /// orientation tolerance). 0 (default): off, and no extra draws.
+  double local_bias = 0.0;
+  Eigen::Vector3d local_step_m = Eigen::Vector3d(0.001, 0.001, 0.002);
+  double local_rotation_rad = 0.01;
+  /// Probability of a search move: the target uniform in the task box's lateral extent at the goal
+  /// frame height search_height_m (e.g. just below an entry surface, so the part is pressed lightly
+  /// while it slides), start orientation. 0 (default): off, and no extra draws.
+  double search_bias = 0.0;
+  double search_height_m = 0.0;
   /// Cell size of the coarse grid over the particles' mean tip position (sampleWeighted).
   double grid_cell_m = 0.002;
+  /// Probability that sampleWeighted picks, instead of a grid cell, one of the progress_pool
+  /// nodes with the most progress (see progress_distance_m, then the goal fraction, then the
+  /// smallest mean dist(q)).
+  /// 0 (default): the grid only.
+  double progress_bias = 0.0;
+  int progress_pool = 10;
+  /// Progress ranking, first key: how many particles have dist(q) below this (m); 0: unused.
+  double progress_distance_m = 0.0;
 };
 
 struct ScenarioConfig {

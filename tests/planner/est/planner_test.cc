@@ -58,9 +58,12 @@ class ToyPropagator final : public StatePropagator {
   ToyWorld* world_;
 };
 
-std::unique_ptr<ExpansiveTreePlanner> ToyPlanner(ToyWorld* w, double settle_s) {
+std::unique_ptr<ExpansiveTreePlanner> ToyPlanner(ToyWorld* w, double settle_s, double progress_bias = 0.0) {
   PlannerConfig config;
   config.grid_cell_m = 0.1;
+  config.progress_bias = progress_bias;
+  config.progress_pool = 3;
+  config.progress_distance_m = 0.5;  // progress: particles past x = 0.5
   config.settle_time_s = settle_s;
   ValidityConfig validity;
   GoalConfig goal;
@@ -116,6 +119,35 @@ TEST(PlannerTest, SameStreamSameTreeAndBudgetStops) {
     // On timeout the plan leads to the best node found.
     EXPECT_LE(ra.metrics.goal_fraction, 1.0);
   }
+}
+
+TEST(PlannerTest, ProgressBiasExpandsTheMostAdvancedNodesAndStaysDeterministic) {
+  // Half the expansions start from one of the 3 most advanced nodes; same stream, same tree.
+  ToyWorld a, b, grid_only;
+  auto stop = [](std::int64_t it) { return it >= 20000; };
+  const PlannerResult ra = ToyPlanner(&a, 0.0, 0.5)->Solve(ToyRoot(), RandomStream(5, 1), stop);
+  const PlannerResult rb = ToyPlanner(&b, 0.0, 0.5)->Solve(ToyRoot(), RandomStream(5, 1), stop);
+  const PlannerResult rg = ToyPlanner(&grid_only, 0.0, 0.0)->Solve(ToyRoot(), RandomStream(5, 1), stop);
+  ASSERT_EQ(ra.status, PlannerStatus::kExactSolution);
+  ASSERT_EQ(rg.status, PlannerStatus::kExactSolution);
+  EXPECT_EQ(ra.metrics.iterations, rb.metrics.iterations);
+  ASSERT_EQ(ra.controls.size(), rb.controls.size());
+  for (size_t i = 0; i < ra.controls.size(); ++i) EXPECT_EQ(ra.controls[i].q_target_rad, rb.controls[i].q_target_rad);
+  // This toy rewards greed: over 20 streams, always expanding one of the 3 best nodes needs fewer
+  // iterations in total than the grid.
+  std::int64_t greedy = 0, grid = 0;
+  for (std::uint64_t k = 0; k < 20; ++k) {
+    ToyWorld w1, w2;
+    greedy += ToyPlanner(&w1, 0.0, 1.0)->Solve(ToyRoot(), RandomStream(9, k), stop).metrics.iterations;
+    grid += ToyPlanner(&w2, 0.0, 0.0)->Solve(ToyRoot(), RandomStream(9, k), stop).metrics.iterations;
+  }
+  EXPECT_LT(greedy, grid);
+  PlannerConfig bad;
+  bad.progress_bias = 1.5;
+  EXPECT_THROW(ExpansiveTreePlanner(std::make_unique<ToySampler>(), std::make_unique<ToyPropagator>(&a),
+                                    std::make_unique<AssemblyValidityChecker>(ValidityConfig{}),
+                                    std::make_unique<AssemblyGoal>(GoalConfig{}), bad),
+               std::invalid_argument);
 }
 
 TEST(PlannerTest, SettleHoldConfirmsTheGoalAndEndsThePlan) {
