@@ -41,3 +41,6 @@ target_link_libraries(rcap-plan PRIVATE rcap_planner rcap_version Boost::program
 
 add_executable(rcap-export apps/rcap_export.cc)
 target_link_libraries(rcap-export PRIVATE rcap_planner Boost::program_options)
+
+add_executable(rcap-probe tools/probe.cc)
+target_link_libraries(rcap-probe PRIVATE rcap_sim)
