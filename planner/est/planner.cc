@@ -194,7 +194,10 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
     const int child = static_cast<int>(nodes_.size()) - 1;
     grid.Add(child, nodes_[child].mean_tip_m);
     add_to_pool(child);
-    if (nodes_[child].goal_fraction > nodes_[best].goal_fraction) {
+    // The best node (the plan on timeout): the largest goal fraction; with the progress bias on,
+    // ties go to the most advanced node.
+    const double fc = nodes_[child].goal_fraction, fb = nodes_[best].goal_fraction;
+    if (fc > fb || (config_.progress_bias > 0.0 && fc == fb && better(child, best))) {
       best = child;
       best_results = results;
     }

@@ -164,6 +164,7 @@ struct PlannerConfig {
   double progress_bias = 0.0;
   int progress_pool = 10;
   double progress_distance_m = 0.0;  ///< 0: the first key is unused
+  // With progress_bias > 0, the timeout plan's node breaks goal-fraction ties by this ranking too.
 };
 
 /// Reports progress: (iterations, nodes, elapsed seconds). Called about once a second.
