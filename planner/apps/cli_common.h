@@ -17,11 +17,14 @@ inline constexpr int kExitFailure = 1;  ///< bad input or a failed run
 inline constexpr int kExitUsage = 2;    ///< bad command line
 
 /// Parses the command line into `vm`. Returns false after printing `desc` for --help (the caller
-/// exits 0); otherwise runs po::notify, so required options are enforced.
+/// exits 0); otherwise runs po::notify, so required options are enforced. `positional` names the option
+/// that takes every positional argument (e.g. "outcomes"); without it positional arguments are errors.
 inline bool ParseCommandLine(int argc, char** argv, const boost::program_options::options_description& desc,
-                             boost::program_options::variables_map* vm) {
+                             boost::program_options::variables_map* vm, const char* positional = nullptr) {
   namespace po = boost::program_options;
-  po::store(po::parse_command_line(argc, argv, desc), *vm);
+  po::positional_options_description rest;
+  if (positional != nullptr) rest.add(positional, -1);
+  po::store(po::command_line_parser(argc, argv).options(desc).positional(rest).run(), *vm);
   if (vm->count("help")) {
     std::cout << desc << "\n";
     return false;

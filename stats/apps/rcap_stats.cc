@@ -78,15 +78,8 @@ int Curve(int argc, char** argv) {
       "bootstrap", po::value(&bootstrap)->default_value(1000), "bootstrap resamples of whole plans (0: none)")(
       "seed", po::value(&seed)->default_value(1), "seed of the bootstrap stream")(
       "out", po::value(&out)->required(), "CSV file to write")("outcomes", po::value(&inputs)->required(), "");
-  po::positional_options_description positional;
-  positional.add("outcomes", -1);
   po::variables_map vm;
-  po::store(po::command_line_parser(argc, argv).options(desc).positional(positional).run(), vm);
-  if (vm.count("help")) {
-    std::cout << desc << "\n";
-    return rcap::cli::kExitOk;
-  }
-  po::notify(vm);
+  if (!rcap::cli::ParseCommandLine(argc, argv, desc, &vm, "outcomes")) return rcap::cli::kExitOk;
   CheckParam("--param", param);
   std::string csv = rcap::SuccessCurveCsvHeader(param);
   for (const std::string& path : inputs) {
@@ -126,15 +119,8 @@ int Heatmap(int argc, char** argv) {
       "bins", po::value(&bins)->default_value(50), "bins per axis (log2)")(
       "y-bins", po::value(&ybins)->default_value(0), "bins on the y axis (0: --bins)")(
       "out", po::value(&out)->required(), "CSV file to write")("outcomes", po::value(&inputs)->required(), "");
-  po::positional_options_description positional;
-  positional.add("outcomes", -1);
   po::variables_map vm;
-  po::store(po::command_line_parser(argc, argv).options(desc).positional(positional).run(), vm);
-  if (vm.count("help")) {
-    std::cout << desc << "\n";
-    return rcap::cli::kExitOk;
-  }
-  po::notify(vm);
+  if (!rcap::cli::ParseCommandLine(argc, argv, desc, &vm, "outcomes")) return rcap::cli::kExitOk;
   CheckParam("--x", px);
   CheckParam("--y", py);
   if (px == py) throw po::error("--x and --y must differ");
@@ -239,15 +225,8 @@ int Table(int argc, char** argv) {
       "method every other is tested against (default: the last method, e.g. mbest_N10)")(
       "out", po::value(&out), "Markdown file to write (default: print it)")(
       "csv", po::value(&csv_out), "also write the numbers as CSV")("outcomes", po::value(&inputs), "");
-  po::positional_options_description positional;
-  positional.add("outcomes", -1);
   po::variables_map vm;
-  po::store(po::command_line_parser(argc, argv).options(desc).positional(positional).run(), vm);
-  if (vm.count("help")) {
-    std::cout << desc << "\n";
-    return rcap::cli::kExitOk;
-  }
-  po::notify(vm);
+  if (!rcap::cli::ParseCommandLine(argc, argv, desc, &vm, "outcomes")) return rcap::cli::kExitOk;
   if (trials_path.empty() == inputs.empty()) throw po::error("give either --trials LOG.csv or outcomes files");
   rcap::ConditionTable order;
   const std::vector<rcap::Trial> trials = trials_path.empty() ? ConditionTrials(inputs, &order) : rcap::ReadTrialLog(trials_path);

@@ -49,4 +49,22 @@ inline Eigen::Vector3d EndTip(const Scenario& s, const PropagationResult& r, con
   return Eigen::Vector3d(d->site_xpos[3 * id], d->site_xpos[3 * id + 1], d->site_xpos[3 * id + 2]);
 }
 
+/// Sum of the normal forces of every active contact in `d`.
+inline double TotalNormalForce(const mjModel& m, const mjData& d) {
+  double normal = 0.0;
+  for (int i = 0; i < d.ncon; ++i) {
+    mjtNum f[6];
+    mj_contactForce(&m, &d, i, f);
+    normal += f[0];
+  }
+  return normal;
+}
+
+/// Sets the external force (world frame, N) on `body` in a particle's snapshot: xfrc_applied lives
+/// after time, qpos, three nv blocks, act and ctrl.
+inline void SetExternalForce(const mjModel& m, int body, const Eigen::Vector3d& force_N, Particle* p) {
+  const size_t xfrc = 1 + m.nq + 3 * m.nv + m.na + m.nu;
+  for (int i = 0; i < 3; ++i) p->state.mj[xfrc + 6 * body + i] = force_N[i];
+}
+
 }  // namespace rcap::testing

@@ -17,22 +17,13 @@ using testing::EndTip;
 using testing::ParticleAt;
 using testing::SitePosition;
 using testing::TipAt;
+using testing::TotalNormalForce;
 
 class ElasticPhysicsTest : public testing::MujocoTest {
  protected:
   Scenario scenario_ = LoadScenario("elastic");
   double dt_ = scenario_.model().opt.timestep;
   Eigen::Vector3d top_ = SitePosition(scenario_, "hole_top");
-
-  double NormalForce(const mjData& d) const {
-    double normal = 0.0;
-    for (int i = 0; i < d.ncon; ++i) {
-      mjtNum f[6];
-      mj_contactForce(&scenario_.model(), &d, i, f);
-      normal += f[0];
-    }
-    return normal;
-  }
 };
 
 TEST_F(ElasticPhysicsTest, EightTwoDofJointsMakeA46DimensionalState) {
@@ -123,19 +114,18 @@ TEST_F(ElasticPhysicsTest, PushedOntoTheHoleBottomWith20N) {
   const Vector7 q = TipAt(scenario_, bottom + Eigen::Vector3d(0, 0, 0.0002));
   Particle p = ParticleAt(scenario_, q, scenario_.NominalParams());
   const mjModel& m = scenario_.model();
-  const size_t xfrc = 1 + m.nq + 3 * m.nv + m.na + m.nu;
   const int last = mj_name2id(&m, mjOBJ_BODY, "wire_8");
   ASSERT_GE(last, 0);
-  p.state.mj[xfrc + 6 * last + 2] = -20.0;
+  testing::SetExternalForce(m, last, Eigen::Vector3d(0, 0, -20.0), &p);
   ParticleSimulator sim(scenario_);
   const PropagationResult r = sim.Simulate(p, MakeHold(q, 2.0, dt_));
   ASSERT_TRUE(r.stable());
   EXPECT_LT(r.max_penetration_m, 1e-4);
   // The fixture carries the push (bottom, and walls where the compressed wire bends against them).
-  EXPECT_NEAR(NormalForce(sim.data()), 20.0, 1.5);
+  EXPECT_NEAR(TotalNormalForce(scenario_.model(), sim.data()), 20.0, 1.5);
   EXPECT_LT(EndTip(scenario_, r, p.params).z() - bottom.z(), 5e-4);
   std::printf("elastic bottom push: max penetration %.4f mm, total normal force %.2f N\n", 1e3 * r.max_penetration_m,
-              NormalForce(sim.data()));
+              TotalNormalForce(scenario_.model(), sim.data()));
 }
 
 TEST_F(ElasticPhysicsTest, GoalOnlyWhenTheWireIsInTheHole) {

@@ -15,6 +15,7 @@ using testing::EndTip;
 using testing::ParticleAt;
 using testing::SitePosition;
 using testing::TipAt;
+using testing::TotalNormalForce;
 
 class GearPhysicsTest : public testing::MujocoTest {
  protected:
@@ -23,16 +24,6 @@ class GearPhysicsTest : public testing::MujocoTest {
   Eigen::Vector3d top_ = SitePosition(scenario_, "shaft_top");
   Eigen::Vector3d base_ = SitePosition(scenario_, "base_top");
   JointMotionLimits limits_ = scenario_.config().joint_limits;
-
-  double NormalForce(const mjData& d) const {
-    double normal = 0.0;
-    for (int i = 0; i < d.ncon; ++i) {
-      mjtNum f[6];
-      mj_contactForce(&scenario_.model(), &d, i, f);
-      normal += f[0];
-    }
-    return normal;
-  }
 };
 
 TEST_F(GearPhysicsTest, RigidGearMakesAFourteenDimensionalState) {
@@ -79,8 +70,7 @@ TEST_F(GearPhysicsTest, PushedOntoTheSeatWith20N) {
   const Vector7 q = TipAt(scenario_, base_ + Eigen::Vector3d(0, 0, 0.0002));
   Particle p = ParticleAt(scenario_, q, scenario_.NominalParams());
   const mjModel& m = scenario_.model();
-  const size_t xfrc = 1 + m.nq + 3 * m.nv + m.na + m.nu;
-  p.state.mj[xfrc + 6 * scenario_.part_body() + 2] = -20.0;
+  testing::SetExternalForce(m, scenario_.part_body(), Eigen::Vector3d(0, 0, -20.0), &p);
   ParticleSimulator sim(scenario_);
   const PropagationResult r = sim.Simulate(p, MakeHold(q, 2.0, dt_));
   ASSERT_TRUE(r.stable());
@@ -88,11 +78,11 @@ TEST_F(GearPhysicsTest, PushedOntoTheSeatWith20N) {
   const double gear_mass = m.body_subtreemass[scenario_.part_body()];
   // The controller's gravity compensation carries the gear's weight; its spring pulls back by the
   // 0.2 mm it is compressed. The seat carries the 20 N push.
-  EXPECT_NEAR(NormalForce(sim.data()), 20.0, 1.0);
+  EXPECT_NEAR(TotalNormalForce(scenario_.model(), sim.data()), 20.0, 1.0);
   EXPECT_LT(EndTip(scenario_, r, p.params).z() - base_.z(), 1e-4);
   EXPECT_LT(r.goal_distance_m, scenario_.config().goal.threshold_m);
   std::printf("gear seat push: max penetration %.4f mm, total normal force %.2f N (gear %.3f kg)\n",
-              1e3 * r.max_penetration_m, NormalForce(sim.data()), gear_mass);
+              1e3 * r.max_penetration_m, TotalNormalForce(scenario_.model(), sim.data()), gear_mass);
 }
 
 TEST_F(GearPhysicsTest, PushedSidewaysAgainstTheShaftWith20N) {
@@ -103,8 +93,7 @@ TEST_F(GearPhysicsTest, PushedSidewaysAgainstTheShaftWith20N) {
   const Vector7 q = TipAt(scenario_, top_ + Eigen::Vector3d(0.0003, 0, -0.010));
   Particle p = ParticleAt(scenario_, q, scenario_.NominalParams());
   const mjModel& m = scenario_.model();
-  const size_t xfrc = 1 + m.nq + 3 * m.nv + m.na + m.nu;
-  p.state.mj[xfrc + 6 * scenario_.part_body() + 0] = 20.0;
+  testing::SetExternalForce(m, scenario_.part_body(), Eigen::Vector3d(20.0, 0, 0), &p);
   ParticleSimulator sim(scenario_);
   const PropagationResult r = sim.Simulate(p, MakeHold(q, 2.0, dt_));
   ASSERT_TRUE(r.stable());
@@ -135,7 +124,7 @@ TEST_F(GearPhysicsTest, GoalOnlyWhenTheGearIsOnTheShaft) {
   const PropagationResult blocked = sim.Simulate(Particle{InitialState(scenario_), off}, ref);
   ASSERT_TRUE(blocked.stable());
   EXPECT_NEAR(EndTip(scenario_, blocked, off).z(), top_.z(), 1e-3) << "the gear should rest on the shaft top";
-  EXPECT_GT(NormalForce(sim.data()), 4.0) << "it is pressed onto the shaft";
+  EXPECT_GT(TotalNormalForce(scenario_.model(), sim.data()), 4.0) << "it is pressed onto the shaft";
   EXPECT_GT(blocked.goal_distance_m, 0.013);
   EXPECT_TRUE(std::isnan(blocked.first_goal_time_s));
   EXPECT_LT(blocked.max_penetration_m, 1e-4);

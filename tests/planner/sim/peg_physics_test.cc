@@ -36,10 +36,7 @@ TEST_F(PegPhysicsTest, PushedIntoTheHoleBottomWith20N) {
   const Eigen::Vector3d bottom = top_ - Eigen::Vector3d(0, 0, 0.030);
   const Vector7 q = TipAt(scenario_, bottom + Eigen::Vector3d(0, 0, 0.0002));
   Particle p = ParticleAt(scenario_, q, scenario_.NominalParams());
-  // xfrc_applied of the peg body lives in the snapshot after time, qpos, 3 nv blocks, act, ctrl.
-  const mjModel& m = scenario_.model();
-  const size_t xfrc = 1 + m.nq + 3 * m.nv + m.na + m.nu;
-  p.state.mj[xfrc + 6 * scenario_.part_body() + 2] = -20.0;
+  testing::SetExternalForce(scenario_.model(), scenario_.part_body(), Eigen::Vector3d(0, 0, -20.0), &p);
 
   ParticleSimulator sim(scenario_);
   const PropagationResult r = sim.Simulate(p, MakeHold(q, 2.0, dt_));
@@ -47,13 +44,7 @@ TEST_F(PegPhysicsTest, PushedIntoTheHoleBottomWith20N) {
   EXPECT_LT(r.max_penetration_m, 1e-4);
   // At rest the bottom's normal forces carry the push plus the peg's weight (the controller's
   // spring adds what it loses to the 0.2 mm it is compressed by).
-  const mjData& d = sim.data();
-  double normal = 0.0;
-  for (int i = 0; i < d.ncon; ++i) {
-    mjtNum f[6];
-    mj_contactForce(&m, &d, i, f);
-    normal += f[0];
-  }
+  const double normal = testing::TotalNormalForce(scenario_.model(), sim.data());
   EXPECT_NEAR(normal, 20.0 + 0.1 * 9.81, 1.5);
   EXPECT_LT(EndTip(scenario_, r, p.params).z() - bottom.z(), 1e-4);
   std::printf("bottom push: max penetration %.4f mm, total normal force %.2f N\n", 1e3 * r.max_penetration_m, normal);
@@ -83,13 +74,7 @@ TEST_F(PegPhysicsTest, FourMillimetreOffsetRestsOnTheSurface) {
   EXPECT_GT(r.goal_distance_m, 0.018);
   EXPECT_TRUE(std::isnan(r.first_goal_time_s));
   EXPECT_LT(r.max_penetration_m, 1e-4);
-  const mjData& d = sim.data();
-  double normal = 0.0;
-  for (int i = 0; i < d.ncon; ++i) {
-    mjtNum f[6];
-    mj_contactForce(&scenario_.model(), &d, i, f);
-    normal += f[0];
-  }
+  const double normal = testing::TotalNormalForce(scenario_.model(), sim.data());
   EXPECT_GT(normal, 4.0) << "it is pressed onto the surface";
   // The same reference without the offset inserts: the offset is what blocks it.
   const PropagationResult centred = sim.Simulate(Particle{InitialState(scenario_), scenario_.NominalParams()}, ref);

@@ -15,6 +15,7 @@ using testing::EndTip;
 using testing::ParticleAt;
 using testing::SitePosition;
 using testing::TipAt;
+using testing::TotalNormalForce;
 
 class PuzzlePhysicsTest : public testing::MujocoTest {
  protected:
@@ -53,23 +54,11 @@ class PuzzlePhysicsTest : public testing::MujocoTest {
     return ref;
   }
 
-  double NormalForce(const mjData& d) const {
-    double normal = 0.0;
-    for (int i = 0; i < d.ncon; ++i) {
-      mjtNum f[6];
-      mj_contactForce(&scenario_.model(), &d, i, f);
-      normal += f[0];
-    }
-    return normal;
-  }
-
   // A particle at rest with the nominal tip at `tip`, an external force on the key, held 2 s.
   PropagationResult Push(const Eigen::Vector3d& tip, const Eigen::Vector3d& force_N, ParticleSimulator* sim) const {
     const Vector7 q = TipAt(scenario_, tip);
     Particle p = ParticleAt(scenario_, q, scenario_.NominalParams());
-    const mjModel& m = scenario_.model();
-    const size_t xfrc = 1 + m.nq + 3 * m.nv + m.na + m.nu;
-    for (int i = 0; i < 3; ++i) p.state.mj[xfrc + 6 * scenario_.part_body() + i] = force_N[i];
+    testing::SetExternalForce(scenario_.model(), scenario_.part_body(), force_N, &p);
     return sim->Simulate(p, MakeHold(q, 2.0, dt_));
   }
 };
@@ -120,11 +109,11 @@ TEST_F(PuzzlePhysicsTest, PushedOntoTheBottomOfBWith20N) {
   const PropagationResult r = Push(goal_ + Eigen::Vector3d(0, 0, 0.0002), Eigen::Vector3d(0, 0, -20.0), &sim);
   ASSERT_TRUE(r.stable());
   EXPECT_LT(r.max_penetration_m, 1e-4);
-  EXPECT_NEAR(NormalForce(sim.data()), 20.0 + 0.1 * 9.81, 1.5);
+  EXPECT_NEAR(TotalNormalForce(scenario_.model(), sim.data()), 20.0 + 0.1 * 9.81, 1.5);
   EXPECT_LT(EndTip(scenario_, r, scenario_.NominalParams()).z() - goal_.z(), 1e-4);
   EXPECT_LT(r.goal_distance_m, scenario_.config().goal.threshold_m);
   std::printf("puzzle bottom push: max penetration %.4f mm, total normal force %.2f N\n", 1e3 * r.max_penetration_m,
-              NormalForce(sim.data()));
+              TotalNormalForce(scenario_.model(), sim.data()));
 }
 
 TEST_F(PuzzlePhysicsTest, TheOverhangHoldsTheFootUnder20NUpward) {
@@ -137,9 +126,9 @@ TEST_F(PuzzlePhysicsTest, TheOverhangHoldsTheFootUnder20NUpward) {
   EXPECT_LT(r.max_penetration_m, 1e-4);
   const Eigen::Vector3d tip = EndTip(scenario_, r, scenario_.NominalParams());
   EXPECT_NEAR(tip.z() - floor_a_.z(), 0.002, 1e-4) << "the foot's top (8 mm) against the 10 mm channel's ceiling";
-  EXPECT_GT(NormalForce(sim.data()), 15.0);
+  EXPECT_GT(TotalNormalForce(scenario_.model(), sim.data()), 15.0);
   std::printf("puzzle overhang pull: max penetration %.4f mm, foot %.3f mm above the floor, normal force %.2f N\n",
-              1e3 * r.max_penetration_m, 1e3 * (tip.z() - floor_a_.z()), NormalForce(sim.data()));
+              1e3 * r.max_penetration_m, 1e3 * (tip.z() - floor_a_.z()), TotalNormalForce(scenario_.model(), sim.data()));
 }
 
 TEST_F(PuzzlePhysicsTest, GoalOnlyAfterAllThreeJoins) {
@@ -177,7 +166,7 @@ TEST_F(PuzzlePhysicsTest, GoalOnlyAfterAllThreeJoins) {
   const PropagationResult from_above = sim.Simulate(Particle{InitialState(scenario_), nominal}, ref);
   ASSERT_TRUE(from_above.stable());
   EXPECT_NEAR(EndTip(scenario_, from_above, nominal).z(), entry_.z(), 1e-3) << "the foot should rest on the top";
-  EXPECT_GT(NormalForce(sim.data()), 4.0);
+  EXPECT_GT(TotalNormalForce(scenario_.model(), sim.data()), 4.0);
   EXPECT_GT(from_above.goal_distance_m, 0.024);
   EXPECT_TRUE(std::isnan(from_above.first_goal_time_s));
   EXPECT_LT(from_above.max_penetration_m, 1e-4);
