@@ -32,6 +32,7 @@ rcap_test_suite(rcap_sim_tests LIBS rcap_sim EXES rcap-scenario SOURCES
 )
 
 rcap_test_suite(rcap_planner_tests LIBS rcap_planner EXES rcap-plan rcap-export SOURCES
+  planner/est/assembly_test.cc
   planner/est/planner_test.cc
   planner/est/peg_planning_test.cc
   planner/est/benchmark_planning_test.cc

@@ -1,11 +1,22 @@
 #include "planner/est/assembly.h"
 
+#include <cmath>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
 
 namespace rcap {
 namespace {
+
+// The entry plane of the progress ranking: the goal frame's xy plane at the entry height.
+void SetProgressEntry(const Scenario& s, PlannerConfig* config) {
+  const double h = s.config().sampler.progress_entry_height_m;
+  if (std::isnan(h)) return;
+  const Pose goal = SitePoseAt(s.model(), s.goal_site(), s.config().initial_q_rad);
+  config->progress_entry = true;
+  config->progress_entry_normal = goal.rotation.col(2);
+  config->progress_entry_point_m = goal.position_m + h * goal.rotation.col(2);
+}
 
 }  // namespace
 
@@ -65,11 +76,17 @@ bool CartesianControlSampler::Sample(const BeliefNode& from, RandomStream& rng, 
     }
   }
   if (c.search_bias > 0.0) {  // the search move's draws (only drawn when enabled)
-    Eigen::Vector2d lateral;
-    for (int i = 0; i < 2; ++i) lateral[i] = rng.Uniform(c.task_box_min_m[i], c.task_box_max_m[i]);
+    Eigen::Vector3d searched;
+    if (c.search_boxes_m.empty()) {
+      for (int i = 0; i < 2; ++i) searched[i] = rng.Uniform(c.task_box_min_m[i], c.task_box_max_m[i]);
+      searched[2] = c.search_height_m;
+    } else {
+      const SamplerConfig::Box& box = c.search_boxes_m[rng.Index(c.search_boxes_m.size())];
+      for (int i = 0; i < 3; ++i) searched[i] = rng.Uniform(box.min_m[i], box.max_m[i]);
+    }
     const double lo = c.goal_bias + c.local_bias;
     if (branch >= lo && branch < lo + c.search_bias) {
-      local = Eigen::Vector3d(lateral[0], lateral[1], c.search_height_m);
+      local = searched;
       rotvec.setZero();
     }
   }
@@ -138,6 +155,7 @@ std::unique_ptr<ExpansiveTreePlanner> MakeAssemblyPlanner(const Scenario& s, int
   config.progress_bias = s.config().sampler.progress_bias;
   config.progress_pool = s.config().sampler.progress_pool;
   config.progress_distance_m = s.config().sampler.progress_distance_m;
+  SetProgressEntry(s, &config);
   return std::make_unique<ExpansiveTreePlanner>(
       std::make_unique<CartesianControlSampler>(s), std::make_unique<ParticleStatePropagator>(s, threads),
       std::make_unique<AssemblyValidityChecker>(s.config().validity), std::make_unique<AssemblyGoal>(s.config().goal),
@@ -165,9 +183,13 @@ void ForEachParticleForward(const Scenario& s, const std::vector<Particle>& part
 BeliefNode MakeRootNode(const Scenario& s, const std::vector<ModelParams>& params) {
   BeliefNode root;
   root.particles = MakeParticles(s, params);
+  PlannerConfig entry;
+  SetProgressEntry(s, &entry);
   root.q_reference_rad = s.config().initial_q_rad;
   ForEachParticleForward(s, root.particles, [&](const mjData& d) {
-    root.mean_tip_m += Eigen::Map<const Eigen::Vector3d>(d.site_xpos + 3 * s.tip_site());
+    const Eigen::Vector3d tip = Eigen::Map<const Eigen::Vector3d>(d.site_xpos + 3 * s.tip_site());
+    root.mean_tip_m += tip;
+    root.entered_count += PastEntry(entry, tip);
     root.mean_goal_distance_m += s.GoalDistance(d);
     root.near_count += s.GoalDistance(d) < s.config().sampler.progress_distance_m;
   });

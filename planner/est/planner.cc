@@ -28,6 +28,10 @@ const char* StatusName(PlannerStatus s) {
   return "?";
 }
 
+bool PastEntry(const PlannerConfig& config, const Eigen::Vector3d& tip_m) {
+  return config.progress_entry && (tip_m - config.progress_entry_point_m).dot(config.progress_entry_normal) < 0.0;
+}
+
 GridNodeSelector::GridNodeSelector(double cell_m) : cell_m_(cell_m) {
   if (!(cell_m > 0.0)) throw std::invalid_argument("grid cell size must be positive");
 }
@@ -96,6 +100,7 @@ BeliefNode ExpansiveTreePlanner::MakeChild(int parent, const Control& u, Propaga
     child.particles[i].state = std::move(p.results[i].end_state);
     child.particles[i].params = from.particles[i].params;
     child.mean_tip_m += p.results[i].tip_position_m;
+    child.entered_count += PastEntry(config_, p.results[i].tip_position_m);
   }
   child.mean_tip_m /= static_cast<double>(from.particles.size());
   child.goal_fraction = goal_->Fraction(p.results);
@@ -136,6 +141,7 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
   auto better = [&](int a, int b) {
     const BeliefNode& na = nodes_[a];
     const BeliefNode& nb = nodes_[b];
+    if (na.entered_count != nb.entered_count) return na.entered_count > nb.entered_count;
     if (na.near_count != nb.near_count) return na.near_count > nb.near_count;
     if (na.goal_fraction != nb.goal_fraction) return na.goal_fraction > nb.goal_fraction;
     if (na.mean_goal_distance_m != nb.mean_goal_distance_m) return na.mean_goal_distance_m < nb.mean_goal_distance_m;

@@ -41,6 +41,7 @@ struct BeliefNode {
   double goal_fraction = 0.0;
   double mean_goal_distance_m = 0.0;  ///< mean dist(q) of the particles (progress ranking)
   int near_count = 0;                 ///< particles with dist(q) < PlannerConfig::progress_distance_m
+  int entered_count = 0;              ///< particles past PlannerConfig's entry plane (progress ranking)
   int depth = 0;
   double time_s = 0.0;
 };
@@ -163,9 +164,18 @@ struct PlannerConfig {
   /// the smallest mean dist(q). 0 disables (and draws nothing extra from the stream).
   double progress_bias = 0.0;
   int progress_pool = 10;
-  double progress_distance_m = 0.0;  ///< 0: the first key is unused
+  double progress_distance_m = 0.0;  ///< 0: this key is unused
+  /// An entry plane for the progress ranking, ahead of the keys above: the nodes with the most
+  /// particles whose tip is past the plane (on the side opposite its normal, e.g. below an entry
+  /// surface, through the first join of a multi-join task) rank first. Off (default): unused.
+  bool progress_entry = false;
+  Eigen::Vector3d progress_entry_point_m = Eigen::Vector3d::Zero();  ///< world frame
+  Eigen::Vector3d progress_entry_normal = Eigen::Vector3d::UnitZ();  ///< world frame, pointing back
   // With progress_bias > 0, the timeout plan's node breaks goal-fraction ties by this ranking too.
 };
+
+/// Whether a tip position is past the config's entry plane (false when the plane is off).
+bool PastEntry(const PlannerConfig& config, const Eigen::Vector3d& tip_m);
 
 /// Reports progress: (iterations, nodes, elapsed seconds). Called about once a second.
 using ProgressCallback = std::function<void(std::int64_t, std::int64_t, double)>;

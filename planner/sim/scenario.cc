@@ -33,8 +33,9 @@ const char* const kKeys[] = {
     "sampler.task_box_min_m", "sampler.task_box_max_m", "sampler.orientation_tolerance_rad",
     "sampler.duration_min_s", "sampler.duration_max_s", "sampler.max_tip_speed_m_per_s", "sampler.goal_bias",
     "sampler.plunge_depth_m", "sampler.grid_cell_m", "sampler.local_bias", "sampler.local_step_m",
-    "sampler.local_rotation_rad", "sampler.search_bias", "sampler.search_height_m", "sampler.progress_bias",
-    "sampler.progress_pool", "sampler.progress_distance_m",
+    "sampler.local_rotation_rad", "sampler.search_bias", "sampler.search_height_m", "sampler.search_boxes_m",
+    "sampler.progress_bias",
+    "sampler.progress_pool", "sampler.progress_distance_m", "sampler.progress_entry_height_m",
     "grasp_offset.x_min_m", "grasp_offset.x_max_m", "grasp_offset.y_min_m", "grasp_offset.y_max_m",
     "friction.nominal", "friction.plan_min", "friction.plan_max", "friction.eval_min", "friction.eval_max",
     "stiffness.nominal", "stiffness.plan_min", "stiffness.plan_max", "stiffness.eval_min", "stiffness.eval_max",
@@ -261,8 +262,32 @@ ScenarioConfig LoadScenarioConfig(const std::string& ini_path) {
   }
   sm.search_height_m = ini.Number("sampler.search_height_m", sm.search_height_m);
   ini.InRange("sampler.search_height_m", sm.search_height_m, -0.5, 0.5);
+  if (ini.Has("sampler.search_boxes_m")) {
+    const std::vector<double> v = ini.Numbers("sampler.search_boxes_m");
+    if (v.size() % 6 != 0) {
+      ini.Fail("sampler.search_boxes_m",
+               "expected boxes of 6 numbers (x y z min, x y z max), got " + std::to_string(v.size()) + " numbers");
+    }
+    for (std::size_t b = 0; b < v.size(); b += 6) {
+      SamplerConfig::Box box;
+      box.min_m = Eigen::Vector3d(v[b], v[b + 1], v[b + 2]);
+      box.max_m = Eigen::Vector3d(v[b + 3], v[b + 4], v[b + 5]);
+      for (int i = 0; i < 3; ++i) {
+        ini.InRange("sampler.search_boxes_m", box.min_m[i], -0.5, 0.5);
+        ini.InRange("sampler.search_boxes_m", box.max_m[i], -0.5, 0.5);
+        if (box.min_m[i] > box.max_m[i]) {
+          ini.Fail("sampler.search_boxes_m", "box " + std::to_string(b / 6 + 1) + ": min > max");
+        }
+      }
+      sm.search_boxes_m.push_back(box);
+    }
+  }
   sm.progress_distance_m = ini.Number("sampler.progress_distance_m", sm.progress_distance_m);
   ini.InRange("sampler.progress_distance_m", sm.progress_distance_m, 0.0, 1.0);
+  if (ini.Has("sampler.progress_entry_height_m")) {
+    sm.progress_entry_height_m = ini.Number("sampler.progress_entry_height_m", 0.0);
+    ini.InRange("sampler.progress_entry_height_m", sm.progress_entry_height_m, -0.5, 0.5);
+  }
   sm.grid_cell_m = ini.Number("sampler.grid_cell_m", sm.grid_cell_m);
   ini.InRange("sampler.grid_cell_m", sm.grid_cell_m, 1e-5, 1.0);
   sm.progress_bias = ini.Number("sampler.progress_bias", sm.progress_bias);

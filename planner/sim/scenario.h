@@ -3,6 +3,7 @@
 
 #include <optional>
 #include <stdexcept>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -76,6 +77,15 @@ struct SamplerConfig {
   /// while it slides), start orientation. 0 (default): off, and no extra draws.
   double search_bias = 0.0;
   double search_height_m = 0.0;
+  /// Search boxes (goal frame, m): when given, a search move picks one box uniformly and its
+  /// target uniformly in that box (start orientation), instead of search_height_m. One box per
+  /// stage of a multi-join task, e.g. pressed lightly on an entry surface, floating along a
+  /// channel, pressed into a corner over a hole. Each is min and max corners; empty: unused.
+  struct Box {
+    Eigen::Vector3d min_m = Eigen::Vector3d::Zero();
+    Eigen::Vector3d max_m = Eigen::Vector3d::Zero();
+  };
+  std::vector<Box> search_boxes_m;
   /// Cell size of the coarse grid over the particles' mean tip position (sampleWeighted).
   double grid_cell_m = 0.002;
   /// Probability that sampleWeighted picks, instead of a grid cell, one of the progress_pool
@@ -86,6 +96,10 @@ struct SamplerConfig {
   int progress_pool = 10;
   /// Progress ranking, first key: how many particles have dist(q) below this (m); 0: unused.
   double progress_distance_m = 0.0;
+  /// Progress ranking, a key ahead of progress_distance_m: how many particles' tips are below
+  /// this height in the goal frame (e.g. through an entry surface, the first of several joins).
+  /// NaN (default): unused.
+  double progress_entry_height_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct ScenarioConfig {

@@ -1,7 +1,9 @@
 // rcap-probe (dev tool): runs a scripted sequence of Cartesian tip targets on a fixed grid of 144
 // particles (grasp offsets -2..2 mm in x and y times friction 0.0625, 0.5, 1.5, 4) and prints, per
-// waypoint, how many are in the goal and below the entry surface, then the particles not in the goal.
-//   usage: rcap-probe [SCENARIO] [-v] < script     (TRACE="i j ..." prints those particles per waypoint)
+// waypoint, how many are in the goal and below the entry surface (BELOW=mm above the goal site,
+// default 19.8: PEG's rim), then the particles not in the goal.
+//   usage: rcap-probe [SCENARIO] [-v] < script     (TRACE="i j ..." prints those particles per waypoint;
+//   PARTICLES="ox oy mu, ..." (mm, mm, friction) replaces the grid)
 // Script lines: x y z (mm, goal-site frame) rx ry rz (rad, rotation vector applied to the start
 // orientation) duration (s); each is one rest-to-rest segment from the previous target.
 #include <cstdio>
@@ -24,8 +26,18 @@ int main(int argc, char** argv) {
   std::vector<double> offs = {-2, -1.2, -0.15, 0.15, 1.2, 2};
   std::vector<double> fric = {0.0625, 0.5, 1.5, 4};
   std::vector<ModelParams> params;
-  for (double ox : offs) for (double oy : offs) for (double f : fric) {
-    ModelParams p; p.offset_x_m = ox * 1e-3; p.offset_y_m = oy * 1e-3; p.friction = f; params.push_back(p);
+  if (const char* list = std::getenv("PARTICLES")) {  // "ox oy mu, ox oy mu, ..." (mm, mm, -)
+    std::string spec(list);
+    for (char& ch : spec) if (ch == ',') ch = ' ';
+    std::istringstream ps(spec);
+    double ox, oy, f;
+    while (ps >> ox >> oy >> f) {
+      ModelParams p; p.offset_x_m = ox * 1e-3; p.offset_y_m = oy * 1e-3; p.friction = f; params.push_back(p);
+    }
+  } else {
+    for (double ox : offs) for (double oy : offs) for (double f : fric) {
+      ModelParams p; p.offset_x_m = ox * 1e-3; p.offset_y_m = oy * 1e-3; p.friction = f; params.push_back(p);
+    }
   }
   std::vector<Particle> parts = MakeParticles(s, params);
   IkSolver ik(s.model(), s.tip_site());
@@ -38,6 +50,7 @@ int main(int argc, char** argv) {
   std::vector<int> trace;
   if (const char* t = std::getenv("TRACE")) { std::istringstream ts(t); int i; while (ts >> i) trace.push_back(i); }
   std::vector<PropagationResult> res;
+  const double below_mm = std::getenv("BELOW") ? std::atof(std::getenv("BELOW")) : 19.8;
   while (std::getline(std::cin, line)) {
     if (line.empty() || line[0] == '#') continue;
     std::istringstream in(line);
@@ -56,7 +69,7 @@ int main(int argc, char** argv) {
     for (size_t i = 0; i < parts.size(); ++i) {
       parts[i].state = res[i].end_state;
       // "below": the tip more than 0.2 mm under the PEG entry surface (20 mm above the goal site).
-      below += (goal.rotation.transpose() * (res[i].tip_position_m - goal.position_m)).z() < 0.0198;
+      below += (goal.rotation.transpose() * (res[i].tip_position_m - goal.position_m)).z() < below_mm * 1e-3;
       in_goal += res[i].stable() && s.config().goal.threshold_m > res[i].goal_distance_m;
       invalid += !res[i].stable() || res[i].peak_contact_force_N > s.config().validity.contact_force_max_N ||
                  res[i].max_penetration_m > s.config().validity.penetration_max_m || res[i].peak_torque_ratio > 1;

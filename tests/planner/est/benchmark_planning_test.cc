@@ -41,6 +41,33 @@ TEST_P(BenchmarkPlanningTest, EstSolvesAndItsPlanReplaysToThePlannersOutcome) {
 
 INSTANTIATE_TEST_SUITE_P(Scenarios, BenchmarkPlanningTest, ::testing::Values("gear", "elastic"));
 
+// The belief planners on PUZZLE (N = 3, MB-EST drawing log-uniformly, as in the demo): each solves
+// from a fixed seed within an iteration budget, and every particle's replay of the plan ends where the
+// planner's simulation did, more than gamma of them through all three joins.
+class PuzzleBeliefPlanningTest : public testing::MujocoTest, public ::testing::WithParamInterface<Method> {};
+
+TEST_P(PuzzleBeliefPlanningTest, SolvesAndEveryParticleReplaysToThePlannersOutcome) {
+  const Scenario s = LoadScenario("puzzle");
+  PlanRequest req = EstRequest(1500);
+  req.method = GetParam();
+  req.particles = 3;
+  req.scale = DrawScale::kLogUniform;
+  const PlannedTrajectory t = PlanTrajectory(s, req, 0);
+  ASSERT_EQ(t.result.status, PlannerStatus::kExactSolution) << MethodName(GetParam());
+  ASSERT_EQ(t.particles.size(), 3u);
+  ParticleSimulator sim(s);
+  int in_goal = 0;
+  for (std::size_t i = 0; i < t.particles.size(); ++i) {
+    const PropagationResult r = sim.Simulate(Particle{InitialState(s), t.particles[i]}, t.result.reference);
+    EXPECT_TRUE(BitwiseEqual(r.end_state, t.result.final_results[i].end_state)) << "particle " << i;
+    in_goal += r.goal_distance_m < s.config().goal.threshold_m;
+  }
+  EXPECT_GT(in_goal / 3.0, s.config().goal.gamma);
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, PuzzleBeliefPlanningTest, ::testing::Values(Method::kBest, Method::kMbest),
+                         [](const ::testing::TestParamInfo<Method>& i) { return std::string(MethodName(i.param)); });
+
 class PuzzlePlanningTest : public testing::MujocoTest {};
 
 TEST_F(PuzzlePlanningTest, ThePlanMakesTheThreeJoinsInOrder) {

@@ -150,6 +150,38 @@ TEST(PlannerTest, ProgressBiasExpandsTheMostAdvancedNodesAndStaysDeterministic) 
                std::invalid_argument);
 }
 
+TEST(PlannerTest, EntryPlaneCountsTheParticlesPastIt) {
+  PlannerConfig c;
+  c.progress_entry_point_m = Eigen::Vector3d(0.7, 0, 0);
+  c.progress_entry_normal = Eigen::Vector3d(-1, 0, 0);  // pointing back: "past" is x > 0.7
+  EXPECT_FALSE(PastEntry(c, Eigen::Vector3d(0.8, 0, 0))) << "the plane is off by default";
+  c.progress_entry = true;
+  EXPECT_TRUE(PastEntry(c, Eigen::Vector3d(0.8, 5, -5)));
+  EXPECT_FALSE(PastEntry(c, Eigen::Vector3d(0.6, 0, 0)));
+  EXPECT_FALSE(PastEntry(c, Eigen::Vector3d(0.7, 0, 0))) << "on the plane is not past it";
+  // In a search, every node counts its particles past the plane (the toy's two share a position).
+  ToyWorld w;
+  c.grid_cell_m = 0.1;
+  c.progress_bias = 0.5;
+  c.progress_pool = 3;
+  c.settle_time_s = 0.0;
+  GoalConfig goal;
+  goal.threshold_m = 1e-9;
+  goal.gamma = 0.5;
+  ExpansiveTreePlanner planner(std::make_unique<ToySampler>(), std::make_unique<ToyPropagator>(&w),
+                               std::make_unique<AssemblyValidityChecker>(ValidityConfig{}),
+                               std::make_unique<AssemblyGoal>(goal), c);
+  const PlannerResult r = planner.Solve(ToyRoot(), RandomStream(3, 1), [](std::int64_t it) { return it >= 20000; });
+  ASSERT_EQ(r.status, PlannerStatus::kExactSolution);
+  int past = 0;
+  for (const BeliefNode& n : planner.tree()) {
+    if (n.parent < 0) continue;
+    EXPECT_EQ(n.entered_count, n.mean_tip_m.x() > 0.7 ? 2 : 0) << "node at x = " << n.mean_tip_m.x();
+    past += n.entered_count > 0;
+  }
+  EXPECT_GT(past, 0);
+}
+
 TEST(PlannerTest, SettleHoldConfirmsTheGoalAndEndsThePlan) {
   ToyWorld world;
   const PlannerResult r =

@@ -171,6 +171,13 @@ const BadCase kBadCases[] = {
     {"stiffness_on_rigid", "[friction]", "[stiffness]\nnominal = 1\n[damping]\nnominal = 1\n[friction]",
      "stiffness.nominal", "is rigid"},
     {"duplicate", "gamma = 0.9", "gamma = 0.9\ngamma = 0.8", "goal.gamma", "more than once"},
+    {"search_box_count", "search_height_m = 0.0185", "search_boxes_m = 0 0 0 0.001 0.001",
+     "sampler.search_boxes_m", "expected boxes of 6 numbers (x y z min, x y z max), got 5 numbers"},
+    {"search_box_min_gt_max", "search_height_m = 0.0185",
+     "search_boxes_m = 0 0 0 0.001 0.001 0.001  0 0.002 0 0.001 0.001 0.001", "sampler.search_boxes_m",
+     "box 2: min > max"},
+    {"entry_height_range", "search_height_m = 0.0185", "progress_entry_height_m = 2", "sampler.progress_entry_height_m",
+     "must be in [-0.5, 0.5], got 2"},
 };
 
 TEST_F(ScenarioTest, BadFilesNameFileAndField) {

@@ -1,0 +1,99 @@
+// The assembly scenario's control sampler: search moves land in the scenario's search boxes, each
+// box about equally often, with the start orientation; the same stream gives the same controls.
+#include "planner/est/assembly.h"
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tests/support/peg_fixture.h"
+
+namespace rcap {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A copy of puzzle.ini with every search-move probability moved to the search boxes.
+std::string SearchOnlyPuzzle() {
+  const std::string dir = std::string(RCAP_TEST_DATA_DIR) + "/scenarios/puzzle";
+  std::ifstream in(dir + "/puzzle.ini");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const size_t at = text.find(from);
+    if (at == std::string::npos) throw std::runtime_error("'" + from + "' not in puzzle.ini");
+    text.replace(at, from.size(), to);
+  };
+  replace("mjcf = puzzle.xml", "mjcf = " + dir + "/puzzle.xml");
+  replace("goal_bias = 0.1", "goal_bias = 0");
+  replace("search_bias = 0.5", "search_bias = 1");
+  const fs::path out = fs::temp_directory_path() / "rcap_assembly_test_puzzle.ini";
+  std::ofstream(out) << text;
+  return out.string();
+}
+
+class AssemblySamplerTest : public testing::MujocoTest {};
+
+TEST_F(AssemblySamplerTest, SearchMovesLandInTheSearchBoxesEquallyOften) {
+  const Scenario s = LoadScenario(SearchOnlyPuzzle());
+  const std::vector<SamplerConfig::Box>& boxes = s.config().sampler.search_boxes_m;
+  ASSERT_EQ(boxes.size(), 5u);
+  const BeliefNode root = MakeRootNode(s, {ModelParams{}});
+  const Pose goal = SitePoseAt(s.model(), s.goal_site(), s.config().initial_q_rad);
+  CartesianControlSampler sampler(s), again(s);
+  RandomStream rng(11, 1), rng_again(11, 1);
+  std::vector<int> hits(boxes.size(), 0);
+  int sampled = 0;
+  const int n = 2000;
+  for (int k = 0; k < n; ++k) {
+    Control u, v;
+    const bool ok = sampler.Sample(root, rng, &u);
+    ASSERT_EQ(ok, again.Sample(root, rng_again, &v));
+    if (!ok) continue;
+    ++sampled;
+    EXPECT_EQ(u.target_position_m, v.target_position_m);
+    EXPECT_EQ(u.q_target_rad, v.q_target_rad);
+    EXPECT_FALSE(u.goal_biased);
+    EXPECT_EQ(u.target_rotation_vector, Eigen::Vector3d::Zero());
+    const Eigen::Vector3d local = goal.rotation.transpose() * (u.target_position_m - goal.position_m);
+    int in = -1;
+    for (size_t b = 0; b < boxes.size(); ++b) {
+      const bool inside = (local.array() >= boxes[b].min_m.array() - 1e-12).all() &&
+                          (local.array() <= boxes[b].max_m.array() + 1e-12).all();
+      if (inside) {
+        EXPECT_EQ(in, -1) << "the shipped boxes do not overlap";
+        in = static_cast<int>(b);
+      }
+    }
+    ASSERT_GE(in, 0) << "target " << local.transpose() << " is in no search box";
+    ++hits[in];
+  }
+  EXPECT_GT(sampled, n * 9 / 10) << "IK solves the puzzle's search targets from b0";
+  // Uniform over 5 boxes: 0.2 each, binomial sd ~0.009 at n = 2000.
+  for (size_t b = 0; b < boxes.size(); ++b) {
+    EXPECT_NEAR(static_cast<double>(hits[b]) / sampled, 0.2, 0.04) << "box " << b + 1;
+  }
+}
+
+TEST_F(AssemblySamplerTest, EntryPlaneOfThePuzzleIsAboveTheChannelAndBelowTheTopSurface) {
+  const Scenario s = LoadScenario("puzzle");
+  const BeliefNode root = MakeRootNode(s, {ModelParams{}, ModelParams{}});
+  EXPECT_EQ(root.entered_count, 0) << "b0 holds the key above entry A";
+  // The plane, tested with points on entry A's axis: the top surface (26 mm above the goal site) is
+  // not past it, the channel (16 mm) is.
+  PlannerConfig c;
+  c.progress_entry = true;
+  const Pose goal = SitePoseAt(s.model(), s.goal_site(), s.config().initial_q_rad);
+  c.progress_entry_normal = goal.rotation.col(2);
+  c.progress_entry_point_m = goal.position_m + s.config().sampler.progress_entry_height_m * goal.rotation.col(2);
+  const Eigen::Vector3d entry = testing::SitePosition(s, "entry_top");
+  EXPECT_FALSE(PastEntry(c, entry));
+  EXPECT_TRUE(PastEntry(c, entry - Eigen::Vector3d(0, 0, 0.002)));
+  EXPECT_TRUE(PastEntry(c, testing::SitePosition(s, "channel_a")));
+}
+
+}  // namespace
+}  // namespace rcap
