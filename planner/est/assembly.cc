@@ -84,10 +84,14 @@ bool CartesianControlSampler::Sample(const BeliefNode& from, RandomStream& rng, 
       const SamplerConfig::Box& box = c.search_boxes_m[rng.Index(c.search_boxes_m.size())];
       for (int i = 0; i < 3; ++i) searched[i] = rng.Uniform(box.min_m[i], box.max_m[i]);
     }
+    Eigen::Vector3d tilt = Eigen::Vector3d::Zero();
+    if (c.search_tilt_rad > 0.0) {
+      for (int i = 0; i < 2; ++i) tilt[i] = rng.Uniform(-c.search_tilt_rad, c.search_tilt_rad);
+    }
     const double lo = c.goal_bias + c.local_bias;
     if (branch >= lo && branch < lo + c.search_bias) {
       local = searched;
-      rotvec.setZero();
+      rotvec = goal_rotation_ * tilt;  // about the goal frame's axes, as a world rotation vector
     }
   }
   if (plunge) {

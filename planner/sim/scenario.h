@@ -86,6 +86,10 @@ struct SamplerConfig {
     Eigen::Vector3d max_m = Eigen::Vector3d::Zero();
   };
   std::vector<Box> search_boxes_m;
+  /// Search moves tilt the part: the start orientation turned about the goal frame's x and y axes
+  /// by angles uniform in +-this (rad), so an edge or corner leads into an opening. 0 (default):
+  /// upright, and no extra draws.
+  double search_tilt_rad = 0.0;
   /// Cell size of the coarse grid over the particles' mean tip position (sampleWeighted).
   double grid_cell_m = 0.002;
   /// Probability that sampleWeighted picks, instead of a grid cell, one of the progress_pool

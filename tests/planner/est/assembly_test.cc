@@ -6,8 +6,10 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "tests/support/peg_fixture.h"
@@ -17,22 +19,31 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A copy of puzzle.ini with every search-move probability moved to the search boxes.
-std::string SearchOnlyPuzzle() {
-  const std::string dir = std::string(RCAP_TEST_DATA_DIR) + "/scenarios/puzzle";
-  std::ifstream in(dir + "/puzzle.ini");
-  std::string text((std::istreambuf_iterator<char>(in)), {});
+// A copy of a shipped scenario INI with its MJCF path made absolute, lines starting with `drop`
+// removed, and each `from` replaced by its `to`.
+std::string Variant(const std::string& name, const std::vector<std::pair<std::string, std::string>>& edits,
+                    const std::string& drop = "") {
+  const std::string dir = std::string(RCAP_TEST_DATA_DIR) + "/scenarios/" + name;
+  std::ifstream in(dir + "/" + name + ".ini");
+  std::string text, line;
+  while (std::getline(in, line)) {
+    if (drop.empty() || line.rfind(drop, 0) != 0) text += line + "\n";
+  }
   auto replace = [&](const std::string& from, const std::string& to) {
     const size_t at = text.find(from);
-    if (at == std::string::npos) throw std::runtime_error("'" + from + "' not in puzzle.ini");
+    if (at == std::string::npos) throw std::runtime_error("'" + from + "' not in " + name + ".ini");
     text.replace(at, from.size(), to);
   };
-  replace("mjcf = puzzle.xml", "mjcf = " + dir + "/puzzle.xml");
-  replace("goal_bias = 0.1", "goal_bias = 0");
-  replace("search_bias = 0.5", "search_bias = 1");
-  const fs::path out = fs::temp_directory_path() / "rcap_assembly_test_puzzle.ini";
+  replace("mjcf = " + name + ".xml", "mjcf = " + dir + "/" + name + ".xml");
+  for (const auto& [from, to] : edits) replace(from, to);
+  const fs::path out = fs::temp_directory_path() / ("rcap_assembly_test_" + name + ".ini");
   std::ofstream(out) << text;
   return out.string();
+}
+
+// puzzle.ini with every search-move probability moved to the search boxes.
+std::string SearchOnlyPuzzle() {
+  return Variant("puzzle", {{"goal_bias = 0.1", "goal_bias = 0"}, {"search_bias = 0.5", "search_bias = 1"}});
 }
 
 class AssemblySamplerTest : public testing::MujocoTest {};
@@ -76,6 +87,41 @@ TEST_F(AssemblySamplerTest, SearchMovesLandInTheSearchBoxesEquallyOften) {
   for (size_t b = 0; b < boxes.size(); ++b) {
     EXPECT_NEAR(static_cast<double>(hits[b]) / sampled, 0.2, 0.04) << "box " << b + 1;
   }
+}
+
+TEST_F(AssemblySamplerTest, TiltedSearchMovesTurnThePartAboutTheGoalFramesHorizontalAxes) {
+  const double tilt = 0.08;
+  const Scenario s = LoadScenario(
+      Variant("peg",
+              {{"goal_bias = 0.1", "goal_bias = 0"}, {"search_bias = 0.3", "search_bias = 1\nsearch_tilt_rad = 0.08"}},
+              "search_tilt_rad"));
+  const SamplerConfig& c = s.config().sampler;
+  ASSERT_EQ(c.search_tilt_rad, tilt);
+  const BeliefNode root = MakeRootNode(s, {ModelParams{}});
+  const Pose goal = SitePoseAt(s.model(), s.goal_site(), s.config().initial_q_rad);
+  IkSolver ik(s.model(), s.tip_site());
+  const Eigen::Matrix3d start = ik.Forward(s.config().initial_q_rad).rotation;
+  CartesianControlSampler sampler(s);
+  RandomStream rng(5, 1);
+  Eigen::Vector2d largest = Eigen::Vector2d::Zero();
+  int sampled = 0;
+  for (int k = 0; k < 500; ++k) {
+    Control u;
+    if (!sampler.Sample(root, rng, &u)) continue;
+    ++sampled;
+    const Eigen::Vector3d local = goal.rotation.transpose() * (u.target_position_m - goal.position_m);
+    EXPECT_NEAR(local.z(), c.search_height_m, 1e-12);
+    const Eigen::Vector3d about_goal_axes = goal.rotation.transpose() * u.target_rotation_vector;
+    EXPECT_LE(about_goal_axes.head<2>().cwiseAbs().maxCoeff(), tilt + 1e-12);
+    EXPECT_NEAR(about_goal_axes.z(), 0.0, 1e-12);
+    largest = largest.cwiseMax(about_goal_axes.head<2>().cwiseAbs());
+    // The joint target holds the tilted orientation (IK converged to it).
+    const double angle = u.target_rotation_vector.norm();
+    const Eigen::Matrix3d wanted = Eigen::AngleAxisd(angle, u.target_rotation_vector / angle).toRotationMatrix() * start;
+    EXPECT_LT(RotationError(wanted, ik.Forward(u.q_target_rad).rotation).norm(), 1e-4);
+  }
+  EXPECT_GT(sampled, 450);
+  EXPECT_GT(largest.minCoeff(), 0.9 * tilt) << "tilts spread over the whole range about both axes";
 }
 
 TEST_F(AssemblySamplerTest, EntryPlaneOfThePuzzleIsAboveTheChannelAndBelowTheTopSurface) {
