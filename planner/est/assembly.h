@@ -34,8 +34,9 @@ std::vector<ModelParams> MethodParticles(const Scenario& s, const PlanRequest& r
 
 /// sampleControl: a random Cartesian tip target (uniform in the scenario's task box, in the goal
 /// frame; orientation within the tolerance of the start orientation; with probability goal_bias a
-/// plunge on the goal axis), IK from the node's reference, a duration uniform in the interval and at
-/// least distance / max tip speed.
+/// plunge on the goal axis, local_bias a local move, search_bias a search move at the search height
+/// or in a search box, tilted by up to search_tilt_rad: SamplerConfig), IK from the node's reference,
+/// a duration uniform in the interval and at least distance / max tip speed.
 class CartesianControlSampler final : public ControlSampler {
  public:
   explicit CartesianControlSampler(const Scenario& s);
