@@ -34,9 +34,8 @@ const char* const kKeys[] = {
     "sampler.duration_min_s", "sampler.duration_max_s", "sampler.max_tip_speed_m_per_s", "sampler.goal_bias",
     "sampler.plunge_depth_m", "sampler.grid_cell_m", "sampler.local_bias", "sampler.local_step_m",
     "sampler.local_rotation_rad", "sampler.search_bias", "sampler.search_height_m", "sampler.search_boxes_m",
-    "sampler.search_tilt_rad",
-    "sampler.progress_bias",
-    "sampler.progress_pool", "sampler.progress_distance_m", "sampler.progress_entry_height_m",
+    "sampler.search_tilt_rad", "sampler.progress_bias", "sampler.progress_pool", "sampler.progress_distance_m",
+    "sampler.progress_entry_height_m",
     "grasp_offset.x_min_m", "grasp_offset.x_max_m", "grasp_offset.y_min_m", "grasp_offset.y_max_m",
     "friction.nominal", "friction.plan_min", "friction.plan_max", "friction.eval_min", "friction.eval_max",
     "stiffness.nominal", "stiffness.plan_min", "stiffness.plan_max", "stiffness.eval_min", "stiffness.eval_max",
@@ -262,9 +261,9 @@ ScenarioConfig LoadScenarioConfig(const std::string& ini_path) {
     ini.Fail("sampler.search_bias", "goal_bias + local_bias + search_bias > 1");
   }
   sm.search_height_m = ini.Number("sampler.search_height_m", sm.search_height_m);
+  ini.InRange("sampler.search_height_m", sm.search_height_m, -0.5, 0.5);
   sm.search_tilt_rad = ini.Number("sampler.search_tilt_rad", sm.search_tilt_rad);
   ini.InRange("sampler.search_tilt_rad", sm.search_tilt_rad, 0.0, 0.5);
-  ini.InRange("sampler.search_height_m", sm.search_height_m, -0.5, 0.5);
   if (ini.Has("sampler.search_boxes_m")) {
     const std::vector<double> v = ini.Numbers("sampler.search_boxes_m");
     if (v.size() % 6 != 0) {

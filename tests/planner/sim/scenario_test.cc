@@ -176,6 +176,8 @@ const BadCase kBadCases[] = {
     {"search_box_min_gt_max", "search_height_m = 0.0185",
      "search_boxes_m = 0 0 0 0.001 0.001 0.001  0 0.002 0 0.001 0.001 0.001", "sampler.search_boxes_m",
      "box 2: min > max"},
+    {"search_tilt_range", "search_tilt_rad = 0.06", "search_tilt_rad = 0.7", "sampler.search_tilt_rad",
+     "must be in [0, 0.5], got 0.7"},
     {"entry_height_range", "search_height_m = 0.0185", "progress_entry_height_m = 2", "sampler.progress_entry_height_m",
      "must be in [-0.5, 0.5], got 2"},
 };
