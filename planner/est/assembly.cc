@@ -6,19 +6,6 @@
 #include <Eigen/Geometry>
 
 namespace rcap {
-namespace {
-
-// The entry plane of the progress ranking: the goal frame's xy plane at the entry height.
-void SetProgressEntry(const Scenario& s, PlannerConfig* config) {
-  const double h = s.config().sampler.progress_entry_height_m;
-  if (std::isnan(h)) return;
-  const Pose goal = SitePoseAt(s.model(), s.goal_site(), s.config().initial_q_rad);
-  config->progress_entry = true;
-  config->progress_entry_normal = goal.rotation.col(2);
-  config->progress_entry_point_m = goal.position_m + h * goal.rotation.col(2);
-}
-
-}  // namespace
 
 const char* MethodName(Method m) {
   switch (m) {
@@ -152,14 +139,25 @@ double AssemblyGoal::Fraction(const std::vector<PropagationResult>& results) con
   return static_cast<double>(in) / static_cast<double>(results.size());
 }
 
-std::unique_ptr<ExpansiveTreePlanner> MakeAssemblyPlanner(const Scenario& s, int threads) {
+PlannerConfig AssemblyPlannerConfig(const Scenario& s) {
+  const SamplerConfig& sm = s.config().sampler;
   PlannerConfig config;
-  config.grid_cell_m = s.config().sampler.grid_cell_m;
+  config.grid_cell_m = sm.grid_cell_m;
   config.settle_time_s = s.config().goal.settle_time_s;
-  config.progress_bias = s.config().sampler.progress_bias;
-  config.progress_pool = s.config().sampler.progress_pool;
-  config.progress_distance_m = s.config().sampler.progress_distance_m;
-  SetProgressEntry(s, &config);
+  config.progress_bias = sm.progress_bias;
+  config.progress_pool = sm.progress_pool;
+  config.progress_distance_m = sm.progress_distance_m;
+  if (!std::isnan(sm.progress_entry_height_m)) {  // the goal frame's xy plane at the entry height
+    const Pose goal = SitePoseAt(s.model(), s.goal_site(), s.config().initial_q_rad);
+    config.progress_entry = true;
+    config.progress_entry_normal = goal.rotation.col(2);
+    config.progress_entry_point_m = goal.position_m + sm.progress_entry_height_m * goal.rotation.col(2);
+  }
+  return config;
+}
+
+std::unique_ptr<ExpansiveTreePlanner> MakeAssemblyPlanner(const Scenario& s, int threads) {
+  const PlannerConfig config = AssemblyPlannerConfig(s);
   return std::make_unique<ExpansiveTreePlanner>(
       std::make_unique<CartesianControlSampler>(s), std::make_unique<ParticleStatePropagator>(s, threads),
       std::make_unique<AssemblyValidityChecker>(s.config().validity), std::make_unique<AssemblyGoal>(s.config().goal),
@@ -187,18 +185,14 @@ void ForEachParticleForward(const Scenario& s, const std::vector<Particle>& part
 BeliefNode MakeRootNode(const Scenario& s, const std::vector<ModelParams>& params) {
   BeliefNode root;
   root.particles = MakeParticles(s, params);
-  PlannerConfig entry;
-  SetProgressEntry(s, &entry);
   root.q_reference_rad = s.config().initial_q_rad;
+  std::vector<Eigen::Vector3d> tips;
+  std::vector<double> distances;
   ForEachParticleForward(s, root.particles, [&](const mjData& d) {
-    const Eigen::Vector3d tip = Eigen::Map<const Eigen::Vector3d>(d.site_xpos + 3 * s.tip_site());
-    root.mean_tip_m += tip;
-    root.entered_count += PastEntry(entry, tip);
-    root.mean_goal_distance_m += s.GoalDistance(d);
-    root.near_count += s.GoalDistance(d) < s.config().sampler.progress_distance_m;
+    tips.emplace_back(Eigen::Map<const Eigen::Vector3d>(d.site_xpos + 3 * s.tip_site()));
+    distances.push_back(s.GoalDistance(d));
   });
-  root.mean_tip_m /= static_cast<double>(root.particles.size());
-  root.mean_goal_distance_m /= static_cast<double>(root.particles.size());
+  SummarizeParticles(AssemblyPlannerConfig(s), tips, distances, &root);
   return root;
 }
 

@@ -87,6 +87,10 @@ class AssemblyGoal final : public Goal {
   GoalConfig config_;
 };
 
+/// The search settings of a scenario: grid, settle hold, progress bias and ranking keys (the entry
+/// plane in world coordinates).
+PlannerConfig AssemblyPlannerConfig(const Scenario& s);
+
 /// The planner for a scenario, wired with the components above.
 std::unique_ptr<ExpansiveTreePlanner> MakeAssemblyPlanner(const Scenario& s, int threads);
 

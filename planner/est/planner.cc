@@ -32,6 +32,26 @@ bool PastEntry(const PlannerConfig& config, const Eigen::Vector3d& tip_m) {
   return config.progress_entry && (tip_m - config.progress_entry_point_m).dot(config.progress_entry_normal) < 0.0;
 }
 
+void SummarizeParticles(const PlannerConfig& config, const std::vector<Eigen::Vector3d>& tips_m,
+                        const std::vector<double>& goal_distances_m, BeliefNode* node) {
+  if (tips_m.empty() || tips_m.size() != goal_distances_m.size()) {
+    throw std::invalid_argument("SummarizeParticles: one tip and one goal distance per particle");
+  }
+  node->mean_tip_m.setZero();
+  node->mean_goal_distance_m = 0.0;
+  node->entered_count = 0;
+  node->near_count = 0;
+  for (std::size_t i = 0; i < tips_m.size(); ++i) {
+    node->mean_tip_m += tips_m[i];
+    node->entered_count += PastEntry(config, tips_m[i]);
+    node->mean_goal_distance_m += goal_distances_m[i];
+    node->near_count += goal_distances_m[i] < config.progress_distance_m;
+  }
+  const double n = static_cast<double>(tips_m.size());
+  node->mean_tip_m /= n;
+  node->mean_goal_distance_m /= n;
+}
+
 GridNodeSelector::GridNodeSelector(double cell_m) : cell_m_(cell_m) {
   if (!(cell_m > 0.0)) throw std::invalid_argument("grid cell size must be positive");
 }
@@ -95,21 +115,16 @@ BeliefNode ExpansiveTreePlanner::MakeChild(int parent, const Control& u, Propaga
   child.depth = from.depth + 1;
   child.time_s = from.time_s + p.reference.duration_s();
   child.particles.resize(from.particles.size());
-  child.mean_tip_m.setZero();
+  std::vector<Eigen::Vector3d> tips(from.particles.size());
+  std::vector<double> distances(from.particles.size());
   for (size_t i = 0; i < from.particles.size(); ++i) {
     child.particles[i].state = std::move(p.results[i].end_state);
     child.particles[i].params = from.particles[i].params;
-    child.mean_tip_m += p.results[i].tip_position_m;
-    child.entered_count += PastEntry(config_, p.results[i].tip_position_m);
+    tips[i] = p.results[i].tip_position_m;
+    distances[i] = p.results[i].goal_distance_m;
   }
-  child.mean_tip_m /= static_cast<double>(from.particles.size());
+  SummarizeParticles(config_, tips, distances, &child);
   child.goal_fraction = goal_->Fraction(p.results);
-  child.mean_goal_distance_m = 0.0;
-  for (const PropagationResult& r : p.results) {
-    child.mean_goal_distance_m += r.goal_distance_m;
-    child.near_count += r.goal_distance_m < config_.progress_distance_m;
-  }
-  child.mean_goal_distance_m /= static_cast<double>(p.results.size());
   return child;
 }
 

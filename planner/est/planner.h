@@ -177,6 +177,11 @@ struct PlannerConfig {
 /// Whether a tip position is past the config's entry plane (false when the plane is off).
 bool PastEntry(const PlannerConfig& config, const Eigen::Vector3d& tip_m);
 
+/// Sets a node's mean tip position and its progress keys (entered_count, near_count,
+/// mean_goal_distance_m) from its particles' tip positions and dist(q), in particle order.
+void SummarizeParticles(const PlannerConfig& config, const std::vector<Eigen::Vector3d>& tips_m,
+                        const std::vector<double>& goal_distances_m, BeliefNode* node);
+
 /// Reports progress: (iterations, nodes, elapsed seconds). Called about once a second.
 using ProgressCallback = std::function<void(std::int64_t, std::int64_t, double)>;
 

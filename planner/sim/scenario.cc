@@ -287,7 +287,7 @@ ScenarioConfig LoadScenarioConfig(const std::string& ini_path) {
   sm.progress_distance_m = ini.Number("sampler.progress_distance_m", sm.progress_distance_m);
   ini.InRange("sampler.progress_distance_m", sm.progress_distance_m, 0.0, 1.0);
   if (ini.Has("sampler.progress_entry_height_m")) {
-    sm.progress_entry_height_m = ini.Number("sampler.progress_entry_height_m", 0.0);
+    sm.progress_entry_height_m = ini.Number("sampler.progress_entry_height_m");
     ini.InRange("sampler.progress_entry_height_m", sm.progress_entry_height_m, -0.5, 0.5);
   }
   sm.grid_cell_m = ini.Number("sampler.grid_cell_m", sm.grid_cell_m);

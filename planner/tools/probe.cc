@@ -26,18 +26,17 @@ int main(int argc, char** argv) {
   std::vector<double> offs = {-2, -1.2, -0.15, 0.15, 1.2, 2};
   std::vector<double> fric = {0.0625, 0.5, 1.5, 4};
   std::vector<ModelParams> params;
+  auto add = [&](double ox_mm, double oy_mm, double mu) {
+    ModelParams p; p.offset_x_m = ox_mm * 1e-3; p.offset_y_m = oy_mm * 1e-3; p.friction = mu; params.push_back(p);
+  };
   if (const char* list = std::getenv("PARTICLES")) {  // "ox oy mu, ox oy mu, ..." (mm, mm, -)
     std::string spec(list);
     for (char& ch : spec) if (ch == ',') ch = ' ';
     std::istringstream ps(spec);
     double ox, oy, f;
-    while (ps >> ox >> oy >> f) {
-      ModelParams p; p.offset_x_m = ox * 1e-3; p.offset_y_m = oy * 1e-3; p.friction = f; params.push_back(p);
-    }
+    while (ps >> ox >> oy >> f) add(ox, oy, f);
   } else {
-    for (double ox : offs) for (double oy : offs) for (double f : fric) {
-      ModelParams p; p.offset_x_m = ox * 1e-3; p.offset_y_m = oy * 1e-3; p.friction = f; params.push_back(p);
-    }
+    for (double ox : offs) for (double oy : offs) for (double f : fric) add(ox, oy, f);
   }
   std::vector<Particle> parts = MakeParticles(s, params);
   IkSolver ik(s.model(), s.tip_site());
@@ -68,7 +67,7 @@ int main(int argc, char** argv) {
     int in_goal = 0, invalid = 0, below = 0;
     for (size_t i = 0; i < parts.size(); ++i) {
       parts[i].state = res[i].end_state;
-      // "below": the tip more than 0.2 mm under the PEG entry surface (20 mm above the goal site).
+      // "below": the tip lower than BELOW mm above the goal site (default: 0.2 mm under PEG's rim).
       below += (goal.rotation.transpose() * (res[i].tip_position_m - goal.position_m)).z() < below_mm * 1e-3;
       in_goal += res[i].stable() && s.config().goal.threshold_m > res[i].goal_distance_m;
       invalid += !res[i].stable() || res[i].peak_contact_force_N > s.config().validity.contact_force_max_N ||

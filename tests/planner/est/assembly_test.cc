@@ -128,13 +128,10 @@ TEST_F(AssemblySamplerTest, EntryPlaneOfThePuzzleIsAboveTheChannelAndBelowTheTop
   const Scenario s = LoadScenario("puzzle");
   const BeliefNode root = MakeRootNode(s, {ModelParams{}, ModelParams{}});
   EXPECT_EQ(root.entered_count, 0) << "b0 holds the key above entry A";
-  // The plane, tested with points on entry A's axis: the top surface (26 mm above the goal site) is
-  // not past it, the channel (16 mm) is.
-  PlannerConfig c;
-  c.progress_entry = true;
-  const Pose goal = SitePoseAt(s.model(), s.goal_site(), s.config().initial_q_rad);
-  c.progress_entry_normal = goal.rotation.col(2);
-  c.progress_entry_point_m = goal.position_m + s.config().sampler.progress_entry_height_m * goal.rotation.col(2);
+  // The planner's plane, tested with points on entry A's axis: the top surface (26 mm above the goal
+  // site) is not past it, the channel (16 mm) is.
+  const PlannerConfig c = AssemblyPlannerConfig(s);
+  ASSERT_TRUE(c.progress_entry);
   const Eigen::Vector3d entry = testing::SitePosition(s, "entry_top");
   EXPECT_FALSE(PastEntry(c, entry));
   EXPECT_TRUE(PastEntry(c, entry - Eigen::Vector3d(0, 0, 0.002)));

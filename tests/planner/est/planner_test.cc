@@ -182,6 +182,22 @@ TEST(PlannerTest, EntryPlaneCountsTheParticlesPastIt) {
   EXPECT_GT(past, 0);
 }
 
+TEST(PlannerTest, SummarizeParticlesAveragesAndCountsTheProgressKeys) {
+  PlannerConfig c;
+  c.progress_distance_m = 0.01;
+  c.progress_entry = true;
+  c.progress_entry_point_m = Eigen::Vector3d(0, 0, 0.02);  // past: below z = 0.02
+  BeliefNode n;
+  n.near_count = 7;  // overwritten, not accumulated
+  SummarizeParticles(c, {Eigen::Vector3d(0, 0, 0.03), Eigen::Vector3d(0.002, 0, 0.01), Eigen::Vector3d(0.004, 0, 0.0)},
+                     {0.03, 0.009, 0.0}, &n);
+  EXPECT_NEAR((n.mean_tip_m - Eigen::Vector3d(0.002, 0, 0.04 / 3)).norm(), 0.0, 1e-15);
+  EXPECT_NEAR(n.mean_goal_distance_m, 0.013, 1e-15);
+  EXPECT_EQ(n.near_count, 2);
+  EXPECT_EQ(n.entered_count, 2);
+  EXPECT_THROW(SummarizeParticles(c, {Eigen::Vector3d::Zero()}, {}, &n), std::invalid_argument);
+}
+
 TEST(PlannerTest, SettleHoldConfirmsTheGoalAndEndsThePlan) {
   ToyWorld world;
   const PlannerResult r =
