@@ -1,5 +1,6 @@
 #include "planner/est/assembly.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -81,6 +82,17 @@ bool CartesianControlSampler::Sample(const BeliefNode& from, RandomStream& rng, 
       rotvec = goal_rotation_ * tilt;  // about the goal frame's axes, as a world rotation vector
     }
   }
+  if (c.align_bias > 0.0) {  // the aligned move's draws (only drawn when enabled)
+    const double pick = rng.Uniform01();
+    Eigen::Vector2d jitter;
+    for (int i = 0; i < 2; ++i) jitter[i] = rng.Uniform(-c.align_jitter_m, c.align_jitter_m);
+    // The first align_bias share of the search branch is aimed, at endgame nodes.
+    const double lo = c.goal_bias + c.local_bias;
+    if (branch >= lo && branch < lo + c.align_bias * c.search_bias) {
+      Eigen::Vector3d aligned;
+      if (AlignedTarget(from, pick, jitter, &aligned)) local = aligned;
+    }
+  }
   if (plunge) {
     local = Eigen::Vector3d(0, 0, -c.plunge_depth_m);
     rotvec.setZero();
@@ -99,6 +111,28 @@ bool CartesianControlSampler::Sample(const BeliefNode& from, RandomStream& rng, 
   u->q_target_rad = ik.q;
   const double distance = (ik_.Forward(from.q_reference_rad).position_m - target.position_m).norm();
   u->duration_s = std::max(duration, distance / c.max_tip_speed_m_per_s);
+  return true;
+}
+
+bool CartesianControlSampler::AlignedTarget(const BeliefNode& from, double pick, const Eigen::Vector2d& jitter_m,
+                                            Eigen::Vector3d* local) {
+  const SamplerConfig& c = scenario_.config().sampler;
+  const double threshold = scenario_.config().goal.threshold_m;
+  std::vector<int> out;  // the particles not in the goal
+  for (std::size_t i = 0; i < from.goal_distances_m.size(); ++i) {
+    if (!(from.goal_distances_m[i] < threshold)) out.push_back(static_cast<int>(i));
+  }
+  if (out.empty() || static_cast<int>(out.size()) > c.align_max_outside ||
+      from.tips_m.size() != from.goal_distances_m.size()) {
+    return false;
+  }
+  const int k = out[std::min(out.size() - 1, static_cast<std::size_t>(pick * static_cast<double>(out.size())))];
+  const Eigen::Vector3d tip = goal_rotation_.transpose() * (from.tips_m[k] - goal_position_m_);
+  const Eigen::Vector3d here = goal_rotation_.transpose() * (ik_.Forward(from.q_reference_rad).position_m - goal_position_m_);
+  for (int i = 0; i < 2; ++i) {
+    (*local)[i] = std::clamp(here[i] - tip[i] + jitter_m[i], c.task_box_min_m[i], c.task_box_max_m[i]);
+  }
+  (*local)[2] = c.search_height_m;
   return true;
 }
 

@@ -43,6 +43,10 @@ class CartesianControlSampler final : public ControlSampler {
   bool Sample(const BeliefNode& from, RandomStream& rng, Control* u) override;
 
  private:
+  // The aligned move's goal-frame target for `from` (SamplerConfig::align_bias), `pick` in [0, 1)
+  // choosing the particle; false when every particle is in the goal.
+  bool AlignedTarget(const BeliefNode& from, double pick, const Eigen::Vector2d& jitter_m, Eigen::Vector3d* local);
+
   const Scenario& scenario_;
   IkSolver ik_;
   Eigen::Vector3d goal_position_m_;

@@ -50,6 +50,8 @@ void SummarizeParticles(const PlannerConfig& config, const std::vector<Eigen::Ve
   const double n = static_cast<double>(tips_m.size());
   node->mean_tip_m /= n;
   node->mean_goal_distance_m /= n;
+  node->tips_m = tips_m;
+  node->goal_distances_m = goal_distances_m;
 }
 
 GridNodeSelector::GridNodeSelector(double cell_m) : cell_m_(cell_m) {
@@ -177,7 +179,15 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
   auto count_steps = [&](const Propagation& p) {
     for (const PropagationResult& r : p.results) m.simulated_steps += r.steps;
   };
+  int lead = 0;  // the most advanced node so far
+  auto record = [&](int node) {
+    const BeliefNode& n = nodes_[node];
+    m.progress.push_back(ProgressRecord{m.iterations, elapsed(), node, n.entered_count, n.near_count, n.goal_fraction,
+                                        n.mean_goal_distance_m});
+  };
+  record(0);
   auto finish = [&](PlannerStatus status, int node) {
+    if (status == PlannerStatus::kExactSolution && m.progress.back().node != node) record(node);
     result.status = status;
     ExtractPlan(node, &result);
     m.nodes = static_cast<std::int64_t>(nodes_.size());
@@ -215,6 +225,10 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
     const int child = static_cast<int>(nodes_.size()) - 1;
     grid.Add(child, nodes_[child].mean_tip_m);
     add_to_pool(child);
+    if (better(child, lead)) {
+      lead = child;
+      record(child);
+    }
     // The best node (the plan on timeout): the largest goal fraction; with the progress bias on,
     // ties go to the most advanced node.
     const double fc = nodes_[child].goal_fraction, fb = nodes_[best].goal_fraction;

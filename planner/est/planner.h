@@ -42,6 +42,8 @@ struct BeliefNode {
   double mean_goal_distance_m = 0.0;  ///< mean dist(q) of the particles (progress ranking)
   int near_count = 0;                 ///< particles with dist(q) < PlannerConfig::progress_distance_m
   int entered_count = 0;              ///< particles past PlannerConfig's entry plane (progress ranking)
+  std::vector<Eigen::Vector3d> tips_m;   ///< each particle's tip position (world), in particle order
+  std::vector<double> goal_distances_m;  ///< each particle's dist(q), in particle order
   int depth = 0;
   double time_s = 0.0;
 };
@@ -135,6 +137,18 @@ class Budget {
 enum class PlannerStatus { kExactSolution, kTimeout, kInvalidStart };
 const char* StatusName(PlannerStatus s);
 
+/// A step of the search's progress: the most advanced node so far (the progress ranking: particles
+/// past the entry plane, particles near the goal, goal fraction, mean dist(q)) changed.
+struct ProgressRecord {
+  std::int64_t iteration = 0;  ///< 0: the root
+  double elapsed_s = 0.0;
+  std::int64_t node = 0;
+  int entered_count = 0;
+  int near_count = 0;
+  double goal_fraction = 0.0;
+  double mean_goal_distance_m = 0.0;
+};
+
 struct PlannerMetrics {
   double wall_time_s = 0.0;
   std::int64_t iterations = 0;
@@ -143,6 +157,9 @@ struct PlannerMetrics {
   std::array<std::int64_t, static_cast<int>(Rejection::kCount)> rejected{};
   double goal_fraction = 0.0;  ///< of the best node (the goal node when solved)
   std::int64_t grid_cells = 0;
+  /// Where the search spent its iterations: one record each time the most advanced node changed,
+  /// from the root on (the confirmed goal node last, when solved).
+  std::vector<ProgressRecord> progress;
 };
 
 struct PlannerResult {
@@ -177,8 +194,9 @@ struct PlannerConfig {
 /// Whether a tip position is past the config's entry plane (false when the plane is off).
 bool PastEntry(const PlannerConfig& config, const Eigen::Vector3d& tip_m);
 
-/// Sets a node's mean tip position and its progress keys (entered_count, near_count,
-/// mean_goal_distance_m) from its particles' tip positions and dist(q), in particle order.
+/// Sets a node's particle tips and distances, its mean tip position and its progress keys
+/// (entered_count, near_count, mean_goal_distance_m) from its particles' tip positions and
+/// dist(q), in particle order.
 void SummarizeParticles(const PlannerConfig& config, const std::vector<Eigen::Vector3d>& tips_m,
                         const std::vector<double>& goal_distances_m, BeliefNode* node);
 

@@ -128,6 +128,27 @@ void WritePlanFile(const std::string& path, const PlanFileHeader& h, const std::
       g.SetAttr("grid_cells", p.metrics.grid_cells);
       for (int r = 1; r < static_cast<int>(Rejection::kCount); ++r) g.SetAttr(kRejectionColumns[r], p.metrics.rejected[r]);
 
+      const h5::Node pg = g.CreateGroup("progress");
+      std::vector<std::int64_t> it, node, entered, near;
+      Rows elapsed, frac_p, dist;
+      for (const ProgressRecord& r : p.metrics.progress) {
+        it.push_back(r.iteration);
+        elapsed.push_back(r.elapsed_s);
+        node.push_back(r.node);
+        entered.push_back(r.entered_count);
+        near.push_back(r.near_count);
+        frac_p.push_back(r.goal_fraction);
+        dist.push_back(r.mean_goal_distance_m);
+      }
+      const hsize_t np_rec = p.metrics.progress.size();
+      pg.Write("iteration", it, {np_rec});
+      pg.Write("elapsed_s", elapsed, {np_rec});
+      pg.Write("node", node, {np_rec});
+      pg.Write("entered_count", entered, {np_rec});
+      pg.Write("near_count", near, {np_rec});
+      pg.Write("goal_fraction", frac_p, {np_rec});
+      pg.Write("mean_goal_distance_m", dist, {np_rec});
+
       const h5::Node c = g.CreateGroup("controls");
       Rows pos, rot, q, dur;
       std::vector<std::uint8_t> biased, settle;
@@ -224,6 +245,21 @@ PlanFile ReadPlanFile(const std::string& path) {
     p.metrics.goal_fraction = g.DoubleAttr("goal_fraction");
     p.metrics.grid_cells = g.IntAttr("grid_cells");
     for (int r = 1; r < static_cast<int>(Rejection::kCount); ++r) p.metrics.rejected[r] = g.IntAttr(kRejectionColumns[r]);
+
+    if (g.Has("progress")) {  // files before the progress history lack it
+      const h5::Node pg = g.OpenGroup("progress");
+      const std::vector<std::int64_t> it = pg.ReadInts("iteration");
+      const std::size_t nr = it.size();
+      const Rows elapsed = ReadVector(pg, "elapsed_s", nr), frac = ReadVector(pg, "goal_fraction", nr);
+      const Rows dist = ReadVector(pg, "mean_goal_distance_m", nr);
+      const std::vector<std::int64_t> node = pg.ReadInts("node"), entered = pg.ReadInts("entered_count"),
+                                      near = pg.ReadInts("near_count");
+      if (node.size() != nr || entered.size() != nr || near.size() != nr) pg.Fail("progress datasets differ in length");
+      for (std::size_t i = 0; i < nr; ++i) {
+        p.metrics.progress.push_back(ProgressRecord{it[i], elapsed[i], node[i], static_cast<int>(entered[i]),
+                                                    static_cast<int>(near[i]), frac[i], dist[i]});
+      }
+    }
 
     const h5::Node c = g.OpenGroup("controls");
     std::vector<hsize_t> dims;

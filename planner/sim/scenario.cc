@@ -34,7 +34,9 @@ const char* const kKeys[] = {
     "sampler.duration_min_s", "sampler.duration_max_s", "sampler.max_tip_speed_m_per_s", "sampler.goal_bias",
     "sampler.plunge_depth_m", "sampler.grid_cell_m", "sampler.local_bias", "sampler.local_step_m",
     "sampler.local_rotation_rad", "sampler.search_bias", "sampler.search_height_m", "sampler.search_boxes_m",
-    "sampler.search_tilt_rad", "sampler.progress_bias", "sampler.progress_pool", "sampler.progress_distance_m",
+    "sampler.search_tilt_rad", "sampler.align_bias", "sampler.align_max_outside",
+    "sampler.align_jitter_m", "sampler.progress_bias",
+    "sampler.progress_pool", "sampler.progress_distance_m",
     "sampler.progress_entry_height_m",
     "grasp_offset.x_min_m", "grasp_offset.x_max_m", "grasp_offset.y_min_m", "grasp_offset.y_max_m",
     "friction.nominal", "friction.plan_min", "friction.plan_max", "friction.eval_min", "friction.eval_max",
@@ -264,6 +266,15 @@ ScenarioConfig LoadScenarioConfig(const std::string& ini_path) {
   ini.InRange("sampler.search_height_m", sm.search_height_m, -0.5, 0.5);
   sm.search_tilt_rad = ini.Number("sampler.search_tilt_rad", sm.search_tilt_rad);
   ini.InRange("sampler.search_tilt_rad", sm.search_tilt_rad, 0.0, 0.5);
+  sm.align_bias = ini.Number("sampler.align_bias", sm.align_bias);
+  ini.InRange("sampler.align_bias", sm.align_bias, 0.0, 1.0);
+  if (sm.align_bias > 0.0 && sm.search_bias <= 0.0) ini.Fail("sampler.align_bias", "aligned moves need search_bias > 0");
+  const double outside = ini.Number("sampler.align_max_outside", sm.align_max_outside);
+  ini.InRange("sampler.align_max_outside", outside, 1.0, 1e6);
+  if (outside != std::floor(outside)) ini.Fail("sampler.align_max_outside", "must be an integer");
+  sm.align_max_outside = static_cast<int>(outside);
+  sm.align_jitter_m = ini.Number("sampler.align_jitter_m", sm.align_jitter_m);
+  ini.InRange("sampler.align_jitter_m", sm.align_jitter_m, 0.0, 0.1);
   if (ini.Has("sampler.search_boxes_m")) {
     const std::vector<double> v = ini.Numbers("sampler.search_boxes_m");
     if (v.size() % 6 != 0) {

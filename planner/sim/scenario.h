@@ -90,6 +90,16 @@ struct SamplerConfig {
   /// by angles uniform in +-this (rad), so an edge or corner leads into an opening. 0 (default):
   /// upright, and no extra draws.
   double search_tilt_rad = 0.0;
+  /// Aligned search moves, for the endgame of a belief search: at a node with at least one and at
+  /// most align_max_outside particles outside the goal (dist(q) >= the goal threshold), this share
+  /// of the search moves is aimed. One of those particles is picked uniformly, and the target is the
+  /// node's reference tip shifted laterally by minus that particle's tip offset from the goal axis
+  /// (so that its part comes over the opening), plus jitter uniform in +-align_jitter_m per lateral
+  /// axis, clamped to the task box, at search_height_m, tilted like any search move. Other nodes get
+  /// ordinary search moves. 0 (default): off, and no extra draws.
+  double align_bias = 0.0;
+  int align_max_outside = 1;
+  double align_jitter_m = 0.0005;
   /// Cell size of the coarse grid over the particles' mean tip position (sampleWeighted).
   double grid_cell_m = 0.002;
   /// Probability that sampleWeighted picks, instead of a grid cell, one of the progress_pool

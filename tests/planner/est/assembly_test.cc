@@ -1,5 +1,6 @@
 // The assembly scenario's control sampler: search moves land in the scenario's search boxes, each
-// box about equally often, with the start orientation; the same stream gives the same controls.
+// box about equally often, with the start orientation; tilted search moves; aligned moves aim at a
+// particle not in the goal; the same stream gives the same controls.
 #include "planner/est/assembly.h"
 
 #include <filesystem>
@@ -122,6 +123,109 @@ TEST_F(AssemblySamplerTest, TiltedSearchMovesTurnThePartAboutTheGoalFramesHorizo
   }
   EXPECT_GT(sampled, 450);
   EXPECT_GT(largest.minCoeff(), 0.9 * tilt) << "tilts spread over the whole range about both axes";
+}
+
+// peg.ini with every move a search move, each aimed at endgame nodes (at most two particles outside
+// the goal), jitter `jitter_m`.
+std::string AlignOnlyPeg(const std::string& jitter_m) {
+  return Variant("peg",
+                 {{"goal_bias = 0.1", "goal_bias = 0"},
+                  {"search_bias = 0.3",
+                   "search_bias = 1\nalign_bias = 1\nalign_max_outside = 2\nalign_jitter_m = " + jitter_m}},
+                 "align_");
+}
+
+TEST_F(AssemblySamplerTest, AlignedMovesBringAParticleNotInTheGoalOverTheOpening) {
+  const Scenario s = LoadScenario(AlignOnlyPeg("0"));
+  const SamplerConfig& c = s.config().sampler;
+  ASSERT_EQ(c.align_bias, 1.0);
+  ASSERT_EQ(c.align_max_outside, 2);
+  ASSERT_EQ(c.align_jitter_m, 0.0);
+  const Pose goal = SitePoseAt(s.model(), s.goal_site(), s.config().initial_q_rad);
+  IkSolver ik(s.model(), s.tip_site());
+  const Eigen::Vector3d here = goal.rotation.transpose() * (ik.Forward(s.config().initial_q_rad).position_m - goal.position_m);
+  // Three particles: the first in the goal, the others on the rim 1.5 mm off the axis in x and
+  // 1 mm off in -y, 0.6 mm in +y.
+  BeliefNode node = MakeRootNode(s, {ModelParams{}, ModelParams{}, ModelParams{}});
+  const double d_star = s.config().goal.threshold_m;
+  const std::vector<Eigen::Vector3d> tips_local = {
+      {0.0, 0.0, 0.001}, {0.0015, -0.001, 0.0201}, {-0.0015, 0.0006, 0.0201}};
+  node.goal_distances_m = {0.5 * d_star, 0.0199, 0.0199};
+  for (size_t i = 0; i < 3; ++i) node.tips_m[i] = goal.position_m + goal.rotation * tips_local[i];
+  CartesianControlSampler sampler(s);
+  RandomStream rng(3, 1);
+  std::vector<int> aimed(3, 0);
+  const int n = 400;
+  for (int k = 0; k < n; ++k) {
+    Control u;
+    ASSERT_TRUE(sampler.Sample(node, rng, &u));
+    const Eigen::Vector3d local = goal.rotation.transpose() * (u.target_position_m - goal.position_m);
+    EXPECT_NEAR(local.z(), c.search_height_m, 1e-12);
+    int which = -1;
+    for (int i = 0; i < 3; ++i) {
+      if ((local.head<2>() - (here.head<2>() - tips_local[i].head<2>())).norm() < 1e-12) which = i;
+    }
+    ASSERT_GE(which, 0) << "target " << local.transpose() << " aligns no particle with the axis";
+    ++aimed[which];
+    const Eigen::Vector3d about_goal_axes = goal.rotation.transpose() * u.target_rotation_vector;
+    EXPECT_LE(about_goal_axes.head<2>().cwiseAbs().maxCoeff(), c.search_tilt_rad + 1e-12) << "tilted as search moves";
+  }
+  EXPECT_EQ(aimed[0], 0) << "the particle in the goal is never aimed at";
+  // Uniform over the two others: binomial sd 0.025 at n = 400.
+  EXPECT_NEAR(static_cast<double>(aimed[1]) / n, 0.5, 0.1);
+
+  // Far off the axis, the target is clamped to the task box.
+  node.tips_m[1] = goal.position_m + goal.rotation * Eigen::Vector3d(-0.02, 0.03, 0.0201);
+  node.goal_distances_m[2] = 0.5 * d_star;
+  Control far;
+  ASSERT_TRUE(sampler.Sample(node, rng, &far));
+  const Eigen::Vector3d far_local = goal.rotation.transpose() * (far.target_position_m - goal.position_m);
+  EXPECT_NEAR(far_local.x(), c.task_box_max_m.x(), 1e-12);
+  EXPECT_NEAR(far_local.y(), c.task_box_min_m.y(), 1e-12);
+
+  // Every particle in the goal, or more than align_max_outside outside it: ordinary search moves,
+  // uniform over the task box's lateral extent at the search height.
+  for (const std::vector<double>& distances : {std::vector<double>(3, 0.5 * d_star), std::vector<double>(3, 0.0199)}) {
+    node.goal_distances_m = distances;
+    Eigen::Vector2d lo = Eigen::Vector2d::Constant(1.0), hi = Eigen::Vector2d::Constant(-1.0);
+    for (int k = 0; k < 100; ++k) {
+      Control u;
+      if (!sampler.Sample(node, rng, &u)) continue;
+      const Eigen::Vector3d local = goal.rotation.transpose() * (u.target_position_m - goal.position_m);
+      EXPECT_NEAR(local.z(), c.search_height_m, 1e-12);
+      lo = lo.cwiseMin(local.head<2>());
+      hi = hi.cwiseMax(local.head<2>());
+    }
+    const Eigen::Vector2d span = hi - lo, box = (c.task_box_max_m - c.task_box_min_m).head<2>();
+    EXPECT_GT(span.minCoeff(), 0.8 * box.minCoeff()) << "not aimed: spread over the task box";
+  }
+}
+
+TEST_F(AssemblySamplerTest, AlignedMovesJitterWithinTheirBoundAndRepeatForTheSameStream) {
+  const double jitter = 0.0005;
+  const Scenario s = LoadScenario(AlignOnlyPeg("0.0005"));
+  const Pose goal = SitePoseAt(s.model(), s.goal_site(), s.config().initial_q_rad);
+  IkSolver ik(s.model(), s.tip_site());
+  const Eigen::Vector3d here = goal.rotation.transpose() * (ik.Forward(s.config().initial_q_rad).position_m - goal.position_m);
+  BeliefNode node = MakeRootNode(s, {ModelParams{}});
+  const Eigen::Vector3d tip_local(0.001, 0.0005, 0.0201);
+  node.tips_m[0] = goal.position_m + goal.rotation * tip_local;
+  node.goal_distances_m = {0.0199};
+  CartesianControlSampler sampler(s), again(s);
+  RandomStream rng(8, 2), rng_again(8, 2);
+  Eigen::Vector2d largest = Eigen::Vector2d::Zero();
+  for (int k = 0; k < 300; ++k) {
+    Control u, v;
+    ASSERT_TRUE(sampler.Sample(node, rng, &u));
+    ASSERT_TRUE(again.Sample(node, rng_again, &v));
+    EXPECT_EQ(u.target_position_m, v.target_position_m);
+    EXPECT_EQ(u.q_target_rad, v.q_target_rad);
+    const Eigen::Vector3d local = goal.rotation.transpose() * (u.target_position_m - goal.position_m);
+    const Eigen::Vector2d off = local.head<2>() - (here.head<2>() - tip_local.head<2>());
+    EXPECT_LE(off.cwiseAbs().maxCoeff(), jitter + 1e-12);
+    largest = largest.cwiseMax(off.cwiseAbs());
+  }
+  EXPECT_GT(largest.minCoeff(), 0.9 * jitter) << "the jitter spans its range on both axes";
 }
 
 TEST_F(AssemblySamplerTest, EntryPlaneOfThePuzzleIsAboveTheChannelAndBelowTheTopSurface) {

@@ -150,6 +150,41 @@ TEST(PlannerTest, ProgressBiasExpandsTheMostAdvancedNodesAndStaysDeterministic) 
                std::invalid_argument);
 }
 
+TEST(PlannerTest, ProgressHistoryRecordsEachNewMostAdvancedNodeUpToTheGoal) {
+  ToyWorld world;
+  auto planner = ToyPlanner(&world, 0.05, 0.5);
+  const PlannerResult r = planner->Solve(ToyRoot(), RandomStream(4, 2), [](std::int64_t it) { return it >= 20000; });
+  ASSERT_EQ(r.status, PlannerStatus::kExactSolution);
+  const std::vector<ProgressRecord>& h = r.metrics.progress;
+  ASSERT_GE(h.size(), 3u);
+  EXPECT_EQ(h.front().iteration, 0);
+  EXPECT_EQ(h.front().node, 0);
+  const std::vector<BeliefNode>& tree = planner->tree();
+  for (size_t i = 0; i < h.size(); ++i) {
+    ASSERT_LT(h[i].node, static_cast<std::int64_t>(tree.size()));
+    const BeliefNode& n = tree[static_cast<size_t>(h[i].node)];
+    EXPECT_EQ(h[i].near_count, n.near_count);
+    EXPECT_EQ(h[i].goal_fraction, n.goal_fraction);
+    EXPECT_EQ(h[i].mean_goal_distance_m, n.mean_goal_distance_m);
+    if (i == 0) continue;
+    EXPECT_GE(h[i].iteration, h[i - 1].iteration);
+    EXPECT_GE(h[i].elapsed_s, h[i - 1].elapsed_s);
+    EXPECT_LE(h[i].iteration, r.metrics.iterations);
+    // Each record ranks above the one before: more particles near, or as many and closer.
+    const bool advanced = h[i].near_count > h[i - 1].near_count ||
+                          (h[i].near_count == h[i - 1].near_count &&
+                           (h[i].goal_fraction > h[i - 1].goal_fraction ||
+                            (h[i].goal_fraction == h[i - 1].goal_fraction &&
+                             h[i].mean_goal_distance_m < h[i - 1].mean_goal_distance_m)));
+    EXPECT_TRUE(advanced || i + 1 == h.size()) << "record " << i;
+  }
+  // The last record is the confirmed goal node, the plan's end.
+  EXPECT_EQ(h.back().iteration, r.metrics.iterations);
+  EXPECT_EQ(h.back().goal_fraction, 1.0);
+  EXPECT_TRUE(tree[static_cast<size_t>(h.back().node)].control.settle);
+  EXPECT_EQ(h.back().node + 1, r.metrics.nodes);
+}
+
 TEST(PlannerTest, EntryPlaneCountsTheParticlesPastIt) {
   PlannerConfig c;
   c.progress_entry_point_m = Eigen::Vector3d(0.7, 0, 0);

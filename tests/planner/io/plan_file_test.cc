@@ -33,6 +33,9 @@ StoredPlan SamplePlan(std::uint64_t index, int controls, int points) {
   p.metrics.grid_cells = 17;
   p.metrics.rejected[static_cast<int>(Rejection::kContactForce)] = 3;
   for (int i = 0; i < controls; ++i) {
+    p.metrics.progress.push_back(ProgressRecord{10 * i, 0.125 * i, 3 * i, i, 2 * i, 0.1 * i, 0.02 - 0.001 * i});
+  }
+  for (int i = 0; i < controls; ++i) {
     Control u;
     u.target_position_m = Eigen::Vector3d(0.5 + i, -0.1 * i, 0.25);
     u.target_rotation_vector = Eigen::Vector3d(0.01, -0.02, 0.003 * i);
@@ -87,6 +90,17 @@ TEST(PlanFileTest, RoundTripsEveryField) {
     EXPECT_EQ(a.metrics.wall_time_s, b.metrics.wall_time_s);
     EXPECT_EQ(a.metrics.simulated_steps, b.metrics.simulated_steps);
     EXPECT_EQ(a.metrics.rejected, b.metrics.rejected);
+    ASSERT_EQ(a.metrics.progress.size(), b.metrics.progress.size());
+    for (size_t r = 0; r < a.metrics.progress.size(); ++r) {
+      const ProgressRecord &x = a.metrics.progress[r], &y = b.metrics.progress[r];
+      EXPECT_EQ(x.iteration, y.iteration);
+      EXPECT_EQ(x.elapsed_s, y.elapsed_s);
+      EXPECT_EQ(x.node, y.node);
+      EXPECT_EQ(x.entered_count, y.entered_count);
+      EXPECT_EQ(x.near_count, y.near_count);
+      EXPECT_EQ(x.goal_fraction, y.goal_fraction);
+      EXPECT_EQ(x.mean_goal_distance_m, y.mean_goal_distance_m);
+    }
     ASSERT_EQ(a.controls.size(), b.controls.size());
     for (size_t c = 0; c < a.controls.size(); ++c) {
       EXPECT_EQ(a.controls[c].target_position_m, b.controls[c].target_position_m);
@@ -160,6 +174,21 @@ TEST(PlanFileTest, PlanAndExportCommandLines) {
   EXPECT_EQ(f.header.method, "est");
   EXPECT_NE(f.header.command_line.find("--max-iterations 2000"), std::string::npos);
   EXPECT_NE(f.header.scenario_ini.find("[friction]"), std::string::npos);
+  // The progress history runs from the root to the confirmed goal node, and reports/plan_progress.py
+  // tabulates it.
+  for (const StoredPlan& p : f.plans) {
+    ASSERT_FALSE(p.metrics.progress.empty());
+    EXPECT_EQ(p.metrics.progress.front().iteration, 0);
+    ASSERT_TRUE(p.solved()) << "EST solves PEG within 2000 iterations";
+    EXPECT_EQ(p.metrics.progress.back().iteration, p.metrics.iterations);
+    EXPECT_EQ(p.metrics.progress.back().node + 1, p.metrics.nodes);
+    EXPECT_EQ(p.metrics.progress.back().goal_fraction, 1.0);
+  }
+  const ShellResult table = Shell("/usr/bin/python3 " + std::string(RCAP_SOURCE_DIR) + "/reports/plan_progress.py " + out);
+  ASSERT_EQ(table.code, 0) << table.output;
+  EXPECT_NE(table.output.find("peg est N = 1"), std::string::npos) << table.output;
+  const std::string row1 = "| 1 | exact | " + std::to_string(f.plans[1].metrics.iterations) + " |";
+  EXPECT_NE(table.output.find(row1), std::string::npos) << table.output;
 
   const std::string csv = Temp("cli_ref.csv");
   const ShellResult exp = Shell(std::string(RCAP_EXPORT_EXE) + " --plans " + out + " --trajectory 1 --out " + csv +

@@ -180,6 +180,12 @@ const BadCase kBadCases[] = {
      "must be in [0, 0.5], got 0.7"},
     {"entry_height_range", "search_height_m = 0.0185", "progress_entry_height_m = 2", "sampler.progress_entry_height_m",
      "must be in [-0.5, 0.5], got 2"},
+    {"align_without_search", "search_bias = 0.3", "search_bias = 0", "sampler.align_bias",
+     "aligned moves need search_bias > 0"},
+    {"align_outside_range", "align_max_outside = 1", "align_max_outside = 0",
+     "sampler.align_max_outside", "must be in [1, 1e+06], got 0"},
+    {"align_outside_integer", "align_max_outside = 1", "align_max_outside = 1.5",
+     "sampler.align_max_outside", "must be an integer"},
 };
 
 TEST_F(ScenarioTest, BadFilesNameFileAndField) {
