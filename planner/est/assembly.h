@@ -44,7 +44,7 @@ class CartesianControlSampler final : public ControlSampler {
 
  private:
   // The aligned move's goal-frame target for `from` (SamplerConfig::align_bias), `pick` in [0, 1)
-  // choosing the particle; false when every particle is in the goal.
+  // choosing the particle; false unless 1 to align_max_outside particles are outside the goal.
   bool AlignedTarget(const BeliefNode& from, double pick, const Eigen::Vector2d& jitter_m, Eigen::Vector3d* local);
 
   const Scenario& scenario_;

@@ -110,6 +110,13 @@ class Ini {
   void InRange(const std::string& key, double v, double lo, double hi) const {
     if (!(v >= lo && v <= hi)) Fail(key, "must be in [" + Format(lo) + ", " + Format(hi) + "], got " + Format(v));
   }
+  // An integer key in [lo, hi], or `def` when absent.
+  int Integer(const std::string& key, int def, double lo, double hi) const {
+    const double v = Number(key, def);
+    InRange(key, v, lo, hi);
+    if (v != std::floor(v)) Fail(key, "must be an integer");
+    return static_cast<int>(v);
+  }
   static std::string Format(double v) {
     std::ostringstream s;
     s << v;
@@ -269,10 +276,7 @@ ScenarioConfig LoadScenarioConfig(const std::string& ini_path) {
   sm.align_bias = ini.Number("sampler.align_bias", sm.align_bias);
   ini.InRange("sampler.align_bias", sm.align_bias, 0.0, 1.0);
   if (sm.align_bias > 0.0 && sm.search_bias <= 0.0) ini.Fail("sampler.align_bias", "aligned moves need search_bias > 0");
-  const double outside = ini.Number("sampler.align_max_outside", sm.align_max_outside);
-  ini.InRange("sampler.align_max_outside", outside, 1.0, 1e6);
-  if (outside != std::floor(outside)) ini.Fail("sampler.align_max_outside", "must be an integer");
-  sm.align_max_outside = static_cast<int>(outside);
+  sm.align_max_outside = ini.Integer("sampler.align_max_outside", sm.align_max_outside, 1.0, 1e6);
   sm.align_jitter_m = ini.Number("sampler.align_jitter_m", sm.align_jitter_m);
   ini.InRange("sampler.align_jitter_m", sm.align_jitter_m, 0.0, 0.1);
   if (ini.Has("sampler.search_boxes_m")) {
@@ -305,10 +309,7 @@ ScenarioConfig LoadScenarioConfig(const std::string& ini_path) {
   ini.InRange("sampler.grid_cell_m", sm.grid_cell_m, 1e-5, 1.0);
   sm.progress_bias = ini.Number("sampler.progress_bias", sm.progress_bias);
   ini.InRange("sampler.progress_bias", sm.progress_bias, 0.0, 1.0);
-  const double pool = ini.Number("sampler.progress_pool", sm.progress_pool);
-  ini.InRange("sampler.progress_pool", pool, 1.0, 1e6);
-  if (pool != std::floor(pool)) ini.Fail("sampler.progress_pool", "must be an integer");
-  sm.progress_pool = static_cast<int>(pool);
+  sm.progress_pool = ini.Integer("sampler.progress_pool", sm.progress_pool, 1.0, 1e6);
 
   GraspOffsetBounds& g = c.grasp_offset;
   g.x_min_m = ini.Number("grasp_offset.x_min_m", g.x_min_m);
