@@ -1,7 +1,8 @@
 # rcap replay evaluator: plans executed open loop under drawn parameters, outcomes in HDF5.
-add_library(rcap_evaluator replay.cc outcome_file.cc)
+# Reads plans through the file formats; does not link the search engine.
+add_library(rcap_evaluator replay.cc)
 add_library(rcap::evaluator ALIAS rcap_evaluator)
-target_link_libraries(rcap_evaluator PUBLIC rcap_planner)
+target_link_libraries(rcap_evaluator PUBLIC rcap_sim rcap_formats)
 
 add_executable(rcap-evaluate apps/rcap_evaluate.cc)
 target_link_libraries(rcap-evaluate PRIVATE rcap_evaluator rcap_version Boost::program_options)

@@ -9,9 +9,8 @@
 
 #include <omp.h>
 
-#include "planner/io/csv.h"
 #include "planner/sim/parallel.h"
-#include "planner/sim/random.h"
+#include "planner/base/random.h"
 
 namespace rcap {
 
@@ -65,58 +64,13 @@ ModelParams DrawEvaluationParams(const Scenario& s, const VarySpec& vary, std::u
 }
 
 std::vector<Condition> ParseConditions(const std::string& text, const std::string& path, const Scenario& s) {
-  const CsvTable t = ParseCsv(text, path);
-  const int name = t.Column("condition"), friction = t.Column("friction");
-  const int note = t.HasColumn("note") ? t.Column("note") : -1;
-  const ParameterRange& range = s.config().friction;
-  std::vector<Condition> out;
-  for (std::size_t i = 0; i < t.rows.size(); ++i) {
-    Condition c;
-    c.name = t.rows[i][name];
-    if (c.name.empty()) throw std::runtime_error(t.Where(i, name) + "empty condition name");
-    for (const Condition& other : out) {
-      if (other.name == c.name) throw std::runtime_error(t.Where(i, name) + "duplicate condition '" + c.name + "'");
-    }
-    c.friction = t.Number(i, friction);
-    if (!(c.friction >= range.eval_min && c.friction <= range.eval_max)) {
-      throw std::runtime_error(t.Where(i, friction) + std::to_string(c.friction) + " is outside scenario '" + s.name() +
-                               "''s friction evaluation interval [" + std::to_string(range.eval_min) + ", " +
-                               std::to_string(range.eval_max) + "]");
-    }
-    if (note >= 0) c.note = t.rows[i][note];
-    out.push_back(c);
-  }
-  if (out.empty()) throw std::runtime_error(path + ": no conditions (expected rows of condition,friction)");
-  return out;
+  const ParameterRange& r = s.config().friction;
+  return ParseConditions(text, path, FrictionBounds{r.eval_min, r.eval_max, "scenario '" + s.name() + "''s friction evaluation interval"});
 }
 
 std::vector<Condition> ReadConditionsFile(const std::string& path, const Scenario& s) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseConditions(text.str(), path, s);
-}
-
-std::string FormatConditions(const std::vector<Condition>& conditions) {
-  std::string out = "condition,friction,note\n";
-  for (const Condition& c : conditions) {
-    char v[64];
-    std::snprintf(v, sizeof(v), "%.17g", c.friction);
-    out += c.name + "," + v + "," + c.note + "\n";
-  }
-  return out;
-}
-
-const char* FailureName(Failure f) {
-  switch (f) {
-    case Failure::kNone: return "none";
-    case Failure::kNotInserted: return "not_inserted";
-    case Failure::kTorqueLimit: return "torque_limit";
-    case Failure::kInstability: return "instability";
-    case Failure::kPenetration: return "penetration";
-  }
-  return "?";
+  const ParameterRange& r = s.config().friction;
+  return ReadConditionsFile(path, FrictionBounds{r.eval_min, r.eval_max, "scenario '" + s.name() + "''s friction evaluation interval"});
 }
 
 ExecutionOutcome Classify(const Scenario& s, const PropagationResult& r) {
@@ -134,6 +88,20 @@ ExecutionOutcome Classify(const Scenario& s, const PropagationResult& r) {
   else o.failure = Failure::kNone;
   o.success = o.failure == Failure::kNone;
   return o;
+}
+
+std::vector<EvalInterval> EvaluationIntervals(const Scenario& s) {
+  const ScenarioConfig& c = s.config();
+  std::vector<EvalInterval> out{{"friction", c.friction.nominal, c.friction.eval_min, c.friction.eval_max}};
+  if (c.stiffness_Nm_per_rad) {
+    const ParameterRange& k = *c.stiffness_Nm_per_rad;
+    out.push_back({"stiffness", k.nominal, k.eval_min, k.eval_max});
+  }
+  if (c.damping_Nms_per_rad) {
+    const ParameterRange& d = *c.damping_Nms_per_rad;
+    out.push_back({"damping", d.nominal, d.eval_min, d.eval_max});
+  }
+  return out;
 }
 
 Reference ExecutedReference(const StoredPlan& plan, double settle_time_s) {
@@ -179,22 +147,6 @@ std::vector<ExecutionOutcome> Evaluator::Run(std::int64_t begin, std::int64_t en
 
 std::int64_t Evaluator::draws_per_plan() const {
   return config_.executions_per_plan * std::max<std::int64_t>(1, static_cast<std::int64_t>(config_.conditions.size()));
-}
-
-std::string FileHash(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open file");
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  char buf[1 << 16];
-  while (in.read(buf, sizeof(buf)) || in.gcount() > 0) {
-    for (std::streamsize i = 0; i < in.gcount(); ++i) {
-      h ^= static_cast<unsigned char>(buf[i]);
-      h *= 0x100000001b3ULL;
-    }
-  }
-  char hex[17];
-  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(h));
-  return hex;
 }
 
 }  // namespace rcap

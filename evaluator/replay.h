@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "planner/io/conditions.h"
+#include "planner/io/outcome_file.h"
 #include "planner/io/plan_file.h"
 #include "planner/sim/particles.h"
 #include "planner/sim/scenario.h"
@@ -23,20 +25,10 @@ struct VarySpec {
 /// Stiffness/damping need an elastic scenario.
 VarySpec ParseVary(const std::string& text, const Scenario& scenario);
 
-/// A named execution condition that fixes the friction, e.g. a surface material (the paper's
-/// Table I: lubricated plastic, plastic, paper, sandpaper).
-struct Condition {
-  std::string name;
-  double friction = 0.0;
-  std::string note;  ///< free text (e.g. where the value comes from)
-};
-/// Parses a conditions CSV (`condition,friction[,note]`, docs/EVALUATION.md): names non-empty,
-/// unique and without commas, friction within the scenario's evaluation interval. Throws
-/// std::runtime_error naming the file, line and column. `path` is used in messages.
+/// Parses a conditions CSV (planner/io/conditions.h) and checks every friction against the scenario's
+/// evaluation interval. Throws std::runtime_error naming the file, line and column.
 std::vector<Condition> ParseConditions(const std::string& text, const std::string& path, const Scenario& s);
 std::vector<Condition> ReadConditionsFile(const std::string& path, const Scenario& s);
-/// The CSV text of conditions (what ParseConditions reads); stored in outcomes files.
-std::string FormatConditions(const std::vector<Condition>& conditions);
 
 /// The counter stream of evaluation draws: parameter p of draw d is Uniform01(d, p) of the key
 /// (seed, kEvaluationStream). The same draw index gives the same world to every plan and method.
@@ -47,28 +39,14 @@ enum DrawSlot : std::uint64_t { kSlotOffsetX = 0, kSlotOffsetY = 1, kSlotFrictio
 /// uniform within its bounds, the rest nominal.
 ModelParams DrawEvaluationParams(const Scenario& s, const VarySpec& vary, std::uint64_t seed, std::uint64_t draw);
 
-/// Why an execution failed (0: it did not).
-enum class Failure : std::int64_t { kNone = 0, kNotInserted = 1, kTorqueLimit = 2, kInstability = 3, kPenetration = 4 };
-const char* FailureName(Failure f);
-
-struct ExecutionOutcome {
-  std::int64_t plan = 0;
-  std::int64_t draw = 0;
-  ModelParams params;
-  bool success = false;
-  Failure failure = Failure::kNotInserted;
-  double goal_distance_m = 0.0;
-  double peak_torque_ratio = 0.0;
-  double max_penetration_m = 0.0;
-  double first_goal_time_s = 0.0;  ///< NaN if never
-  std::int64_t condition = -1;     ///< index into the run's conditions, -1 without conditions
-  std::int64_t steps = 0;          ///< simulated steps (for rates; not stored in the outcomes file)
-};
-
 /// Success and failure reason of one simulated execution. Precedence: instability, then
 /// penetration beyond the scenario's bound, then torque beyond the bound, then not inserted
 /// (dist >= d* at the end).
 ExecutionOutcome Classify(const Scenario& s, const PropagationResult& r);
+
+/// The evaluation interval of every uncertain model parameter of the scenario (stored in outcomes
+/// files, so statistics bin over the study's intervals, not today's scenario file).
+std::vector<EvalInterval> EvaluationIntervals(const Scenario& s);
 
 /// The executed reference of a plan: its reference followed by a hold of `settle_time_s`.
 Reference ExecutedReference(const StoredPlan& plan, double settle_time_s);
@@ -103,8 +81,5 @@ class Evaluator {
   EvaluationConfig config_;
   std::vector<std::unique_ptr<ParticleSimulator>> workers_;
 };
-
-/// FNV-1a 64-bit hash of a file's bytes, as 16 hex digits (input provenance).
-std::string FileHash(const std::string& path);
 
 }  // namespace rcap

@@ -9,8 +9,10 @@ add_library(rcap_stats
 )
 add_library(rcap::stats ALIAS rcap_stats)
 target_include_directories(rcap_stats PUBLIC ${PROJECT_SOURCE_DIR})
-# rcap::sim for the counter-based RNG (planner/sim/random.h) and OpenMP; Boost.Math is header-only.
-target_link_libraries(rcap_stats PUBLIC rcap_planner PRIVATE Boost::headers)
+# Base only (random streams, CSV), OpenMP for the bootstrap; Boost.Math is header-only. No MuJoCo,
+# no HDF5.
+target_link_libraries(rcap_stats PUBLIC rcap_base PRIVATE OpenMP::OpenMP_CXX Boost::headers)
 
 add_executable(rcap-stats apps/rcap_stats.cc)
-target_link_libraries(rcap-stats PRIVATE rcap_stats rcap_evaluator Boost::program_options)
+# The command reads outcomes files (formats); it needs neither MuJoCo nor the planner.
+target_link_libraries(rcap-stats PRIVATE rcap_stats rcap_formats Boost::program_options)

@@ -13,7 +13,7 @@
 #include <limits>
 #include <vector>
 
-#include "planner/sim/random.h"
+#include "planner/base/random.h"
 
 namespace rcap {
 

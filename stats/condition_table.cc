@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "planner/io/csv.h"
+#include "planner/base/csv.h"
 #include "stats/report.h"
 
 namespace rcap {

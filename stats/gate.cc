@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "planner/io/csv.h"
+#include "planner/base/csv.h"
 
 #include <cstdio>
 #include <map>

@@ -18,6 +18,12 @@ function(rcap_test_suite name)
     PROPERTIES ENVIRONMENT "RCAP_DATA_DIR=${RCAP_DATA_DIR};OMP_NUM_THREADS=2")
 endfunction()
 
+rcap_test_suite(rcap_base_tests LIBS rcap_base SOURCES
+  planner/base/csv_test.cc
+  planner/base/random_test.cc
+  planner/base/reference_test.cc
+)
+
 rcap_test_suite(rcap_sim_tests LIBS rcap_sim EXES rcap-scenario SOURCES
   planner/sim/controller_test.cc
   planner/sim/elastic_physics_test.cc
@@ -26,23 +32,25 @@ rcap_test_suite(rcap_sim_tests LIBS rcap_sim EXES rcap-scenario SOURCES
   planner/sim/ik_test.cc
   planner/sim/particles_test.cc
   planner/sim/peg_physics_test.cc
-  planner/sim/random_test.cc
-  planner/sim/reference_test.cc
   planner/sim/scenario_test.cc
 )
 
-rcap_test_suite(rcap_planner_tests LIBS rcap_planner EXES rcap-plan rcap-export SOURCES
+# The formats' tests make real plans with the planner (and the rcap-plan / rcap-export commands).
+rcap_test_suite(rcap_formats_tests LIBS rcap_planner EXES rcap-plan rcap-export SOURCES
+  planner/io/outcome_file_test.cc
+  planner/io/plan_file_test.cc
+)
+
+rcap_test_suite(rcap_planner_tests LIBS rcap_planner SOURCES
   planner/est/assembly_test.cc
   planner/est/planner_test.cc
   planner/est/peg_planning_test.cc
   planner/est/benchmark_planning_test.cc
-  planner/io/csv_test.cc
-  planner/io/plan_file_test.cc
 )
 
-rcap_test_suite(rcap_evaluator_tests LIBS rcap_evaluator EXES rcap-plan rcap-evaluate rcap-stats SOURCES
+rcap_test_suite(rcap_evaluator_tests LIBS rcap_evaluator rcap_planner EXES rcap-plan rcap-evaluate rcap-stats SOURCES
   evaluator/replay_test.cc
-  evaluator/outcome_file_test.cc
+  evaluator/apps/rcap_evaluate_test.cc
 )
 
 add_subdirectory(stats)
@@ -60,6 +68,9 @@ set_tests_properties(pipeline.suite_smoke_elastic PROPERTIES
   ENVIRONMENT "RCAP_DATA_DIR=${RCAP_DATA_DIR};OMP_NUM_THREADS=2" TIMEOUT 900)
 set_tests_properties(pipeline.smoke_report PROPERTIES
   ENVIRONMENT "RCAP_DATA_DIR=${RCAP_DATA_DIR};OMP_NUM_THREADS=2" TIMEOUT 900)
+
+# The layers depend one way (docs/ARCHITECTURE.md).
+add_test(NAME ci.layers COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/ci/check_layers.py ${PROJECT_SOURCE_DIR})
 
 # The scheduled robustness workflow and the make target, preset and baseline it relies on.
 add_test(NAME ci.robustness_workflow

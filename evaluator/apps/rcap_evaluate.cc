@@ -3,14 +3,16 @@
 #include <cstdio>
 #include <iostream>
 
-#include "evaluator/outcome_file.h"
-#include "planner/apps/cli_common.h"
-#include "planner/apps/progress.h"
+#include "evaluator/replay.h"
+#include "planner/base/hash.h"
+#include "planner/base/cli.h"
+#include "planner/base/progress.h"
 
 namespace po = boost::program_options;
 
 int main(int argc, char** argv) {
   return rcap::cli::Run("rcap-evaluate", [&] {
+    rcap::InstallMujocoHandlers();
     std::string plans_path, scenario_name, vary, out, conditions_path;
     std::int64_t executions = 0, block = 0, stop_after = 0;
     std::uint64_t seed = 0;
@@ -90,6 +92,7 @@ int main(int argc, char** argv) {
     for (int i = 0; i < argc; ++i) h.command_line += (i ? " " : "") + std::string(argv[i]);
     h.rcap_version = std::string(RCAP_VERSION) + " (" + RCAP_GIT_DESCRIBE + ")";
     h.mujoco_version = mj_versionString();
+    h.intervals = rcap::EvaluationIntervals(s);
 
     rcap::OutcomeWriter writer(out, h, resume);
     rcap::cli::ProgressLine progress("rcap-evaluate");

@@ -1,9 +1,9 @@
 // rcap-export: one plan's joint reference as CSV at the control rate, for a real robot.
 #include <iostream>
 
-#include "planner/apps/cli_common.h"
+#include "planner/base/cli.h"
 #include "planner/io/plan_file.h"
-#include "planner/sim/atomic_file.h"
+#include "planner/base/atomic_file.h"
 
 namespace po = boost::program_options;
 

@@ -5,14 +5,15 @@
 #include <iostream>
 #include <sstream>
 
-#include "planner/apps/cli_common.h"
-#include "planner/apps/progress.h"
-#include "planner/io/plan_file.h"
+#include "planner/base/cli.h"
+#include "planner/base/progress.h"
+#include "planner/est/assembly.h"
 
 namespace po = boost::program_options;
 
 int main(int argc, char** argv) {
   return rcap::cli::Run("rcap-plan", [&] {
+    rcap::InstallMujocoHandlers();
     std::string scenario_name, method, out, config, scale;
     int particles = 0, trajectories = 0, threads = 0;
     std::uint64_t seed = 0;

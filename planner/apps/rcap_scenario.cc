@@ -4,7 +4,7 @@
 #include <memory>
 #include <vector>
 
-#include "planner/apps/cli_common.h"
+#include "planner/base/cli.h"
 #include "planner/sim/scenario.h"
 #include "planner/sim/scenario_report.h"
 
@@ -12,6 +12,7 @@ namespace po = boost::program_options;
 
 int main(int argc, char** argv) {
   return rcap::cli::Run("rcap-scenario", [&] {
+    rcap::InstallMujocoHandlers();
     po::options_description desc(
         "Usage: rcap-scenario --list | --check SCENARIO\n"
         "SCENARIO is a name under data/scenarios/ (e.g. peg), a directory or an INI file.\nOptions");

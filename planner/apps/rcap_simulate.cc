@@ -4,8 +4,8 @@
 #include <iostream>
 #include <sstream>
 
-#include "planner/apps/cli_common.h"
-#include "planner/sim/atomic_file.h"
+#include "planner/base/cli.h"
+#include "planner/base/atomic_file.h"
 #include "planner/sim/belief.h"
 #include "planner/sim/nominal_insertion.h"
 
@@ -13,6 +13,7 @@ namespace po = boost::program_options;
 
 int main(int argc, char** argv) {
   return rcap::cli::Run("rcap-simulate", [&] {
+    rcap::InstallMujocoHandlers();
     std::string scenario_name, uncertainty, out;
     int particles = 0, threads = 0;
     std::uint64_t seed = 0;

@@ -255,4 +255,16 @@ PlannedTrajectory PlanTrajectory(const Scenario& s, const PlanRequest& req, std:
   return t;
 }
 
+StoredPlan ToStoredPlan(const PlannedTrajectory& t) {
+  StoredPlan p;
+  p.index = t.index;
+  p.status = t.result.status;
+  p.metrics = t.result.metrics;
+  p.controls = t.result.controls;
+  p.reference = t.result.reference;
+  p.particles = t.particles;
+  for (const PropagationResult& r : t.result.final_results) p.final_goal_distance_m.push_back(r.goal_distance_m);
+  return p;
+}
+
 }  // namespace rcap

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "planner/est/planner.h"
+#include "planner/io/plan_file.h"
 #include "planner/sim/belief.h"
 #include "planner/sim/ik.h"
 #include "planner/sim/scenario.h"
@@ -114,5 +115,8 @@ struct PlannedTrajectory {
 /// Plans trajectory k of a request: particles from stream (seed, 2k), search from (seed, 2k+1).
 PlannedTrajectory PlanTrajectory(const Scenario& s, const PlanRequest& req, std::uint64_t k,
                                  const ProgressCallback& progress = {});
+
+/// The plans-file record of a planned trajectory.
+StoredPlan ToStoredPlan(const PlannedTrajectory& t);
 
 }  // namespace rcap

@@ -6,28 +6,6 @@
 
 namespace rcap {
 
-const char* RejectionName(Rejection r) {
-  switch (r) {
-    case Rejection::kNone: return "none";
-    case Rejection::kTorque: return "torque";
-    case Rejection::kInstability: return "instability";
-    case Rejection::kPenetration: return "penetration";
-    case Rejection::kContactForce: return "contact_force";
-    case Rejection::kIkFailure: return "ik_failure";
-    case Rejection::kCount: break;
-  }
-  return "?";
-}
-
-const char* StatusName(PlannerStatus s) {
-  switch (s) {
-    case PlannerStatus::kExactSolution: return "exact";
-    case PlannerStatus::kTimeout: return "timeout";
-    case PlannerStatus::kInvalidStart: return "invalid_start";
-  }
-  return "?";
-}
-
 bool PastEntry(const PlannerConfig& config, const Eigen::Vector3d& tip_m) {
   return config.progress_entry && (tip_m - config.progress_entry_point_m).dot(config.progress_entry_normal) < 0.0;
 }

@@ -16,20 +16,11 @@
 #include <Eigen/Core>
 
 #include "planner/sim/particles.h"
-#include "planner/sim/random.h"
-#include "planner/sim/reference.h"
+#include "planner/base/random.h"
+#include "planner/io/plan.h"
+#include "planner/base/reference.h"
 
 namespace rcap {
-
-/// One control action u: a Cartesian tip target, its joint-space solution, and a duration.
-struct Control {
-  Eigen::Vector3d target_position_m = Eigen::Vector3d::Zero();  ///< world frame
-  Eigen::Vector3d target_rotation_vector = Eigen::Vector3d::Zero();  ///< relative to the start orientation
-  Vector7 q_target_rad = Vector7::Zero();
-  double duration_s = 0.0;  ///< requested; the segment may be longer (joint limits)
-  bool goal_biased = false;
-  bool settle = false;  ///< a final hold that confirms the goal (not sampled)
-};
 
 /// A belief node b_t: N particles, the reference's configuration at rest, and bookkeeping.
 struct BeliefNode {
@@ -47,18 +38,6 @@ struct BeliefNode {
   int depth = 0;
   double time_s = 0.0;
 };
-
-/// Why a candidate child was rejected (isValid and friends).
-enum class Rejection : int {
-  kNone = 0,
-  kTorque,        ///< a particle exceeded the torque bound
-  kInstability,   ///< a particle's simulation was unstable
-  kPenetration,   ///< a contact penetrated beyond the bound
-  kContactForce,  ///< a contact force beyond the bound
-  kIkFailure,     ///< the control's Cartesian target had no IK solution
-  kCount
-};
-const char* RejectionName(Rejection r);
 
 /// The outcome of integrating a control from a node.
 struct Propagation {
@@ -132,34 +111,6 @@ class Budget {
   double wall_time_s_;
   std::int64_t max_iterations_;
   std::chrono::steady_clock::time_point start_;
-};
-
-enum class PlannerStatus { kExactSolution, kTimeout, kInvalidStart };
-const char* StatusName(PlannerStatus s);
-
-/// A step of the search's progress: the most advanced node so far (the progress ranking: particles
-/// past the entry plane, particles near the goal, goal fraction, mean dist(q)) changed.
-struct ProgressRecord {
-  std::int64_t iteration = 0;  ///< 0: the root
-  double elapsed_s = 0.0;
-  std::int64_t node = 0;
-  int entered_count = 0;
-  int near_count = 0;
-  double goal_fraction = 0.0;
-  double mean_goal_distance_m = 0.0;
-};
-
-struct PlannerMetrics {
-  double wall_time_s = 0.0;
-  std::int64_t iterations = 0;
-  std::int64_t nodes = 0;
-  std::int64_t simulated_steps = 0;  ///< particle-steps, over all propagations
-  std::array<std::int64_t, static_cast<int>(Rejection::kCount)> rejected{};
-  double goal_fraction = 0.0;  ///< of the best node (the goal node when solved)
-  std::int64_t grid_cells = 0;
-  /// Where the search spent its iterations: one record each time the most advanced node changed,
-  /// from the root on (the confirmed goal node last, when solved).
-  std::vector<ProgressRecord> progress;
 };
 
 struct PlannerResult {

@@ -47,18 +47,6 @@ Rows ReadVector(const h5::Node& g, const std::string& name, std::size_t n) {
 
 }  // namespace
 
-StoredPlan ToStoredPlan(const PlannedTrajectory& t) {
-  StoredPlan p;
-  p.index = t.index;
-  p.status = t.result.status;
-  p.metrics = t.result.metrics;
-  p.controls = t.result.controls;
-  p.reference = t.result.reference;
-  p.particles = t.particles;
-  for (const PropagationResult& r : t.result.final_results) p.final_goal_distance_m.push_back(r.goal_distance_m);
-  return p;
-}
-
 void WritePlanFile(const std::string& path, const PlanFileHeader& h, const std::vector<StoredPlan>& plans) {
   const std::string tmp = path + ".tmp";
   if (std::filesystem::path(path).has_parent_path()) std::filesystem::create_directories(std::filesystem::path(path).parent_path());

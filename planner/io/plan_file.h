@@ -5,7 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "planner/est/assembly.h"
+#include "planner/base/model_params.h"
+#include "planner/base/reference.h"
+#include "planner/io/plan.h"
 
 namespace rcap {
 
@@ -39,8 +41,6 @@ struct StoredPlan {
   std::vector<double> final_goal_distance_m;  ///< per particle, at the plan's end (planner's view)
   bool solved() const { return status == PlannerStatus::kExactSolution; }
 };
-
-StoredPlan ToStoredPlan(const PlannedTrajectory& t);
 
 /// Writes the file atomically (PATH.tmp, then rename).
 void WritePlanFile(const std::string& path, const PlanFileHeader& header, const std::vector<StoredPlan>& plans);

@@ -4,7 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "planner/sim/random.h"
+#include "planner/base/random.h"
 
 namespace rcap {
 namespace {

@@ -5,8 +5,8 @@
 
 #include <mujoco/mujoco.h>
 
-#include "planner/sim/reference.h"
-#include "planner/sim/types.h"
+#include "planner/base/reference.h"
+#include "planner/base/types.h"
 
 namespace rcap {
 

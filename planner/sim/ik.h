@@ -6,7 +6,7 @@
 #include <mujoco/mujoco.h>
 
 #include "planner/sim/mujoco_handle.h"
-#include "planner/sim/types.h"
+#include "planner/base/types.h"
 
 namespace rcap {
 

@@ -2,7 +2,7 @@
 // A hand-written nominal insertion: what a programmer would teach for a perfectly known model.
 
 #include "planner/sim/ik.h"
-#include "planner/sim/reference.h"
+#include "planner/base/reference.h"
 #include "planner/sim/scenario.h"
 
 namespace rcap {

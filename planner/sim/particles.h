@@ -10,7 +10,7 @@
 
 #include "planner/sim/controller.h"
 #include "planner/sim/mujoco_handle.h"
-#include "planner/sim/reference.h"
+#include "planner/base/reference.h"
 #include "planner/sim/scenario.h"
 
 namespace rcap {

@@ -10,10 +10,11 @@
 #include <Eigen/Core>
 #include <mujoco/mujoco.h>
 
+#include "planner/base/model_params.h"
 #include "planner/sim/controller.h"
 #include "planner/sim/mujoco_handle.h"
-#include "planner/sim/reference.h"
-#include "planner/sim/types.h"
+#include "planner/base/reference.h"
+#include "planner/base/types.h"
 
 namespace rcap {
 
@@ -135,15 +136,6 @@ struct ScenarioConfig {
   ParameterRange friction;
   std::optional<ParameterRange> stiffness_Nm_per_rad;  ///< elastic parts only
   std::optional<ParameterRange> damping_Nms_per_rad;   ///< elastic parts only
-};
-
-/// One particle's model parameters theta.
-struct ModelParams {
-  double offset_x_m = 0.0;
-  double offset_y_m = 0.0;
-  double friction = 1.0;
-  double stiffness_Nm_per_rad = 0.0;  ///< ignored for rigid parts
-  double damping_Nms_per_rad = 0.0;   ///< ignored for rigid parts
 };
 
 /// A loaded, validated scenario: the nominal model (immutable, shared by all threads) plus the

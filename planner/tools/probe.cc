@@ -16,7 +16,7 @@
 #include "planner/sim/belief.h"
 #include "planner/sim/ik.h"
 #include "planner/sim/particles.h"
-#include "planner/sim/reference.h"
+#include "planner/base/reference.h"
 #include "planner/sim/scenario.h"
 using namespace rcap;
 int main(int argc, char** argv) {

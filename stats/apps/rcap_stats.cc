@@ -6,9 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "evaluator/outcome_file.h"
-#include "planner/apps/cli_common.h"
-#include "planner/sim/atomic_file.h"
+#include "planner/io/conditions.h"
+#include "planner/io/outcome_file.h"
+#include "planner/base/cli.h"
+#include "planner/base/atomic_file.h"
 #include "stats/condition_table.h"
 #include "stats/fisher.h"
 #include "stats/gate.h"
@@ -47,15 +48,6 @@ void CheckParam(const std::string& option, const std::string& param) {
 }
 
 // The evaluation interval of a parameter in the scenario an outcomes file was made for.
-const rcap::ParameterRange& RangeOf(const rcap::Scenario& s, const std::string& param, const std::string& path) {
-  const rcap::ScenarioConfig& c = s.config();
-  const rcap::ParameterRange* range = param == "friction"    ? &c.friction
-                                      : param == "stiffness" ? (c.stiffness_Nm_per_rad ? &*c.stiffness_Nm_per_rad : nullptr)
-                                                             : (c.damping_Nms_per_rad ? &*c.damping_Nms_per_rad : nullptr);
-  if (!range) throw std::runtime_error(path + ": scenario '" + s.name() + "' has no parameter '" + param + "'");
-  return *range;
-}
-
 double ValueOf(const rcap::ExecutionOutcome& o, const std::string& param) {
   return param == "friction" ? o.params.friction
          : param == "stiffness" ? o.params.stiffness_Nm_per_rad
@@ -84,8 +76,7 @@ int Curve(int argc, char** argv) {
   std::string csv = rcap::SuccessCurveCsvHeader(param);
   for (const std::string& path : inputs) {
     const rcap::OutcomeTable t = rcap::ReadOutcomeFile(path);
-    const rcap::Scenario s = rcap::LoadScenario(t.header.scenario);
-    const rcap::ParameterRange& range = RangeOf(s, param, path);
+    const rcap::EvalInterval& range = t.header.Interval(param, path);
     std::vector<double> x;
     std::vector<bool> success;
     std::vector<std::int64_t> cluster;
@@ -95,8 +86,8 @@ int Curve(int argc, char** argv) {
       cluster.push_back(o.plan);
     }
     rcap::SuccessCurveConfig config;
-    config.lo = range.eval_min;
-    config.hi = range.eval_max;
+    config.lo = range.min;
+    config.hi = range.max;
     config.num_bins = bins;
     config.bootstrap_resamples = bootstrap;
     const rcap::SuccessCurve curve = rcap::ComputeSuccessCurve(x, success, cluster, config, rcap::CounterRng(seed, 0));
@@ -130,9 +121,8 @@ int Heatmap(int argc, char** argv) {
                     "label,x_left,x_right,y_left,y_right,count,successes,rate\n";
   for (const std::string& path : inputs) {
     const rcap::OutcomeTable t = rcap::ReadOutcomeFile(path);
-    const rcap::Scenario s = rcap::LoadScenario(t.header.scenario);
-    const rcap::ParameterRange& rx = RangeOf(s, px, path);
-    const rcap::ParameterRange& ry = RangeOf(s, py, path);
+    const rcap::EvalInterval& rx = t.header.Interval(px, path);
+    const rcap::EvalInterval& ry = t.header.Interval(py, path);
     std::vector<double> x, y;
     std::vector<bool> success;
     for (const rcap::ExecutionOutcome& o : t.rows) {
@@ -141,11 +131,11 @@ int Heatmap(int argc, char** argv) {
       success.push_back(o.success);
     }
     rcap::SuccessGridConfig config;
-    config.x_lo = rx.eval_min;
-    config.x_hi = rx.eval_max;
+    config.x_lo = rx.min;
+    config.x_hi = rx.max;
     config.num_x_bins = bins;
-    config.y_lo = ry.eval_min;
-    config.y_hi = ry.eval_max;
+    config.y_lo = ry.min;
+    config.y_hi = ry.max;
     config.num_y_bins = ybins > 0 ? ybins : bins;
     const rcap::SuccessGrid g = rcap::ComputeSuccessGrid(x, y, success, config);
     for (int iy = 0; iy < g.num_y_bins; ++iy) {
@@ -181,9 +171,8 @@ std::vector<rcap::Trial> ConditionTrials(const std::vector<std::string>& paths, 
     if (std::find(names->methods.begin(), names->methods.end(), LabelOf(t)) == names->methods.end()) {
       names->methods.push_back(LabelOf(t));  // also a method without trials (no solved plans)
     }
-    const rcap::Scenario s = rcap::LoadScenario(t.header.scenario);
     const std::vector<rcap::Condition> conditions =
-        rcap::ParseConditions(t.header.conditions, path + " (attribute 'conditions')", s);
+        rcap::ParseConditions(t.header.conditions, path + " (attribute 'conditions')");
     if (first.empty()) {
       first = conditions;
     } else {

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "planner/sim/random.h"
+#include "planner/base/random.h"
 #include "tests/support/peg_fixture.h"
 
 namespace rcap {

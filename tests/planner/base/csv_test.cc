@@ -1,5 +1,5 @@
 // The CSV reader of rcap's plain input files.
-#include "planner/io/csv.h"
+#include "planner/base/csv.h"
 
 #include <stdexcept>
 

@@ -1,4 +1,4 @@
-#include "planner/io/csv.h"
+#include "planner/base/csv.h"
 
 #include <cmath>
 #include <fstream>

@@ -1,7 +1,8 @@
-#include "evaluator/outcome_file.h"
+#include "planner/io/outcome_file.h"
 
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
 #include <stdexcept>
 
 namespace rcap {
@@ -44,6 +45,14 @@ void WriteHeader(const h5::Node& f, const OutcomeFileHeader& h) {
   f.SetAttr("command_line", h.command_line);
   f.SetAttr("rcap_version", h.rcap_version);
   f.SetAttr("mujoco_version", h.mujoco_version);
+  std::string names;
+  for (const EvalInterval& i : h.intervals) {
+    names += (names.empty() ? "" : ",") + i.parameter;
+    f.SetAttr("nominal_" + i.parameter, i.nominal);
+    f.SetAttr("eval_min_" + i.parameter, i.min);
+    f.SetAttr("eval_max_" + i.parameter, i.max);
+  }
+  f.SetAttr("parameters", names);
 }
 
 OutcomeFileHeader ReadHeader(const h5::Node& f) {
@@ -51,11 +60,13 @@ OutcomeFileHeader ReadHeader(const h5::Node& f) {
     f.Fail("not an rcap outcomes file (root attribute 'format' is not '" + std::string(kOutcomesFormat) + "')");
   }
   const std::int64_t version = f.IntAttr("format_version");
-  if (version != kOutcomesFormatVersion) {
-    f.Fail("unsupported outcomes format version " + std::to_string(version) + " (this rcap reads version " +
-           std::to_string(kOutcomesFormatVersion) + "; re-run rcap-evaluate)");
+  if (version < kOutcomesOldestReadableVersion || version > kOutcomesFormatVersion) {
+    f.Fail("unsupported outcomes format version " + std::to_string(version) + " (this rcap reads versions " +
+           std::to_string(kOutcomesOldestReadableVersion) + " to " + std::to_string(kOutcomesFormatVersion) +
+           "; re-run rcap-evaluate)");
   }
   OutcomeFileHeader h;
+  h.format_version = version;
   h.scenario = f.StringAttr("scenario");
   h.scenario_ini = f.StringAttr("scenario_ini");
   h.plans_file = f.StringAttr("plans_file");
@@ -72,10 +83,29 @@ OutcomeFileHeader ReadHeader(const h5::Node& f) {
   h.command_line = f.StringAttr("command_line");
   h.rcap_version = f.StringAttr("rcap_version");
   h.mujoco_version = f.StringAttr("mujoco_version");
+  if (version >= 3) {
+    std::istringstream names(f.StringAttr("parameters"));
+    std::string name;
+    while (std::getline(names, name, ',')) {
+      h.intervals.push_back(EvalInterval{name, f.DoubleAttr("nominal_" + name), f.DoubleAttr("eval_min_" + name),
+                                         f.DoubleAttr("eval_max_" + name)});
+    }
+  }
   return h;
 }
 
 }  // namespace
+
+const EvalInterval& OutcomeFileHeader::Interval(const std::string& parameter, const std::string& file) const {
+  for (const EvalInterval& i : intervals) {
+    if (i.parameter == parameter) return i;
+  }
+  if (format_version < 3) {
+    throw std::runtime_error(file + ": outcomes format version " + std::to_string(format_version) +
+                             " does not record evaluation intervals; re-run rcap-evaluate to get them");
+  }
+  throw std::runtime_error(file + ": scenario '" + scenario + "' has no parameter '" + parameter + "'");
+}
 
 OutcomeWriter::OutcomeWriter(const std::string& path, const OutcomeFileHeader& h, bool resume)
     : path_(path), tmp_(path + ".tmp"), total_(h.total) {

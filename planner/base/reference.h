@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "planner/sim/types.h"
+#include "planner/base/types.h"
 
 namespace rcap {
 

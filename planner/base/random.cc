@@ -1,4 +1,4 @@
-#include "planner/sim/random.h"
+#include "planner/base/random.h"
 
 #include <cmath>
 #include <stdexcept>

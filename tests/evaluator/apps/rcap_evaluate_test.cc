@@ -1,6 +1,4 @@
-// The outcomes file: round trip, resume equals a clean run, pandas reads it, bad inputs.
-#include "evaluator/outcome_file.h"
-
+// rcap-evaluate: resume equals a clean run, pandas reads its output, named conditions, bad inputs.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -9,7 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include "planner/est/assembly.h"
+#include "planner/base/hash.h"
+#include "planner/io/outcome_file.h"
 #include "tests/support/peg_fixture.h"
 #include "tests/support/shell.h"
 
@@ -21,58 +20,7 @@ namespace fs = std::filesystem;
 using testing::Shell;
 using testing::ShellResult;
 
-std::string Temp(const std::string& name) { return testing::TempPath("outcome_file_test", name); }
-
-ExecutionOutcome Row(int i) {
-  ExecutionOutcome o;
-  o.plan = i / 3;
-  o.draw = i % 3;
-  o.params = ModelParams{1e-4 * i, -2e-4 * i, 0.1 + i, 0, 0};
-  o.success = i % 2 == 0;
-  o.failure = o.success ? Failure::kNone : Failure::kTorqueLimit;
-  o.goal_distance_m = 0.001 * i;
-  o.peak_torque_ratio = 0.5;
-  o.max_penetration_m = 2e-5;
-  o.first_goal_time_s = i % 2 ? NAN : 1.5;
-  o.condition = i % 2;
-  return o;
-}
-
-TEST(OutcomeFileTest, RoundTripAndAtomicRename) {
-  OutcomeFileHeader h;
-  h.scenario = "peg";
-  h.scenario_ini = "[scenario]\n";
-  h.plans_hash = "0123456789abcdef";
-  h.vary = "friction";
-  h.executions_per_plan = 3;
-  h.conditions = "condition,friction,note\nwet,0.1,\ndry,0.5,\n";
-  h.executions_per_condition = 2;
-  h.total = 7;
-  const std::string path = Temp("round_trip.h5");
-  fs::remove(path);
-  OutcomeWriter w(path, h, false);
-  std::vector<ExecutionOutcome> rows;
-  for (int i = 0; i < 7; ++i) rows.push_back(Row(i));
-  w.Append({rows.begin(), rows.begin() + 4});
-  EXPECT_FALSE(fs::exists(path)) << "only PATH.tmp exists until the file is complete";
-  EXPECT_THROW(w.Finish(), std::logic_error);
-  w.Append({rows.begin() + 4, rows.end()});
-  w.Finish();
-  EXPECT_FALSE(fs::exists(path + ".tmp"));
-  const OutcomeTable t = ReadOutcomeFile(path);
-  EXPECT_EQ(t.header.plans_hash, h.plans_hash);
-  EXPECT_EQ(t.header.conditions, h.conditions);
-  EXPECT_EQ(t.header.executions_per_condition, 2);
-  ASSERT_EQ(t.rows.size(), 7u);
-  for (int i = 0; i < 7; ++i) {
-    EXPECT_EQ(t.rows[i].plan, rows[i].plan);
-    EXPECT_EQ(t.rows[i].params.friction, rows[i].params.friction);
-    EXPECT_EQ(t.rows[i].failure, rows[i].failure);
-    EXPECT_EQ(t.rows[i].success, rows[i].success);
-    EXPECT_EQ(t.rows[i].condition, rows[i].condition);
-    EXPECT_EQ(std::isnan(t.rows[i].first_goal_time_s), std::isnan(rows[i].first_goal_time_s));
-  }
-}
+std::string Temp(const std::string& name) { return testing::TempPath("rcap_evaluate_test", name); }
 
 class EvaluateCliTest : public testing::MujocoTest {
  protected:

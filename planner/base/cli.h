@@ -1,5 +1,6 @@
 #pragma once
-// Shared bits of rcap's command-line tools.
+// Shared bits of rcap's command-line tools (no MuJoCo: tools that simulate call
+// rcap::InstallMujocoHandlers() first).
 #include <cstdio>
 #include <exception>
 #include <functional>
@@ -8,7 +9,6 @@
 
 #include <boost/program_options.hpp>
 
-#include "planner/sim/mujoco_handle.h"
 
 namespace rcap::cli {
 
@@ -36,7 +36,6 @@ inline bool ParseCommandLine(int argc, char** argv, const boost::program_options
 /// Runs `body`, turning exceptions into a message on stderr and a non-zero exit code.
 inline int Run(const char* tool, const std::function<int()>& body) {
   try {
-    InstallMujocoHandlers();
     return body();
   } catch (const boost::program_options::error& e) {
     std::fprintf(stderr, "%s: %s (see --help)\n", tool, e.what());

@@ -3,18 +3,45 @@
 // block to PATH.tmp (resumable), renamed to PATH when complete.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
-#include "evaluator/replay.h"
+#include "planner/base/model_params.h"
+#include "planner/base/verdict.h"
 #include "planner/io/h5.h"
 
 namespace rcap {
 
 inline constexpr const char* kOutcomesFormat = "rcap-outcomes";
 /// Version 2 added the `condition` column and the `conditions` / `executions_per_condition`
-/// attributes.
-inline constexpr std::int64_t kOutcomesFormatVersion = 2;
+/// attributes; version 3 the evaluation intervals of the scenario's parameters (`parameters`,
+/// `nominal_P`, `eval_min_P`, `eval_max_P`). Version 2 files are still read (without intervals).
+inline constexpr std::int64_t kOutcomesFormatVersion = 3;
+inline constexpr std::int64_t kOutcomesOldestReadableVersion = 2;
+
+/// The evaluation interval of one uncertain model parameter, as the study used it.
+struct EvalInterval {
+  std::string parameter;  ///< "friction", "stiffness" or "damping"
+  double nominal = 0.0;
+  double min = 0.0;
+  double max = 0.0;
+};
+
+/// One execution: which plan, which draw, the parameters and the verdict (one outcomes row).
+struct ExecutionOutcome {
+  std::int64_t plan = 0;
+  std::int64_t draw = 0;
+  ModelParams params;
+  bool success = false;
+  Failure failure = Failure::kNotInserted;
+  double goal_distance_m = 0.0;
+  double peak_torque_ratio = 0.0;
+  double max_penetration_m = 0.0;
+  double first_goal_time_s = 0.0;  ///< NaN if never
+  std::int64_t condition = -1;     ///< index into the run's conditions, -1 without conditions
+  std::int64_t steps = 0;          ///< simulated steps (for rates; not stored in the outcomes file)
+};
 
 struct OutcomeFileHeader {
   std::string scenario;
@@ -33,6 +60,13 @@ struct OutcomeFileHeader {
   std::string command_line;
   std::string rcap_version;
   std::string mujoco_version;
+  /// Every uncertain model parameter of the scenario with its evaluation interval (empty in files
+  /// of format version 2).
+  std::vector<EvalInterval> intervals;
+  std::int64_t format_version = kOutcomesFormatVersion;  ///< of the file read
+
+  /// The interval of `parameter`; throws naming `file` when the file does not record it.
+  const EvalInterval& Interval(const std::string& parameter, const std::string& file) const;
 };
 
 class OutcomeWriter {

@@ -1,4 +1,4 @@
-#include "planner/sim/reference.h"
+#include "planner/base/reference.h"
 
 #include <gtest/gtest.h>
 

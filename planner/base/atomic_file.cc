@@ -1,4 +1,4 @@
-#include "planner/sim/atomic_file.h"
+#include "planner/base/atomic_file.h"
 
 #include <cstdio>
 #include <filesystem>

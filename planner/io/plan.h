@@ -1,0 +1,65 @@
+#pragma once
+// The vocabulary of a plan: a control action, why an expansion was rejected, the search's status
+// and metrics. The search engine produces them; the plans file stores them (docs/FORMATS.md).
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "planner/base/types.h"
+
+namespace rcap {
+
+/// One control action u: a Cartesian tip target, its joint-space solution, and a duration.
+struct Control {
+  Eigen::Vector3d target_position_m = Eigen::Vector3d::Zero();  ///< world frame
+  Eigen::Vector3d target_rotation_vector = Eigen::Vector3d::Zero();  ///< relative to the start orientation
+  Vector7 q_target_rad = Vector7::Zero();
+  double duration_s = 0.0;  ///< requested; the segment may be longer (joint limits)
+  bool goal_biased = false;
+  bool settle = false;  ///< a final hold that confirms the goal (not sampled)
+};
+
+/// Why a candidate child was rejected (isValid and friends).
+enum class Rejection : int {
+  kNone = 0,
+  kTorque,        ///< a particle exceeded the torque bound
+  kInstability,   ///< a particle's simulation was unstable
+  kPenetration,   ///< a contact penetrated beyond the bound
+  kContactForce,  ///< a contact force beyond the bound
+  kIkFailure,     ///< the control's Cartesian target had no IK solution
+  kCount
+};
+const char* RejectionName(Rejection r);
+
+enum class PlannerStatus { kExactSolution, kTimeout, kInvalidStart };
+const char* StatusName(PlannerStatus s);
+
+/// A step of the search's progress: the most advanced node so far (the progress ranking: particles
+/// past the entry plane, particles near the goal, goal fraction, mean dist(q)) changed.
+struct ProgressRecord {
+  std::int64_t iteration = 0;  ///< 0: the root
+  double elapsed_s = 0.0;
+  std::int64_t node = 0;
+  int entered_count = 0;
+  int near_count = 0;
+  double goal_fraction = 0.0;
+  double mean_goal_distance_m = 0.0;
+};
+
+struct PlannerMetrics {
+  double wall_time_s = 0.0;
+  std::int64_t iterations = 0;
+  std::int64_t nodes = 0;
+  std::int64_t simulated_steps = 0;  ///< particle-steps, over all propagations
+  std::array<std::int64_t, static_cast<int>(Rejection::kCount)> rejected{};
+  double goal_fraction = 0.0;  ///< of the best node (the goal node when solved)
+  std::int64_t grid_cells = 0;
+  /// Where the search spent its iterations: one record each time the most advanced node changed,
+  /// from the root on (the confirmed goal node last, when solved).
+  std::vector<ProgressRecord> progress;
+};
+
+}  // namespace rcap

@@ -1,0 +1,117 @@
+// The outcomes file: round trip and atomic rename.
+#include "planner/io/outcome_file.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "tests/support/shell.h"
+
+namespace rcap {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Temp(const std::string& name) { return testing::TempPath("outcome_file_test", name); }
+
+ExecutionOutcome Row(int i) {
+  ExecutionOutcome o;
+  o.plan = i / 3;
+  o.draw = i % 3;
+  o.params = ModelParams{1e-4 * i, -2e-4 * i, 0.1 + i, 0, 0};
+  o.success = i % 2 == 0;
+  o.failure = o.success ? Failure::kNone : Failure::kTorqueLimit;
+  o.goal_distance_m = 0.001 * i;
+  o.peak_torque_ratio = 0.5;
+  o.max_penetration_m = 2e-5;
+  o.first_goal_time_s = i % 2 ? NAN : 1.5;
+  o.condition = i % 2;
+  return o;
+}
+
+TEST(OutcomeFileTest, RoundTripAndAtomicRename) {
+  OutcomeFileHeader h;
+  h.scenario = "peg";
+  h.scenario_ini = "[scenario]\n";
+  h.plans_hash = "0123456789abcdef";
+  h.vary = "friction";
+  h.executions_per_plan = 3;
+  h.conditions = "condition,friction,note\nwet,0.1,\ndry,0.5,\n";
+  h.executions_per_condition = 2;
+  h.total = 7;
+  h.intervals = {{"friction", 0.5, 0.0625, 4.0}, {"stiffness", 1.0, 0.125, 8.0}};
+  const std::string path = Temp("round_trip.h5");
+  fs::remove(path);
+  OutcomeWriter w(path, h, false);
+  std::vector<ExecutionOutcome> rows;
+  for (int i = 0; i < 7; ++i) rows.push_back(Row(i));
+  w.Append({rows.begin(), rows.begin() + 4});
+  EXPECT_FALSE(fs::exists(path)) << "only PATH.tmp exists until the file is complete";
+  EXPECT_THROW(w.Finish(), std::logic_error);
+  w.Append({rows.begin() + 4, rows.end()});
+  w.Finish();
+  EXPECT_FALSE(fs::exists(path + ".tmp"));
+  const OutcomeTable t = ReadOutcomeFile(path);
+  EXPECT_EQ(t.header.plans_hash, h.plans_hash);
+  EXPECT_EQ(t.header.conditions, h.conditions);
+  EXPECT_EQ(t.header.executions_per_condition, 2);
+  ASSERT_EQ(t.header.intervals.size(), 2u);
+  EXPECT_EQ(t.header.Interval("stiffness", path).max, 8.0);
+  EXPECT_EQ(t.header.Interval("friction", path).min, 0.0625);
+  EXPECT_EQ(t.header.Interval("friction", path).nominal, 0.5);
+  try {
+    t.header.Interval("damping", path);
+    ADD_FAILURE() << "no damping interval";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no parameter 'damping'"), std::string::npos) << e.what();
+  }
+  ASSERT_EQ(t.rows.size(), 7u);
+  for (int i = 0; i < 7; ++i) {
+    EXPECT_EQ(t.rows[i].plan, rows[i].plan);
+    EXPECT_EQ(t.rows[i].params.friction, rows[i].params.friction);
+    EXPECT_EQ(t.rows[i].failure, rows[i].failure);
+    EXPECT_EQ(t.rows[i].success, rows[i].success);
+    EXPECT_EQ(t.rows[i].condition, rows[i].condition);
+    EXPECT_EQ(std::isnan(t.rows[i].first_goal_time_s), std::isnan(rows[i].first_goal_time_s));
+  }
+}
+
+// Version 2 files (before the intervals) are read; asking them for an interval names the file and
+// says to re-run the evaluation. Unknown versions are refused.
+TEST(OutcomeFileTest, OlderVersionIsReadWithoutIntervalsNewerIsRefused) {
+  OutcomeFileHeader h;
+  h.scenario = "peg";
+  h.total = 1;
+  h.intervals = {{"friction", 0.5, 0.0625, 4.0}};
+  const std::string path = Temp("v2.h5");
+  fs::remove(path);
+  OutcomeWriter w(path, h, false);
+  w.Append({Row(0)});
+  w.Finish();
+  {
+    const h5::Node f = h5::OpenFile(path, /*writable=*/true);
+    f.SetAttr("format_version", std::int64_t{2});
+  }
+  const OutcomeTable t = ReadOutcomeFile(path);
+  EXPECT_EQ(t.header.format_version, 2);
+  EXPECT_TRUE(t.header.intervals.empty());
+  EXPECT_EQ(t.rows.size(), 1u);
+  try {
+    t.header.Interval("friction", path);
+    ADD_FAILURE() << "a v2 file records no intervals";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(path), std::string::npos) << m;
+    EXPECT_NE(m.find("re-run rcap-evaluate"), std::string::npos) << m;
+  }
+  {
+    const h5::Node f = h5::OpenFile(path, /*writable=*/true);
+    f.SetAttr("format_version", kOutcomesFormatVersion + 1);
+  }
+  EXPECT_THROW(ReadOutcomeFile(path), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace rcap
