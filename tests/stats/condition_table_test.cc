@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/shell.h"
+
 namespace rcap {
 namespace {
 
@@ -74,7 +76,7 @@ TEST(ConditionTableTest, OrderMissingCellsAndReference) {
 }
 
 std::string WriteTemp(const std::string& name, const std::string& text) {
-  const std::string path = (std::filesystem::temp_directory_path() / ("rcap_condition_table_" + name)).string();
+  const std::string path = testing::TempPath("condition_table_test", name);
   std::ofstream(path) << text;
   return path;
 }

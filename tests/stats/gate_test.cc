@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/shell.h"
+
 namespace rcap {
 namespace {
 
@@ -54,7 +56,7 @@ TEST(GateTest, CountsCsvRoundTripPoolsByKey) {
   const std::string csv = FormatGateCounts({C("peg/est_N1", 3, 10), C("peg/mbest_N3", 7, 8), C("peg/est_N1", 2, 10)});
   EXPECT_EQ(csv, "# rcap-stats gate counts: pooled successes per (scenario, method)\n"
                  "key,successes,trials\npeg/est_N1,5,20\npeg/mbest_N3,7,8\n");
-  const std::string path = (std::filesystem::temp_directory_path() / "rcap_gate_counts.csv").string();
+  const std::string path = testing::TempPath("gate_test", "counts.csv");
   std::ofstream(path) << csv;
   const std::vector<GateCount> back = ReadGateCounts(path);
   ASSERT_EQ(back.size(), 2u);

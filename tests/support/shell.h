@@ -1,6 +1,7 @@
 #pragma once
-// Running the project's executables from tests, and per-suite temporary paths.
+// Running the project's executables from tests, and per-process temporary paths.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -25,9 +26,27 @@ inline ShellResult Shell(const std::string& command) {
   return r;
 }
 
-/// A path in a temporary directory of the suite's own (created on demand).
+/// A directory of this test process's own under the system temp directory: rcap_test_<pid>/, made
+/// on first use and removed when the process ends. CTest runs each test as its own process, so no
+/// two tests (nor two build trees) share a path.
+inline const std::filesystem::path& ProcessTempDir() {
+  struct Dir {
+    std::filesystem::path path;
+    Dir() : path(std::filesystem::temp_directory_path() / ("rcap_test_" + std::to_string(getpid()))) {
+      std::filesystem::create_directories(path);
+    }
+    ~Dir() {
+      std::error_code ignored;
+      std::filesystem::remove_all(path, ignored);
+    }
+  };
+  static const Dir dir;
+  return dir.path;
+}
+
+/// A path in a subdirectory `suite` of ProcessTempDir() (created on demand).
 inline std::string TempPath(const std::string& suite, const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("rcap_" + suite);
+  const std::filesystem::path dir = ProcessTempDir() / suite;
   std::filesystem::create_directories(dir);
   return (dir / name).string();
 }

@@ -13,6 +13,8 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "tests/support/shell.h"
+
 #include "tests/support/peg_fixture.h"
 
 namespace rcap {
@@ -37,7 +39,7 @@ std::string Variant(const std::string& name, const std::vector<std::pair<std::st
   };
   replace("mjcf = " + name + ".xml", "mjcf = " + dir + "/" + name + ".xml");
   for (const auto& [from, to] : edits) replace(from, to);
-  const fs::path out = fs::temp_directory_path() / ("rcap_assembly_test_" + name + ".ini");
+  const fs::path out = testing::TempPath("assembly_test", name + ".ini");
   std::ofstream(out) << text;
   return out.string();
 }

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/shell.h"
+
 #include "planner/sim/nominal_insertion.h"
 #include "tests/support/peg_fixture.h"
 
@@ -97,7 +99,7 @@ TEST_F(ElasticPhysicsTest, StableAtEveryCornerOfTheParameterBoxAndBoundChecked) 
   std::string ini((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   ini.replace(ini.find("mjcf = elastic.xml"), 18, "mjcf = " + scenario_.config().mjcf_path);
   ini.replace(ini.find("nominal = 0.25"), 14, "nominal = 0.1");  // eval_min 0.0125 < 0.02
-  const std::string path = (std::filesystem::temp_directory_path() / "rcap_elastic_unstable.ini").string();
+  const std::string path = testing::TempPath("elastic_physics_test", "unstable.ini");
   std::ofstream(path) << ini;
   try {
     LoadScenario(path);

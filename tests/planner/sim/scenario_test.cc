@@ -37,7 +37,7 @@ std::string WriteVariant(const std::string& name, const std::string& from, const
   std::string text = ReadFile(PegIni());
   ReplaceFirst(text, "mjcf = peg.xml", "mjcf = " + mjcf);
   if (!from.empty()) ReplaceFirst(text, from, to);
-  const fs::path dir = fs::temp_directory_path() / "rcap_scenario_test";
+  const fs::path dir = fs::path(testing::TempPath("scenario_test", ""));
   fs::create_directories(dir);
   const std::string path = (dir / (name + ".ini")).string();
   std::ofstream(path) << text;
@@ -207,7 +207,7 @@ TEST_F(ScenarioTest, BadFilesNameFileAndField) {
 }
 
 TEST_F(ScenarioTest, MissingFileAndBadMjcf) {
-  const std::string missing = (fs::temp_directory_path() / "rcap_no_such_scenario.ini").string();
+  const std::string missing = testing::TempPath("scenario_test", "no_such_scenario.ini");
   try {
     LoadScenario(missing);
     ADD_FAILURE() << "missing file loaded";
@@ -218,7 +218,7 @@ TEST_F(ScenarioTest, MissingFileAndBadMjcf) {
   EXPECT_EQ(cli.code, 1) << cli.output;
   EXPECT_NE(cli.output.find("cannot open scenario file"), std::string::npos) << cli.output;
 
-  const fs::path dir = fs::temp_directory_path() / "rcap_scenario_test";
+  const fs::path dir = fs::path(testing::TempPath("scenario_test", ""));
   fs::create_directories(dir);
   std::ofstream(dir / "broken.xml") << "<mujoco><worldbody><body><geom type='sphere' size='-1'/></body>";
   const std::string ini = WriteVariant("bad_mjcf", "", "", "broken.xml");

@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/shell.h"
+
 namespace rcap {
 namespace {
 
@@ -129,7 +131,7 @@ TEST(StatsCliTest, MalformedArgumentsFailWithAMessage) {
 
 TEST(StatsCliTest, TableFromARealRobotTrialLog) {
   // Two materials of the paper's Table I as a trial log: 23/30 vs 29/30 and 21/30 vs 28/30.
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "rcap_stats_cli";
+  const std::filesystem::path dir = std::filesystem::path(testing::TempPath("rcap_stats_test", "trials"));
   std::filesystem::create_directories(dir);
   const std::string log = (dir / "trials.csv").string(), md = (dir / "table.md").string();
   std::filesystem::remove(md);
