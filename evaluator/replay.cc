@@ -74,18 +74,14 @@ std::vector<Condition> ReadConditionsFile(const std::string& path, const Scenari
 }
 
 ExecutionOutcome Classify(const Scenario& s, const PropagationResult& r) {
-  const ScenarioConfig& c = s.config();
   ExecutionOutcome o;
   o.goal_distance_m = r.goal_distance_m;
   o.peak_torque_ratio = r.peak_torque_ratio;
   o.max_penetration_m = r.max_penetration_m;
   o.first_goal_time_s = r.first_goal_time_s;
+  o.peak_contact_force_N = r.peak_contact_force_N;
   o.steps = r.steps;
-  if (!r.stable()) o.failure = Failure::kInstability;
-  else if (r.max_penetration_m > c.validity.penetration_max_m) o.failure = Failure::kPenetration;
-  else if (r.peak_torque_ratio > c.validity.torque_ratio_max) o.failure = Failure::kTorqueLimit;
-  else if (!(r.goal_distance_m < c.goal.threshold_m)) o.failure = Failure::kNotInserted;
-  else o.failure = Failure::kNone;
+  o.failure = Assess(r, s.config().validity, s.config().goal);
   o.success = o.failure == Failure::kNone;
   return o;
 }

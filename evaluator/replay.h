@@ -8,6 +8,7 @@
 #include "planner/io/conditions.h"
 #include "planner/io/outcome_file.h"
 #include "planner/io/plan_file.h"
+#include "planner/sim/assess.h"
 #include "planner/sim/particles.h"
 #include "planner/sim/scenario.h"
 
@@ -39,9 +40,8 @@ enum DrawSlot : std::uint64_t { kSlotOffsetX = 0, kSlotOffsetY = 1, kSlotFrictio
 /// uniform within its bounds, the rest nominal.
 ModelParams DrawEvaluationParams(const Scenario& s, const VarySpec& vary, std::uint64_t seed, std::uint64_t draw);
 
-/// Success and failure reason of one simulated execution. Precedence: instability, then
-/// penetration beyond the scenario's bound, then torque beyond the bound, then not inserted
-/// (dist >= d* at the end).
+/// Success and failure reason of one simulated execution: rcap::Assess, the planner's verdict
+/// (instability, torque, penetration, contact force, then not inserted: dist >= d* at the end).
 ExecutionOutcome Classify(const Scenario& s, const PropagationResult& r);
 
 /// The evaluation interval of every uncertain model parameter of the scenario (stored in outcomes

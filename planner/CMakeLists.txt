@@ -19,6 +19,7 @@ target_link_libraries(rcap_base PUBLIC Eigen3::Eigen)
 
 # Simulation core: MuJoCo handles, controller, IK, scenarios, particles.
 add_library(rcap_sim
+  sim/assess.cc
   sim/belief.cc
   sim/controller.cc
   sim/ik.cc

@@ -6,6 +6,7 @@
 
 #include "planner/base/cli.h"
 #include "planner/base/atomic_file.h"
+#include "planner/sim/assess.h"
 #include "planner/sim/belief.h"
 #include "planner/sim/nominal_insertion.h"
 
@@ -48,7 +49,7 @@ int main(int argc, char** argv) {
     int in_goal = 0, unstable = 0;
     double peak_ratio = 0, max_pen = 0;
     for (const rcap::PropagationResult& r : results) {
-      in_goal += r.stable() && r.goal_distance_m < scenario.config().goal.threshold_m;
+      in_goal += rcap::InGoal(r, scenario.config().goal);
       unstable += !r.stable();
       peak_ratio = std::max(peak_ratio, r.peak_torque_ratio);
       max_pen = std::max(max_pen, r.max_penetration_m);

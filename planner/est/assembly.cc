@@ -151,25 +151,19 @@ Propagation ParticleStatePropagator::Propagate(const BeliefNode& from, const Con
 }
 
 Rejection AssemblyValidityChecker::Check(const std::vector<PropagationResult>& results) const {
-  for (const PropagationResult& r : results) {
-    if (!r.stable()) return Rejection::kInstability;
+  switch (CheckValidity(results, config_)) {
+    case Failure::kInstability: return Rejection::kInstability;
+    case Failure::kTorqueLimit: return Rejection::kTorque;
+    case Failure::kPenetration: return Rejection::kPenetration;
+    case Failure::kContactForce: return Rejection::kContactForce;
+    default: return Rejection::kNone;
   }
-  for (const PropagationResult& r : results) {
-    if (r.peak_torque_ratio > config_.torque_ratio_max) return Rejection::kTorque;
-  }
-  for (const PropagationResult& r : results) {
-    if (r.max_penetration_m > config_.penetration_max_m) return Rejection::kPenetration;
-  }
-  for (const PropagationResult& r : results) {
-    if (r.peak_contact_force_N > config_.contact_force_max_N) return Rejection::kContactForce;
-  }
-  return Rejection::kNone;
 }
 
 double AssemblyGoal::Fraction(const std::vector<PropagationResult>& results) const {
   if (results.empty()) return 0.0;
   int in = 0;
-  for (const PropagationResult& r : results) in += r.stable() && r.goal_distance_m < config_.threshold_m;
+  for (const PropagationResult& r : results) in += InGoal(r, config_);
   return static_cast<double>(in) / static_cast<double>(results.size());
 }
 

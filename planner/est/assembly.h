@@ -7,6 +7,7 @@
 
 #include "planner/est/planner.h"
 #include "planner/io/plan_file.h"
+#include "planner/sim/assess.h"
 #include "planner/sim/belief.h"
 #include "planner/sim/ik.h"
 #include "planner/sim/scenario.h"
@@ -71,7 +72,7 @@ class ParticleStatePropagator final : public StatePropagator {
 };
 
 /// isValid: every particle stable and within the scenario's torque, penetration and contact-force
-/// bounds.
+/// bounds (rcap::CheckValidity, the evaluator's verdict too).
 class AssemblyValidityChecker final : public ValidityChecker {
  public:
   explicit AssemblyValidityChecker(const ValidityConfig& c) : config_(c) {}

@@ -2,28 +2,73 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
 namespace rcap {
 namespace {
 
-const char* const kDoubles[] = {"offset_x_m", "offset_y_m", "friction", "stiffness_Nm_per_rad", "damping_Nms_per_rad",
-                                "goal_distance_m", "peak_torque_ratio", "max_penetration_m", "first_goal_time_s"};
-const char* const kInts[] = {"plan", "draw", "failure", "condition"};
+// The outcomes table: one column per dataset of /outcomes, in this order. Write, read, resume and
+// docs/FORMATS.md's listing (`rcap-stats` does not print it; the test checks the doc) all use it.
+template <typename T>
+struct Column {
+  const char* name;
+  T (*get)(const ExecutionOutcome&);
+  void (*set)(ExecutionOutcome&, T);
+  std::int64_t since_version;  ///< older files lack the column: it reads as `missing`
+  T missing;
+};
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+#define RCAP_DOUBLE(name, field, since) \
+  Column<double> { #name, [](const ExecutionOutcome& o) { return o.field; }, [](ExecutionOutcome& o, double v) { o.field = v; }, since, kNaN }
+const Column<double> kDoubles[] = {
+    RCAP_DOUBLE(offset_x_m, params.offset_x_m, 1),
+    RCAP_DOUBLE(offset_y_m, params.offset_y_m, 1),
+    RCAP_DOUBLE(friction, params.friction, 1),
+    RCAP_DOUBLE(stiffness_Nm_per_rad, params.stiffness_Nm_per_rad, 1),
+    RCAP_DOUBLE(damping_Nms_per_rad, params.damping_Nms_per_rad, 1),
+    RCAP_DOUBLE(goal_distance_m, goal_distance_m, 1),
+    RCAP_DOUBLE(peak_torque_ratio, peak_torque_ratio, 1),
+    RCAP_DOUBLE(max_penetration_m, max_penetration_m, 1),
+    RCAP_DOUBLE(first_goal_time_s, first_goal_time_s, 1),
+    RCAP_DOUBLE(peak_contact_force_N, peak_contact_force_N, 3),
+};
+#undef RCAP_DOUBLE
+const Column<std::int64_t> kInts[] = {
+    {"plan", [](const ExecutionOutcome& o) { return o.plan; }, [](ExecutionOutcome& o, std::int64_t v) { o.plan = v; }, 1, 0},
+    {"draw", [](const ExecutionOutcome& o) { return o.draw; }, [](ExecutionOutcome& o, std::int64_t v) { o.draw = v; }, 1, 0},
+    {"failure", [](const ExecutionOutcome& o) { return static_cast<std::int64_t>(o.failure); },
+     [](ExecutionOutcome& o, std::int64_t v) { o.failure = static_cast<Failure>(v); }, 1, 0},
+    {"condition", [](const ExecutionOutcome& o) { return o.condition; },
+     [](ExecutionOutcome& o, std::int64_t v) { o.condition = v; }, 2, -1},
+};
+const Column<std::uint8_t> kBytes[] = {
+    {"success", [](const ExecutionOutcome& o) { return static_cast<std::uint8_t>(o.success); },
+     [](ExecutionOutcome& o, std::uint8_t v) { o.success = v != 0; }, 1, 0},
+};
 
-double Field(const ExecutionOutcome& o, int i) {
-  switch (i) {
-    case 0: return o.params.offset_x_m;
-    case 1: return o.params.offset_y_m;
-    case 2: return o.params.friction;
-    case 3: return o.params.stiffness_Nm_per_rad;
-    case 4: return o.params.damping_Nms_per_rad;
-    case 5: return o.goal_distance_m;
-    case 6: return o.peak_torque_ratio;
-    case 7: return o.max_penetration_m;
-    default: return o.first_goal_time_s;
-  }
+template <typename T, std::size_t N, typename F>
+void ForColumns(const Column<T> (&columns)[N], F&& f) {
+  for (const Column<T>& c : columns) f(c);
+}
+// Calls f(column) for every column of every type.
+template <typename F>
+void ForEachColumn(F&& f) {
+  ForColumns(kDoubles, f);
+  ForColumns(kInts, f);
+  ForColumns(kBytes, f);
+}
+
+hid_t H5Type(double) { return H5T_NATIVE_DOUBLE; }
+hid_t H5Type(std::int64_t) { return H5T_NATIVE_INT64; }
+hid_t H5Type(std::uint8_t) { return H5T_NATIVE_UINT8; }
+
+std::vector<double> ReadColumn(const h5::Node& g, const Column<double>& c) { return g.ReadDoubles(c.name); }
+std::vector<std::int64_t> ReadColumn(const h5::Node& g, const Column<std::int64_t>& c) { return g.ReadInts(c.name); }
+std::vector<std::uint8_t> ReadColumn(const h5::Node& g, const Column<std::uint8_t>& c) {
+  const std::vector<std::int64_t> v = g.ReadInts(c.name);
+  return std::vector<std::uint8_t>(v.begin(), v.end());
 }
 
 void WriteHeader(const h5::Node& f, const OutcomeFileHeader& h) {
@@ -126,9 +171,7 @@ OutcomeWriter::OutcomeWriter(const std::string& path, const OutcomeFileHeader& h
     completed_ = file_->IntAttr("completed");
     outcomes_ = std::make_unique<h5::Node>(file_->OpenGroup("outcomes"));
     // A block that was being written when the run stopped is cut back to the last complete one.
-    for (const char* n : kDoubles) outcomes_->Truncate(n, completed_);
-    for (const char* n : kInts) outcomes_->Truncate(n, completed_);
-    outcomes_->Truncate("success", completed_);
+    ForEachColumn([&](const auto& c) { outcomes_->Truncate(c.name, completed_); });
     return;
   }
   if (std::filesystem::path(path).has_parent_path()) std::filesystem::create_directories(std::filesystem::path(path).parent_path());
@@ -136,34 +179,18 @@ OutcomeWriter::OutcomeWriter(const std::string& path, const OutcomeFileHeader& h
   WriteHeader(*file_, h);
   file_->SetAttr("completed", std::int64_t{0});
   outcomes_ = std::make_unique<h5::Node>(file_->CreateGroup("outcomes"));
-  for (const char* n : kDoubles) outcomes_->CreateExtendable(n, H5T_NATIVE_DOUBLE);
-  for (const char* n : kInts) outcomes_->CreateExtendable(n, H5T_NATIVE_INT64);
-  outcomes_->CreateExtendable("success", H5T_NATIVE_UINT8);
-  outcomes_->SetAttr("failure_codes", std::string("0 none, 1 not_inserted, 2 torque_limit, 3 instability, 4 penetration"));
+  ForEachColumn([&](const auto& c) { outcomes_->CreateExtendable(c.name, H5Type(c.missing)); });
+  outcomes_->SetAttr("failure_codes", std::string(FailureCodeList()));
 }
 
 void OutcomeWriter::Append(const std::vector<ExecutionOutcome>& block) {
   if (completed_ + static_cast<std::int64_t>(block.size()) > total_) throw std::logic_error("more outcomes than executions");
-  for (int i = 0; i < 9; ++i) {
-    std::vector<double> v;
+  ForEachColumn([&](const auto& c) {
+    std::vector<decltype(c.missing)> v;
     v.reserve(block.size());
-    for (const ExecutionOutcome& o : block) v.push_back(Field(o, i));
-    outcomes_->Append(kDoubles[i], v);
-  }
-  std::vector<std::int64_t> plan, draw, failure, condition;
-  std::vector<std::uint8_t> success;
-  for (const ExecutionOutcome& o : block) {
-    plan.push_back(o.plan);
-    draw.push_back(o.draw);
-    failure.push_back(static_cast<std::int64_t>(o.failure));
-    condition.push_back(o.condition);
-    success.push_back(o.success);
-  }
-  outcomes_->Append("plan", plan);
-  outcomes_->Append("draw", draw);
-  outcomes_->Append("failure", failure);
-  outcomes_->Append("condition", condition);
-  outcomes_->Append("success", success);
+    for (const ExecutionOutcome& o : block) v.push_back(c.get(o));
+    outcomes_->Append(c.name, v);
+  });
   completed_ += static_cast<std::int64_t>(block.size());
   file_->SetAttr("completed", completed_);
   H5Fflush(file_->id(), H5F_SCOPE_GLOBAL);
@@ -182,32 +209,23 @@ OutcomeTable ReadOutcomeFile(const std::string& path) {
   t.header = ReadHeader(f);
   const h5::Node g = f.OpenGroup("outcomes");
   const std::size_t n = static_cast<std::size_t>(t.header.total);
-  std::vector<std::vector<double>> d;
-  for (const char* name : kDoubles) {
-    d.push_back(g.ReadDoubles(name));
-    if (d.back().size() != n) g.Fail(std::string("dataset '") + name + "' has the wrong length (incomplete file?)");
-  }
-  const std::vector<std::int64_t> plan = g.ReadInts("plan"), draw = g.ReadInts("draw"), failure = g.ReadInts("failure");
-  const std::vector<std::int64_t> success = g.ReadInts("success");
-  const std::vector<std::int64_t> condition = g.ReadInts("condition");
-  if (plan.size() != n || draw.size() != n || failure.size() != n || success.size() != n || condition.size() != n) {
-    g.Fail("datasets have the wrong length (incomplete file?)");
-  }
   t.rows.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    ExecutionOutcome& o = t.rows[i];
-    o.plan = plan[i];
-    o.draw = draw[i];
-    o.params = ModelParams{d[0][i], d[1][i], d[2][i], d[3][i], d[4][i]};
-    o.goal_distance_m = d[5][i];
-    o.peak_torque_ratio = d[6][i];
-    o.max_penetration_m = d[7][i];
-    o.first_goal_time_s = d[8][i];
-    o.failure = static_cast<Failure>(failure[i]);
-    o.success = success[i] != 0;
-    o.condition = condition[i];
-  }
+  ForEachColumn([&](const auto& c) {
+    if (t.header.format_version < c.since_version) {
+      for (ExecutionOutcome& o : t.rows) c.set(o, c.missing);
+      return;
+    }
+    const auto v = ReadColumn(g, c);
+    if (v.size() != n) g.Fail(std::string("dataset '") + c.name + "' has the wrong length (incomplete file?)");
+    for (std::size_t i = 0; i < n; ++i) c.set(t.rows[i], v[i]);
+  });
   return t;
+}
+
+std::vector<std::string> OutcomeColumns() {
+  std::vector<std::string> names;
+  ForEachColumn([&](const auto& c) { names.push_back(c.name); });
+  return names;
 }
 
 }  // namespace rcap

@@ -16,7 +16,8 @@ namespace rcap {
 inline constexpr const char* kOutcomesFormat = "rcap-outcomes";
 /// Version 2 added the `condition` column and the `conditions` / `executions_per_condition`
 /// attributes; version 3 the evaluation intervals of the scenario's parameters (`parameters`,
-/// `nominal_P`, `eval_min_P`, `eval_max_P`). Version 2 files are still read (without intervals).
+/// `nominal_P`, `eval_min_P`, `eval_max_P`) and the `peak_contact_force_N` column. Version 2 files
+/// are still read (without intervals; contact forces NaN).
 inline constexpr std::int64_t kOutcomesFormatVersion = 3;
 inline constexpr std::int64_t kOutcomesOldestReadableVersion = 2;
 
@@ -39,6 +40,7 @@ struct ExecutionOutcome {
   double peak_torque_ratio = 0.0;
   double max_penetration_m = 0.0;
   double first_goal_time_s = 0.0;  ///< NaN if never
+  double peak_contact_force_N = 0.0;  ///< largest contact normal force (NaN in files before version 3)
   std::int64_t condition = -1;     ///< index into the run's conditions, -1 without conditions
   std::int64_t steps = 0;          ///< simulated steps (for rates; not stored in the outcomes file)
 };
@@ -93,6 +95,9 @@ struct OutcomeTable {
   OutcomeFileHeader header;
   std::vector<ExecutionOutcome> rows;
 };
+
+/// The datasets of /outcomes, in the order the file writes them.
+std::vector<std::string> OutcomeColumns();
 
 /// Reads a finished outcomes file; throws naming the file and what is wrong.
 OutcomeTable ReadOutcomeFile(const std::string& path);

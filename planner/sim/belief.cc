@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "planner/base/random.h"
+#include "planner/sim/assess.h"
 
 namespace rcap {
 namespace {
@@ -71,7 +72,7 @@ std::string FormatOutcomesCsv(const Scenario& scenario, const std::vector<Partic
     const PropagationResult& r = results[i];
     std::snprintf(line, sizeof(line), "%zu,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%s\n", i,
                   p.offset_x_m, p.offset_y_m, p.friction, p.stiffness_Nm_per_rad, p.damping_Nms_per_rad,
-                  r.stable() && r.goal_distance_m < scenario.config().goal.threshold_m ? 1 : 0, r.goal_distance_m,
+                  InGoal(r, scenario.config().goal) ? 1 : 0, r.goal_distance_m,
                   r.first_goal_time_s, r.peak_torque_ratio, r.max_penetration_m, r.peak_contact_force_N,
                   InstabilityName(r.instability).c_str());
     out << line;

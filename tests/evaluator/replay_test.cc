@@ -60,6 +60,8 @@ TEST_F(ReplayTest, DrawsAreLogUniformAndOnlyVariedParametersMove) {
   EXPECT_EQ(ParseVary("all", scenario_).Name(), "friction");  // rigid: all = friction
 }
 
+// The evaluator's verdict is rcap::Assess: instability, torque, penetration, contact force, then
+// not inserted (the planner's isValid order, planner/sim/assess.h).
 TEST_F(ReplayTest, ClassificationPrecedence) {
   PropagationResult r;
   r.goal_distance_m = 0.0;
@@ -67,10 +69,12 @@ TEST_F(ReplayTest, ClassificationPrecedence) {
   EXPECT_TRUE(Classify(scenario_, r).success);
   r.goal_distance_m = 0.002;  // d* is strict
   EXPECT_EQ(Classify(scenario_, r).failure, Failure::kNotInserted);
-  r.peak_torque_ratio = 1.5;
-  EXPECT_EQ(Classify(scenario_, r).failure, Failure::kTorqueLimit);
+  r.peak_contact_force_N = 1e4;
+  EXPECT_EQ(Classify(scenario_, r).failure, Failure::kContactForce);
   r.max_penetration_m = 0.01;
   EXPECT_EQ(Classify(scenario_, r).failure, Failure::kPenetration);
+  r.peak_torque_ratio = 1.5;
+  EXPECT_EQ(Classify(scenario_, r).failure, Failure::kTorqueLimit);
   r.instability = kBadAcceleration;
   EXPECT_EQ(Classify(scenario_, r).failure, Failure::kInstability);
   EXPECT_FALSE(Classify(scenario_, r).success);

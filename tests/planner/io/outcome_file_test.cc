@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 
 #include <gtest/gtest.h>
 
@@ -28,6 +30,7 @@ ExecutionOutcome Row(int i) {
   o.max_penetration_m = 2e-5;
   o.first_goal_time_s = i % 2 ? NAN : 1.5;
   o.condition = i % 2;
+  o.peak_contact_force_N = 12.5 * i;
   return o;
 }
 
@@ -75,6 +78,9 @@ TEST(OutcomeFileTest, RoundTripAndAtomicRename) {
     EXPECT_EQ(t.rows[i].success, rows[i].success);
     EXPECT_EQ(t.rows[i].condition, rows[i].condition);
     EXPECT_EQ(std::isnan(t.rows[i].first_goal_time_s), std::isnan(rows[i].first_goal_time_s));
+    EXPECT_EQ(t.rows[i].peak_contact_force_N, rows[i].peak_contact_force_N);
+    EXPECT_EQ(t.rows[i].params.offset_y_m, rows[i].params.offset_y_m);
+    EXPECT_EQ(t.rows[i].draw, rows[i].draw);
   }
 }
 
@@ -97,7 +103,9 @@ TEST(OutcomeFileTest, OlderVersionIsReadWithoutIntervalsNewerIsRefused) {
   const OutcomeTable t = ReadOutcomeFile(path);
   EXPECT_EQ(t.header.format_version, 2);
   EXPECT_TRUE(t.header.intervals.empty());
-  EXPECT_EQ(t.rows.size(), 1u);
+  ASSERT_EQ(t.rows.size(), 1u);
+  EXPECT_TRUE(std::isnan(t.rows[0].peak_contact_force_N)) << "version 2 had no contact-force column";
+  EXPECT_EQ(t.rows[0].params.friction, Row(0).params.friction);
   try {
     t.header.Interval("friction", path);
     ADD_FAILURE() << "a v2 file records no intervals";
@@ -111,6 +119,17 @@ TEST(OutcomeFileTest, OlderVersionIsReadWithoutIntervalsNewerIsRefused) {
     f.SetAttr("format_version", kOutcomesFormatVersion + 1);
   }
   EXPECT_THROW(ReadOutcomeFile(path), std::runtime_error);
+}
+
+// docs/FORMATS.md lists every dataset the outcomes file writes.
+TEST(OutcomeFileTest, FormatsDocListsEveryColumn) {
+  std::ifstream in(std::string(RCAP_SOURCE_DIR) + "/docs/FORMATS.md");
+  const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(doc.empty());
+  const std::string section = doc.substr(doc.find("`/outcomes/`"));
+  for (const std::string& name : OutcomeColumns()) {
+    EXPECT_NE(section.find("`" + name + "`"), std::string::npos) << name << " is not documented";
+  }
 }
 
 }  // namespace
