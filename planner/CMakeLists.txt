@@ -4,18 +4,20 @@
 #   rcap_base + rcap_formats -> rcap_stats (stats/)
 
 # Base: MuJoCo-free utilities and the vocabulary every layer shares (random streams, CSV, atomic
-# files, hashes, the command line and progress lines, joint references, model parameters, verdicts).
+# files, hashes, binomial intervals, the command line and progress lines, joint references, model
+# parameters, verdicts).
 add_library(rcap_base
   base/atomic_file.cc
   base/csv.cc
   base/hash.cc
+  base/intervals.cc
   base/random.cc
   base/reference.cc
   base/verdict.cc
 )
 add_library(rcap::base ALIAS rcap_base)
 target_include_directories(rcap_base PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(rcap_base PUBLIC Eigen3::Eigen)
+target_link_libraries(rcap_base PUBLIC Eigen3::Eigen PRIVATE Boost::headers)
 
 # Simulation core: MuJoCo handles, controller, IK, scenarios, particles.
 add_library(rcap_sim

@@ -2,7 +2,6 @@
 add_library(rcap_stats
   binning.cc
   fisher.cc
-  intervals.cc
   gate.cc
   report.cc
   condition_table.cc

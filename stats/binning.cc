@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "stats/intervals.h"
+#include "planner/base/intervals.h"
 
 namespace rcap {
 namespace {

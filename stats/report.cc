@@ -6,7 +6,7 @@
 #include <sstream>
 #include <string>
 
-#include "stats/intervals.h"
+#include "planner/base/intervals.h"
 
 namespace rcap {
 namespace {

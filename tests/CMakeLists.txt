@@ -18,8 +18,9 @@ function(rcap_test_suite name)
     PROPERTIES ENVIRONMENT "RCAP_DATA_DIR=${RCAP_DATA_DIR};OMP_NUM_THREADS=2")
 endfunction()
 
-rcap_test_suite(rcap_base_tests LIBS rcap_base SOURCES
+rcap_test_suite(rcap_base_tests LIBS rcap_base Boost::headers SOURCES
   planner/base/csv_test.cc
+  planner/base/intervals_test.cc
   planner/base/random_test.cc
   planner/base/reference_test.cc
 )

@@ -5,6 +5,5 @@ rcap_test_suite(rcap_stats_tests LIBS rcap_stats Boost::headers EXES rcap-stats 
   condition_table_test.cc
   fisher_test.cc
   gate_test.cc
-  intervals_test.cc
   report_test.cc
 )

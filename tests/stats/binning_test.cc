@@ -13,7 +13,7 @@
 
 #include <gtest/gtest.h>
 
-#include "stats/intervals.h"
+#include "planner/base/intervals.h"
 
 namespace rcap {
 namespace {

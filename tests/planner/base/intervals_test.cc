@@ -1,4 +1,4 @@
-#include "stats/intervals.h"
+#include "planner/base/intervals.h"
 
 #include <cmath>
 #include <limits>
