@@ -14,53 +14,8 @@
 
 namespace rcap {
 
-std::string VarySpec::Name() const {
-  if (friction && stiffness && damping) return "all";
-  std::string s;
-  for (auto [on, name] : {std::pair{friction, "friction"}, {stiffness, "stiffness"}, {damping, "damping"}}) {
-    if (on) s += (s.empty() ? "" : ",") + std::string(name);
-  }
-  return s.empty() ? "none" : s;
-}
-
-VarySpec ParseVary(const std::string& text, const Scenario& scenario) {
-  VarySpec v;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    if (item == "all") {
-      v.friction = true;
-      v.stiffness = v.damping = scenario.elastic();
-    } else if (item == "friction") {
-      v.friction = true;
-    } else if (item == "stiffness" || item == "damping") {
-      if (!scenario.elastic()) {
-        throw std::invalid_argument("--vary " + item + ": scenario '" + scenario.name() + "' has a rigid part");
-      }
-      (item == "stiffness" ? v.stiffness : v.damping) = true;
-    } else if (item != "none") {
-      throw std::invalid_argument("--vary: unknown parameter '" + item + "' (friction, stiffness, damping, all, none)");
-    }
-  }
-  return v;
-}
-
 ModelParams DrawEvaluationParams(const Scenario& s, const VarySpec& vary, std::uint64_t seed, std::uint64_t draw) {
-  const ScenarioConfig& c = s.config();
-  const CounterRng rng(seed, kEvaluationStream);
-  ModelParams p = s.NominalParams();
-  p.offset_x_m = rng.Uniform(draw, kSlotOffsetX, c.grasp_offset.x_min_m, c.grasp_offset.x_max_m);
-  p.offset_y_m = rng.Uniform(draw, kSlotOffsetY, c.grasp_offset.y_min_m, c.grasp_offset.y_max_m);
-  if (vary.friction) p.friction = rng.LogUniform(draw, kSlotFriction, c.friction.eval_min, c.friction.eval_max);
-  if (vary.stiffness) {
-    p.stiffness_Nm_per_rad =
-        rng.LogUniform(draw, kSlotStiffness, c.stiffness_Nm_per_rad->eval_min, c.stiffness_Nm_per_rad->eval_max);
-  }
-  if (vary.damping) {
-    p.damping_Nms_per_rad =
-        rng.LogUniform(draw, kSlotDamping, c.damping_Nms_per_rad->eval_min, c.damping_Nms_per_rad->eval_max);
-  }
-  return p;
+  return EvaluationParams(s, vary, CounterRng(seed, kEvaluationStream), draw);
 }
 
 std::vector<Condition> ParseConditions(const std::string& text, const std::string& path, const Scenario& s) {
@@ -101,12 +56,7 @@ std::vector<EvalInterval> EvaluationIntervals(const Scenario& s) {
 }
 
 Reference ExecutedReference(const StoredPlan& plan, double settle_time_s) {
-  Reference ref = plan.reference;
-  if (settle_time_s > 0.0) {
-    if (ref.points.empty()) throw std::invalid_argument("a plan with an empty reference cannot be executed");
-    ref.Append(MakeHold(ref.points.back().q, settle_time_s, ref.dt_s));
-  }
-  return ref;
+  return WithHold(plan.reference, settle_time_s);
 }
 
 Evaluator::Evaluator(const Scenario& s, std::vector<StoredPlan> plans, const EvaluationConfig& config, int threads)

@@ -9,22 +9,11 @@
 #include "planner/io/outcome_file.h"
 #include "planner/io/plan_file.h"
 #include "planner/sim/assess.h"
+#include "planner/sim/belief.h"
 #include "planner/sim/particles.h"
 #include "planner/sim/scenario.h"
 
 namespace rcap {
-
-/// Which model parameters vary across executions; the rest stay nominal. The grasp offset always
-/// varies (uniform within its bounds).
-struct VarySpec {
-  bool friction = false;
-  bool stiffness = false;
-  bool damping = false;
-  std::string Name() const;  ///< "friction", "stiffness,damping", "all", "none"
-};
-/// "friction", "stiffness,damping", "all", "none" or any comma list; throws std::invalid_argument.
-/// Stiffness/damping need an elastic scenario.
-VarySpec ParseVary(const std::string& text, const Scenario& scenario);
 
 /// Parses a conditions CSV (planner/io/conditions.h) and checks every friction against the scenario's
 /// evaluation interval. Throws std::runtime_error naming the file, line and column.
@@ -34,10 +23,8 @@ std::vector<Condition> ReadConditionsFile(const std::string& path, const Scenari
 /// The counter stream of evaluation draws: parameter p of draw d is Uniform01(d, p) of the key
 /// (seed, kEvaluationStream). The same draw index gives the same world to every plan and method.
 inline constexpr std::uint64_t kEvaluationStream = 0x65766131;  // "eva1"
-enum DrawSlot : std::uint64_t { kSlotOffsetX = 0, kSlotOffsetY = 1, kSlotFriction = 2, kSlotStiffness = 3, kSlotDamping = 4 };
 
-/// Draw d's parameters: varied ones log-uniform (base 2) over the evaluation interval, the offset
-/// uniform within its bounds, the rest nominal.
+/// Draw d of rcap-evaluate's stream: EvaluationParams (planner/sim/belief.h) keyed (seed, kEvaluationStream).
 ModelParams DrawEvaluationParams(const Scenario& s, const VarySpec& vary, std::uint64_t seed, std::uint64_t draw);
 
 /// Success and failure reason of one simulated execution: rcap::Assess, the planner's verdict

@@ -27,6 +27,7 @@ rcap_test_suite(rcap_base_tests LIBS rcap_base Boost::headers SOURCES
 
 rcap_test_suite(rcap_sim_tests LIBS rcap_sim EXES rcap-scenario SOURCES
   planner/sim/assess_test.cc
+  planner/sim/belief_test.cc
   planner/sim/controller_test.cc
   planner/sim/elastic_physics_test.cc
   planner/sim/gear_physics_test.cc

@@ -14,8 +14,8 @@ namespace po = boost::program_options;
 int main(int argc, char** argv) {
   return rcap::cli::Run("rcap-plan", [&] {
     rcap::InstallMujocoHandlers();
-    std::string scenario_name, method, out, config, scale;
-    int particles = 0, trajectories = 0, threads = 0;
+    std::string scenario_name, method, out, config, scale, design;
+    int particles = 0, trajectories = 0, threads = 0, validation = 0, rounds = 0, estimate = 0;
     std::uint64_t seed = 0;
     double time_budget = 0;
     std::int64_t max_iterations = 0;
@@ -27,8 +27,17 @@ int main(int argc, char** argv) {
         "seed", po::value(&seed)->default_value(1), "seed; trajectory k uses streams (seed, 2k) and (seed, 2k+1)")(
         "time-budget", po::value(&time_budget)->default_value(60.0), "wall-time budget per trajectory, s (0: none)")(
         "max-iterations", po::value(&max_iterations)->default_value(0), "iteration budget per trajectory (0: none)")(
-        "draw-scale", po::value(&scale)->default_value("uniform"),
-        "how MB-EST draws model parameters in their planning intervals: uniform | log-uniform")(
+        "draw-scale", po::value(&scale),
+        "how MB-EST spreads model parameters in their planning intervals: uniform | log-uniform (default: the "
+        "scenario's belief.scale)")(
+        "design", po::value(&design), "how particles are placed in the planning box: random | lhs (default: the "
+        "scenario's belief.design)")(
+        "validation", po::value(&validation),
+        "validation particles per candidate plan, 0: none (default: the scenario's validation.particles)")(
+        "rounds", po::value(&rounds), "augmentation rounds: failing validation particles join the belief "
+        "(default: validation.rounds)")(
+        "estimate", po::value(&estimate), "held-out executions of each solved plan for its robustness estimate, 0: "
+        "none (default: validation.estimate_particles)")(
         "threads", po::value(&threads)->default_value(0), "OpenMP threads (0: default)")(
         "out", po::value(&out)->default_value("plans.h5"), "output HDF5 file (written to OUT.tmp, then renamed)");
     po::options_description cli("Usage: rcap-plan [options]");
@@ -68,11 +77,27 @@ int main(int argc, char** argv) {
     req.time_budget_s = time_budget;
     req.max_iterations = max_iterations;
     req.threads = threads;
-    if (scale == "uniform") req.scale = rcap::DrawScale::kUniform;
-    else if (scale == "log-uniform") req.scale = rcap::DrawScale::kLogUniform;
-    else throw po::error("--draw-scale must be uniform or log-uniform");
+    try {
+      if (vm.count("draw-scale")) req.scale = rcap::ParseDrawScale(scale);
+      if (vm.count("design")) req.design = rcap::ParseDesign(design);
+    } catch (const std::invalid_argument& e) {
+      throw po::error(std::string(vm.count("design") ? "--design/--draw-scale: " : "--draw-scale: ") + e.what());
+    }
+    if (vm.count("validation")) {
+      if (validation < 0 || validation > 100000) throw po::error("--validation must be in [0, 100000]");
+      req.validation_particles = validation;
+    }
+    if (vm.count("rounds")) {
+      if (rounds < 0 || rounds > 255) throw po::error("--rounds must be in [0, 255]");
+      req.validation_rounds = rounds;
+    }
+    if (vm.count("estimate")) {
+      if (estimate < 0 || estimate > 1000000) throw po::error("--estimate must be in [0, 1000000]");
+      req.estimate_particles = estimate;
+    }
 
     const rcap::Scenario s = rcap::LoadScenario(scenario_name);
+    req = rcap::ResolveRequest(s, req);
     rcap::PlanFileHeader h;
     h.scenario = s.name();
     h.scenario_ini = s.config().ini_text;
@@ -81,7 +106,11 @@ int main(int argc, char** argv) {
     h.seed = seed;
     h.time_budget_s = time_budget;
     h.max_iterations = max_iterations;
-    h.draw_scale = scale;
+    h.draw_scale = rcap::DrawScaleName(*req.scale);
+    h.design = rcap::DesignName(*req.design);
+    h.validation_particles = *req.validation_particles;
+    h.validation_rounds = *req.validation_rounds;
+    h.estimate_particles = *req.estimate_particles;
     for (int i = 0; i < argc; ++i) h.command_line += (i ? " " : "") + std::string(argv[i]);
     h.config_text = config_text;
     h.rcap_version = std::string(RCAP_VERSION) + " (" + RCAP_GIT_DESCRIBE + ")";
@@ -92,23 +121,38 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     int solved = 0;
     for (int k = 0; k < trajectories; ++k) {
-      auto report = [&](std::int64_t it, std::int64_t nodes, double elapsed) {
+      auto report = [&](const rcap::SearchProgress& sp) {
         const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const double per_traj = time_budget > 0 ? time_budget : (k > 0 ? total / k : elapsed * 2);
-        char line[256];
-        std::snprintf(line, sizeof(line), "%s %s: trajectory %d/%d, %lld iterations (%.0f/s), %lld nodes, %d solved, ETA %s",
-                      s.name().c_str(), h.method.c_str(), k + 1, trajectories, static_cast<long long>(it), it / elapsed,
-                      static_cast<long long>(nodes), solved,
-                      rcap::cli::ProgressLine::Eta(per_traj * (trajectories - k) - elapsed).c_str());
-        progress.Print(line);
+        const double per_traj = time_budget > 0 ? time_budget : (k > 0 ? total / k : sp.elapsed_s * 2);
+        progress.Print(rcap::cli::Format(
+            "%s %s: trajectory %d/%d, %lld iterations (%.0f/s), %lld nodes, %d particles, round %d, lead %.0f %% in "
+            "goal, %d solved, ETA %s",
+            s.name().c_str(), h.method.c_str(), k + 1, trajectories, static_cast<long long>(sp.iterations),
+            sp.iterations / sp.elapsed_s, static_cast<long long>(sp.nodes), sp.particles, sp.round,
+            100 * sp.lead_goal_fraction, solved,
+            rcap::cli::ProgressLine::Eta(per_traj * (trajectories - k) - sp.elapsed_s).c_str()));
       };
       plans.push_back(rcap::ToStoredPlan(rcap::PlanTrajectory(s, req, k, report)));
-      solved += plans.back().solved();
-      char line[256];
-      std::snprintf(line, sizeof(line), "%s %s: trajectory %d/%d %s in %.1f s (%lld iterations, %lld nodes), %d solved",
-                    s.name().c_str(), h.method.c_str(), k + 1, trajectories, rcap::StatusName(plans.back().status),
-                    plans.back().metrics.wall_time_s, static_cast<long long>(plans.back().metrics.iterations),
-                    static_cast<long long>(plans.back().metrics.nodes), solved);
+      const rcap::StoredPlan& p = plans.back();
+      solved += p.solved();
+      std::string line = rcap::cli::Format("%s %s: trajectory %d/%d %s in %.1f s (%lld iterations, %lld nodes), %d solved",
+                                           s.name().c_str(), h.method.c_str(), k + 1, trajectories,
+                                           rcap::StatusName(p.status), p.metrics.wall_time_s,
+                                           static_cast<long long>(p.metrics.iterations),
+                                           static_cast<long long>(p.metrics.nodes), solved);
+      if (p.solved()) {
+        line += rcap::cli::Format("; plan %.1f s of motion", p.reference.duration_s());
+        if (!p.metrics.validation.empty()) {
+          const rcap::ValidationRecord& v = p.metrics.validation.back();
+          line += rcap::cli::Format("; validation %d/%d after %zu round(s), %lld particles added", v.successes, v.trials,
+                                    p.metrics.validation.size(), static_cast<long long>(p.metrics.particles_added));
+        }
+        if (p.estimate.trials > 0) {
+          line += rcap::cli::Format("; robustness estimate %d/%d = %.1f %% (Wilson 95 %% [%.1f, %.1f] %%)",
+                                    p.estimate.successes, p.estimate.trials, 100 * p.estimate.rate(),
+                                    100 * p.estimate.lower, 100 * p.estimate.upper);
+        }
+      }
       progress.Print(line, /*force=*/true);
     }
     progress.Done();

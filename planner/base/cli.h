@@ -33,6 +33,15 @@ inline bool ParseCommandLine(int argc, char** argv, const boost::program_options
   return true;
 }
 
+/// printf into a std::string.
+template <typename... Args>
+std::string Format(const char* format, Args... args) {
+  const int n = std::snprintf(nullptr, 0, format, args...);
+  std::string out(n > 0 ? static_cast<std::size_t>(n) : 0, '\0');
+  if (n > 0) std::snprintf(out.data(), out.size() + 1, format, args...);
+  return out;
+}
+
 /// Runs `body`, turning exceptions into a message on stderr and a non-zero exit code.
 inline int Run(const char* tool, const std::function<int()>& body) {
   try {

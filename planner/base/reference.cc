@@ -106,4 +106,13 @@ Reference MakeHold(const Vector7& q, double duration_s, double dt_s) {
   return ref;
 }
 
+Reference WithHold(const Reference& plan, double hold_s) {
+  Reference ref = plan;
+  if (hold_s > 0.0) {
+    if (ref.points.empty()) throw std::invalid_argument("a plan with an empty reference cannot be executed");
+    ref.Append(MakeHold(ref.points.back().q, hold_s, ref.dt_s));
+  }
+  return ref;
+}
+
 }  // namespace rcap

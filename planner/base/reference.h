@@ -44,4 +44,9 @@ Reference MakeSegment(const Vector7& q_from, const Vector7& q_to, double duratio
 /// A constant reference that holds q for (at least) duration_s.
 Reference MakeHold(const Vector7& q, double duration_s, double dt_s);
 
+/// How a plan is executed: its reference followed by a hold of its last setpoint for hold_s (the
+/// settle hold before success is judged; 0: none). Throws std::invalid_argument for an empty
+/// reference with a hold.
+Reference WithHold(const Reference& plan, double hold_s);
+
 }  // namespace rcap

@@ -6,6 +6,8 @@
 
 #include <Eigen/Geometry>
 
+#include "planner/base/intervals.h"
+
 namespace rcap {
 
 const char* MethodName(Method m) {
@@ -24,14 +26,111 @@ Method ParseMethod(const std::string& s) {
   throw std::invalid_argument("unknown method '" + s + "' (est, best or mbest)");
 }
 
-std::vector<ModelParams> MethodParticles(const Scenario& s, const PlanRequest& req, std::uint64_t k) {
-  switch (req.method) {
-    case Method::kEst: return DrawPlanningParams(s, 1, req.seed, Uncertainty::kNominal);
-    case Method::kBest: return DrawPlanningParams(s, req.particles, req.seed, Uncertainty::kGraspOffset, req.scale, 2 * k);
-    case Method::kMbest:
-      return DrawPlanningParams(s, req.particles, req.seed, Uncertainty::kOffsetAndModel, req.scale, 2 * k);
+Uncertainty MethodUncertainty(Method m) {
+  switch (m) {
+    case Method::kEst: return Uncertainty::kNominal;
+    case Method::kBest: return Uncertainty::kGraspOffset;
+    case Method::kMbest: return Uncertainty::kOffsetAndModel;
   }
   throw std::logic_error("bad method");
+}
+
+PlanRequest ResolveRequest(const Scenario& s, PlanRequest req) {
+  const ScenarioConfig& c = s.config();
+  if (req.method == Method::kEst) req.particles = 1;
+  if (!req.scale) req.scale = c.belief.scale;
+  if (!req.design) req.design = c.belief.design;
+  // EST's belief is the one nominal particle: nothing to validate against or add.
+  if (req.method == Method::kEst) req.validation_particles = 0;
+  if (!req.validation_particles) req.validation_particles = c.validation.particles;
+  if (!req.validation_rounds) req.validation_rounds = c.validation.rounds;
+  if (*req.validation_particles == 0) req.validation_rounds = 0;
+  if (!req.estimate_particles) req.estimate_particles = c.validation.estimate_particles;
+  if (*req.validation_particles < 0 || *req.validation_rounds < 0 || *req.estimate_particles < 0) {
+    throw std::invalid_argument("validation and estimate sizes must be >= 0");
+  }
+  if (*req.validation_rounds > 255) throw std::invalid_argument("at most 255 validation rounds");
+  return req;
+}
+
+std::vector<ModelParams> MethodParticles(const Scenario& s, const PlanRequest& req, std::uint64_t k) {
+  if (req.method == Method::kEst) return DrawPlanningParams(s, 1, req.seed, Uncertainty::kNominal);
+  return DesignPlanningParams(s, req.particles, req.seed, MethodUncertainty(req.method),
+                              req.scale.value_or(DrawScale::kUniform), 2 * k, req.design.value_or(Design::kRandom));
+}
+
+std::uint64_t ValidationStream(std::uint64_t k, int round) {
+  return 0x76616c0000000000ULL | (k << 8) | static_cast<std::uint64_t>(round & 0xff);  // "val"
+}
+
+std::uint64_t EstimateStream(std::uint64_t k) { return 0x6573740000000000ULL | k; }  // "est"
+
+PlanReplayer::PlanReplayer(const Scenario& s, int threads) : scenario_(s), propagator_(s, threads) {}
+
+std::vector<Failure> PlanReplayer::Replay(const Reference& plan, const std::vector<ModelParams>& params) {
+  const Reference executed = WithHold(plan, scenario_.config().goal.settle_time_s);
+  const std::vector<PropagationResult> results = propagator_.Propagate(MakeParticles(scenario_, params), executed);
+  std::vector<Failure> out;
+  for (const PropagationResult& r : results) {
+    steps_ += r.steps;
+    out.push_back(Assess(r, scenario_.config().validity, scenario_.config().goal));
+  }
+  return out;
+}
+
+HeldOutValidator::HeldOutValidator(const Scenario& s, const PlanRequest& resolved, std::uint64_t k, int threads)
+    : scenario_(s),
+      uncertainty_(MethodUncertainty(resolved.method)),
+      scale_(resolved.scale.value_or(DrawScale::kUniform)),
+      seed_(resolved.seed),
+      k_(k),
+      size_(resolved.validation_particles.value_or(0)),
+      replayer_(s, threads) {
+  if (size_ < 1) throw std::invalid_argument("a validator needs at least one validation particle");
+}
+
+std::vector<ModelParams> HeldOutValidator::Set(int round) const {
+  const CounterRng rng(seed_, ValidationStream(k_, round));
+  std::vector<ModelParams> out;
+  for (int i = 0; i < size_; ++i) out.push_back(PlanningParams(scenario_, uncertainty_, scale_, rng, i));
+  return out;
+}
+
+PlanValidator::Result HeldOutValidator::Validate(const Reference& plan, int round, int max_failures) {
+  const std::vector<ModelParams> set = Set(round);
+  Result r;
+  const int batch = 2 * std::max(1, replayer_.threads());
+  for (int begin = 0; begin < size_; begin += batch) {
+    const std::vector<ModelParams> part(set.begin() + begin, set.begin() + std::min(size_, begin + batch));
+    const std::vector<Failure> verdicts = replayer_.Replay(plan, part);
+    for (std::size_t i = 0; i < part.size(); ++i) {
+      ++r.trials;
+      if (verdicts[i] == Failure::kNone) {
+        ++r.successes;
+      } else {
+        r.counterexamples.push_back(part[i]);
+      }
+    }
+    if (static_cast<int>(r.counterexamples.size()) > max_failures) break;
+  }
+  return r;
+}
+
+RobustnessEstimate EstimateRobustness(const Scenario& s, const Reference& plan, int n, std::uint64_t seed,
+                                      std::uint64_t k, int threads) {
+  RobustnessEstimate e;
+  if (n <= 0) return e;
+  const CounterRng rng(seed, EstimateStream(k));
+  const VarySpec all = VaryAll(s);
+  std::vector<ModelParams> params;
+  for (int i = 0; i < n; ++i) params.push_back(EvaluationParams(s, all, rng, i));
+  PlanReplayer replayer(s, threads);
+  for (Failure f : replayer.Replay(plan, params)) e.successes += f == Failure::kNone;
+  e.trials = n;
+  const RateInterval w = WilsonInterval(e.successes, e.trials);
+  e.lower = w.lower;
+  e.upper = w.upper;
+  return e;
 }
 
 CartesianControlSampler::CartesianControlSampler(const Scenario& s)
@@ -150,6 +249,11 @@ Propagation ParticleStatePropagator::Propagate(const BeliefNode& from, const Con
   return p;
 }
 
+std::vector<PropagationResult> ParticleStatePropagator::Simulate(const std::vector<Particle>& particles,
+                                                                const Reference& reference) {
+  return propagator_.Propagate(particles, reference);
+}
+
 Rejection AssemblyValidityChecker::Check(const std::vector<PropagationResult>& results) const {
   switch (CheckValidity(results, config_)) {
     case Failure::kInstability: return Rejection::kInstability;
@@ -158,13 +262,6 @@ Rejection AssemblyValidityChecker::Check(const std::vector<PropagationResult>& r
     case Failure::kContactForce: return Rejection::kContactForce;
     default: return Rejection::kNone;
   }
-}
-
-double AssemblyGoal::Fraction(const std::vector<PropagationResult>& results) const {
-  if (results.empty()) return 0.0;
-  int in = 0;
-  for (const PropagationResult& r : results) in += InGoal(r, config_);
-  return static_cast<double>(in) / static_cast<double>(results.size());
 }
 
 PlannerConfig AssemblyPlannerConfig(const Scenario& s) {
@@ -184,12 +281,17 @@ PlannerConfig AssemblyPlannerConfig(const Scenario& s) {
   return config;
 }
 
-std::unique_ptr<ExpansiveTreePlanner> MakeAssemblyPlanner(const Scenario& s, int threads) {
-  const PlannerConfig config = AssemblyPlannerConfig(s);
+std::unique_ptr<ExpansiveTreePlanner> MakeAssemblyPlanner(const Scenario& s, int threads,
+                                                          std::unique_ptr<PlanValidator> validator,
+                                                          int validation_rounds) {
+  PlannerConfig config = AssemblyPlannerConfig(s);
+  config.validation_bar = s.config().validation.bar;
+  config.validation_add = s.config().validation.add;
+  config.validation_rounds = validation_rounds;
   return std::make_unique<ExpansiveTreePlanner>(
       std::make_unique<CartesianControlSampler>(s), std::make_unique<ParticleStatePropagator>(s, threads),
       std::make_unique<AssemblyValidityChecker>(s.config().validity), std::make_unique<AssemblyGoal>(s.config().goal),
-      config);
+      config, std::move(validator));
 }
 
 namespace {
@@ -221,6 +323,12 @@ BeliefNode MakeRootNode(const Scenario& s, const std::vector<ModelParams>& param
     distances.push_back(s.GoalDistance(d));
   });
   SummarizeParticles(AssemblyPlannerConfig(s), tips, distances, &root);
+  int in = 0;
+  for (double d : distances) {
+    root.in_goal.push_back(d < s.config().goal.threshold_m);
+    in += root.in_goal.back();
+  }
+  root.goal_fraction = static_cast<double>(in) / static_cast<double>(distances.size());
   return root;
 }
 
@@ -232,8 +340,9 @@ bool StartIsValid(const Scenario& s, const BeliefNode& root) {
   return valid;
 }
 
-PlannedTrajectory PlanTrajectory(const Scenario& s, const PlanRequest& req, std::uint64_t k,
+PlannedTrajectory PlanTrajectory(const Scenario& s, const PlanRequest& request, std::uint64_t k,
                                  const ProgressCallback& progress) {
+  const PlanRequest req = ResolveRequest(s, request);
   PlannedTrajectory t;
   t.index = k;
   t.particles = MethodParticles(s, req, k);
@@ -243,9 +352,16 @@ PlannedTrajectory PlanTrajectory(const Scenario& s, const PlanRequest& req, std:
     return t;
   }
   const Budget budget(req.time_budget_s, req.max_iterations);
-  auto planner = MakeAssemblyPlanner(s, req.threads);
+  std::unique_ptr<PlanValidator> validator;
+  if (*req.validation_particles > 0) validator = std::make_unique<HeldOutValidator>(s, req, k, req.threads);
+  auto planner = MakeAssemblyPlanner(s, req.threads, std::move(validator), *req.validation_rounds);
   t.result = planner->Solve(root, RandomStream(req.seed, 2 * k + 1),
                             [&](std::int64_t iterations) { return budget.Exhausted(iterations); }, progress);
+  t.particles.clear();
+  for (const Particle& p : planner->tree().front().particles) t.particles.push_back(p.params);
+  if (t.result.status == PlannerStatus::kExactSolution && *req.estimate_particles > 0) {
+    t.estimate = EstimateRobustness(s, t.result.reference, *req.estimate_particles, req.seed, k, req.threads);
+  }
   return t;
 }
 
@@ -258,6 +374,7 @@ StoredPlan ToStoredPlan(const PlannedTrajectory& t) {
   p.reference = t.result.reference;
   p.particles = t.particles;
   for (const PropagationResult& r : t.result.final_results) p.final_goal_distance_m.push_back(r.goal_distance_m);
+  p.estimate = t.estimate;
   return p;
 }
 

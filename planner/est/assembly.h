@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "planner/est/planner.h"
@@ -20,19 +21,78 @@ enum class Method { kEst, kBest, kMbest };
 const char* MethodName(Method m);          ///< "est", "best", "mbest"
 Method ParseMethod(const std::string& s);  ///< throws std::invalid_argument
 
-/// What to plan, in rcap-plan's terms.
+/// What to plan, in rcap-plan's terms. Unset options take the scenario's defaults ([belief],
+/// [validation] of its INI).
 struct PlanRequest {
   Method method = Method::kMbest;
   int particles = 10;  ///< ignored for EST (always 1)
   std::uint64_t seed = 1;
   double time_budget_s = 60.0;      ///< 0: none
   std::int64_t max_iterations = 0;  ///< 0: none
-  DrawScale scale = DrawScale::kUniform;  ///< how MB-EST draws model parameters in their planning intervals
+  std::optional<DrawScale> scale;   ///< how MB-EST spreads model parameters in their planning intervals
+  std::optional<Design> design;     ///< how the particles are placed in the planning box
+  std::optional<int> validation_particles;  ///< validation set size (0: no validation)
+  std::optional<int> validation_rounds;     ///< augmentation rounds (0: validate only)
+  std::optional<int> estimate_particles;    ///< robustness estimate size (0: none)
   int threads = 0;                        ///< OpenMP threads, 0: default
 };
 
-/// The particle parameters of trajectory `k` (counter stream (seed, 2k)).
+/// The request with every unset option filled in from the scenario (EST: no validation).
+PlanRequest ResolveRequest(const Scenario& s, PlanRequest req);
+
+/// Uncertainty of a method's belief.
+Uncertainty MethodUncertainty(Method m);
+
+/// The particle parameters of trajectory `k` (counter stream (seed, 2k)), placed by the request's
+/// design (a resolved request).
 std::vector<ModelParams> MethodParticles(const Scenario& s, const PlanRequest& req, std::uint64_t k);
+
+/// Counter streams of trajectory k's held-out draws: validation round r, the robustness estimate.
+/// Apart from the planning particles' (seed, 2k) and the search's (seed, 2k+1), and from each other.
+std::uint64_t ValidationStream(std::uint64_t k, int round);
+std::uint64_t EstimateStream(std::uint64_t k);
+
+/// Replays plans open loop from the shared initial state b0, with the settle hold, and gives the
+/// verdict (rcap::Assess) of each parameter vector: what the evaluator does, for the planner.
+class PlanReplayer {
+ public:
+  PlanReplayer(const Scenario& s, int threads);
+  /// The verdict of executing `plan` (WithHold of the scenario's settle time) for each of `params`.
+  std::vector<Failure> Replay(const Reference& plan, const std::vector<ModelParams>& params);
+  std::int64_t simulated_steps() const { return steps_; }
+  int threads() const { return propagator_.threads(); }
+
+ private:
+  const Scenario& scenario_;
+  ParticlePropagator propagator_;
+  std::int64_t steps_ = 0;
+};
+
+/// The validation sets of trajectory k: round r's set is draws 0..size-1 of the method's belief
+/// distribution (its uncertainty and scale, planning intervals) keyed (seed, ValidationStream(k, r)).
+/// Replays run in batches of 2 x threads and stop once more than max_failures particles failed.
+class HeldOutValidator final : public PlanValidator {
+ public:
+  HeldOutValidator(const Scenario& s, const PlanRequest& resolved, std::uint64_t k, int threads);
+  int size() const override { return size_; }
+  Result Validate(const Reference& plan, int round, int max_failures) override;
+  /// Round r's parameter vectors (for tests and tools).
+  std::vector<ModelParams> Set(int round) const;
+
+ private:
+  const Scenario& scenario_;
+  Uncertainty uncertainty_;
+  DrawScale scale_;
+  std::uint64_t seed_, k_;
+  int size_;
+  PlanReplayer replayer_;
+};
+
+/// The robustness estimate of a plan: its executions (with the settle hold) for `n` held-out draws
+/// of the evaluation distribution (every uncertain parameter log2-uniform over its evaluation
+/// interval, the offset uniform) keyed (seed, EstimateStream(k)), and their Wilson 95 % interval.
+RobustnessEstimate EstimateRobustness(const Scenario& s, const Reference& plan, int n, std::uint64_t seed,
+                                      std::uint64_t k, int threads);
 
 /// sampleControl: a random Cartesian tip target (uniform in the scenario's task box, in the goal
 /// frame; orientation within the tolerance of the start orientation; with probability goal_bias a
@@ -62,6 +122,7 @@ class ParticleStatePropagator final : public StatePropagator {
  public:
   ParticleStatePropagator(const Scenario& s, int threads);
   Propagation Propagate(const BeliefNode& from, const Control& u) override;
+  std::vector<PropagationResult> Simulate(const std::vector<Particle>& particles, const Reference& reference) override;
   Reference MakeReference(const BeliefNode& from, const Control& u) const override;
   double control_period_s() const override { return dt_s_; }
 
@@ -86,7 +147,7 @@ class AssemblyValidityChecker final : public ValidityChecker {
 class AssemblyGoal final : public Goal {
  public:
   explicit AssemblyGoal(const GoalConfig& c) : config_(c) {}
-  double Fraction(const std::vector<PropagationResult>& results) const override;
+  bool Reached(const PropagationResult& r) const override { return InGoal(r, config_); }
   bool Satisfied(double fraction) const override { return fraction > config_.gamma; }
 
  private:
@@ -97,8 +158,11 @@ class AssemblyGoal final : public Goal {
 /// plane in world coordinates).
 PlannerConfig AssemblyPlannerConfig(const Scenario& s);
 
-/// The planner for a scenario, wired with the components above.
-std::unique_ptr<ExpansiveTreePlanner> MakeAssemblyPlanner(const Scenario& s, int threads);
+/// The planner for a scenario, wired with the components above; with a validator, its config takes
+/// the validation bar, rounds and additions from the scenario's [validation].
+std::unique_ptr<ExpansiveTreePlanner> MakeAssemblyPlanner(const Scenario& s, int threads,
+                                                          std::unique_ptr<PlanValidator> validator = nullptr,
+                                                          int validation_rounds = 0);
 
 /// The root belief b0 for the given particle parameters (shared initial state).
 BeliefNode MakeRootNode(const Scenario& s, const std::vector<ModelParams>& params);
@@ -109,8 +173,10 @@ bool StartIsValid(const Scenario& s, const BeliefNode& root);
 /// One planned trajectory and what it was planned with.
 struct PlannedTrajectory {
   std::uint64_t index = 0;
+  /// The final belief's parameters: the design's particles, then those added by augmentation.
   std::vector<ModelParams> particles;
   PlannerResult result;
+  RobustnessEstimate estimate;  ///< trials 0: none
 };
 
 /// Plans trajectory k of a request: particles from stream (seed, 2k), search from (seed, 2k+1).

@@ -71,19 +71,45 @@ bool Budget::Exhausted(std::int64_t iterations) const {
   return wall_time_s_ > 0 && elapsed_s() >= wall_time_s_;
 }
 
+double Goal::Fraction(const std::vector<PropagationResult>& results) const {
+  if (results.empty()) return 0.0;
+  int in = 0;
+  for (const PropagationResult& r : results) in += Reached(r);
+  return static_cast<double>(in) / static_cast<double>(results.size());
+}
+
 ExpansiveTreePlanner::ExpansiveTreePlanner(std::unique_ptr<ControlSampler> sampler,
                                            std::unique_ptr<StatePropagator> propagator,
                                            std::unique_ptr<ValidityChecker> validity, std::unique_ptr<Goal> goal,
-                                           const PlannerConfig& config)
+                                           const PlannerConfig& config, std::unique_ptr<PlanValidator> validator)
     : sampler_(std::move(sampler)),
       propagator_(std::move(propagator)),
       validity_(std::move(validity)),
       goal_(std::move(goal)),
+      validator_(std::move(validator)),
       config_(config) {
   if (!sampler_ || !propagator_ || !validity_ || !goal_) throw std::invalid_argument("planner component missing");
   if (!(config.settle_time_s >= 0)) throw std::invalid_argument("settle time must be >= 0");
   if (!(config.progress_bias >= 0 && config.progress_bias <= 1)) throw std::invalid_argument("progress bias in [0, 1]");
   if (config.progress_pool < 1) throw std::invalid_argument("progress pool must be >= 1");
+  if (!(config.validation_bar >= 0 && config.validation_bar <= 1)) throw std::invalid_argument("validation bar in [0, 1]");
+  if (config.validation_rounds < 0) throw std::invalid_argument("validation rounds must be >= 0");
+  if (config.validation_add < 1) throw std::invalid_argument("validation must add >= 1 particle per round");
+}
+
+void ExpansiveTreePlanner::Summarize(const std::vector<PropagationResult>& results, BeliefNode* node) const {
+  std::vector<Eigen::Vector3d> tips(results.size());
+  std::vector<double> distances(results.size());
+  node->in_goal.resize(results.size());
+  int in = 0;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    tips[i] = results[i].tip_position_m;
+    distances[i] = results[i].goal_distance_m;
+    node->in_goal[i] = goal_->Reached(results[i]);
+    in += node->in_goal[i];
+  }
+  SummarizeParticles(config_, tips, distances, node);
+  node->goal_fraction = static_cast<double>(in) / static_cast<double>(results.size());
 }
 
 BeliefNode ExpansiveTreePlanner::MakeChild(int parent, const Control& u, Propagation&& p) const {
@@ -94,32 +120,122 @@ BeliefNode ExpansiveTreePlanner::MakeChild(int parent, const Control& u, Propaga
   child.q_reference_rad = u.q_target_rad;
   child.depth = from.depth + 1;
   child.time_s = from.time_s + p.reference.duration_s();
+  Summarize(p.results, &child);
   child.particles.resize(from.particles.size());
-  std::vector<Eigen::Vector3d> tips(from.particles.size());
-  std::vector<double> distances(from.particles.size());
   for (size_t i = 0; i < from.particles.size(); ++i) {
     child.particles[i].state = std::move(p.results[i].end_state);
     child.particles[i].params = from.particles[i].params;
-    tips[i] = p.results[i].tip_position_m;
-    distances[i] = p.results[i].goal_distance_m;
   }
-  SummarizeParticles(config_, tips, distances, &child);
-  child.goal_fraction = goal_->Fraction(p.results);
   return child;
+}
+
+Reference ExpansiveTreePlanner::PlanReference(int node) const {
+  std::vector<int> path;
+  for (int n = node; n > 0; n = nodes_[n].parent) path.push_back(n);
+  Reference reference;
+  reference.dt_s = propagator_->control_period_s();
+  for (auto it = path.rbegin(); it != path.rend(); ++it) {
+    reference.Append(propagator_->MakeReference(nodes_[nodes_[*it].parent], nodes_[*it].control));
+  }
+  return reference;
 }
 
 void ExpansiveTreePlanner::ExtractPlan(int node, PlannerResult* result) const {
   std::vector<int> path;
   for (int n = node; n > 0; n = nodes_[n].parent) path.push_back(n);
   result->controls.clear();
-  result->reference = Reference{};
-  result->reference.dt_s = propagator_->control_period_s();
-  for (auto it = path.rbegin(); it != path.rend(); ++it) {
-    const BeliefNode& n = nodes_[*it];
-    result->controls.push_back(n.control);
-    result->reference.Append(propagator_->MakeReference(nodes_[n.parent], n.control));
-  }
+  for (auto it = path.rbegin(); it != path.rend(); ++it) result->controls.push_back(nodes_[*it].control);
+  result->reference = PlanReference(node);
   result->metrics.goal_fraction = nodes_[node].goal_fraction;
+}
+
+// The progress ranking: particles past the entry plane, then particles near the goal, then the goal
+// fraction, then the smallest mean dist(q); ties go to the older node.
+bool ExpansiveTreePlanner::Better(int a, int b) const {
+  const BeliefNode& na = nodes_[a];
+  const BeliefNode& nb = nodes_[b];
+  if (na.entered_count != nb.entered_count) return na.entered_count > nb.entered_count;
+  if (na.near_count != nb.near_count) return na.near_count > nb.near_count;
+  if (na.goal_fraction != nb.goal_fraction) return na.goal_fraction > nb.goal_fraction;
+  if (na.mean_goal_distance_m != nb.mean_goal_distance_m) return na.mean_goal_distance_m < nb.mean_goal_distance_m;
+  return a < b;
+}
+
+void ExpansiveTreePlanner::AddToPool(int node) {
+  if (config_.progress_bias <= 0.0) return;
+  pool_.insert(std::upper_bound(pool_.begin(), pool_.end(), node, [&](int a, int b) { return Better(a, b); }), node);
+  if (static_cast<int>(pool_.size()) > config_.progress_pool) pool_.pop_back();
+}
+
+void ExpansiveTreePlanner::RebuildSelection() {
+  grid_ = std::make_unique<GridNodeSelector>(config_.grid_cell_m);
+  pool_.clear();
+  for (int n = 0; n < static_cast<int>(nodes_.size()); ++n) {
+    if (!nodes_[n].alive) continue;
+    grid_->Add(n, nodes_[n].mean_tip_m);
+    if (config_.progress_bias > 0.0) AddToPool(n);
+  }
+  if (pool_.empty()) pool_.push_back(0);
+}
+
+std::int64_t ExpansiveTreePlanner::AddParticles(const std::vector<ModelParams>& params) {
+  if (nodes_.empty()) throw std::logic_error("AddParticles before Solve");
+  if (params.empty()) return 0;
+  const std::size_t old_n = nodes_[0].particles.size();
+  // states[n]: the added particles' states at node n (filled in tree order: parents come first).
+  std::vector<std::vector<Particle>> states(nodes_.size());
+  for (const ModelParams& p : params) states[0].push_back(Particle{nodes_[0].particles[0].state, p});
+  auto extend = [&](BeliefNode& node, const std::vector<Particle>& added, std::vector<PropagationResult> results) {
+    std::vector<PropagationResult> all(old_n);
+    for (std::size_t i = 0; i < old_n; ++i) {
+      all[i].tip_position_m = node.tips_m[i];
+      all[i].goal_distance_m = node.goal_distances_m[i];
+    }
+    std::vector<std::uint8_t> in_goal = node.in_goal;
+    for (std::size_t j = 0; j < added.size(); ++j) {
+      in_goal.push_back(goal_->Reached(results[j]));
+      all.push_back(results[j]);
+    }
+    std::vector<Eigen::Vector3d> tips;
+    std::vector<double> distances;
+    for (const PropagationResult& r : all) {
+      tips.push_back(r.tip_position_m);
+      distances.push_back(r.goal_distance_m);
+    }
+    SummarizeParticles(config_, tips, distances, &node);
+    node.in_goal = in_goal;
+    int in = 0;
+    for (std::uint8_t g : in_goal) in += g;
+    node.goal_fraction = static_cast<double>(in) / static_cast<double>(in_goal.size());
+    for (std::size_t j = 0; j < added.size(); ++j) node.particles.push_back(Particle{results[j].end_state, added[j].params});
+  };
+  // The root: the added particles where they are (no motion).
+  {
+    Reference none;
+    none.dt_s = propagator_->control_period_s();
+    extend(nodes_[0], states[0], propagator_->Simulate(states[0], none));
+  }
+  std::int64_t pruned = 0;
+  for (std::size_t n = 1; n < nodes_.size(); ++n) {
+    BeliefNode& node = nodes_[n];
+    const BeliefNode& parent = nodes_[node.parent];
+    if (!node.alive || !parent.alive) {
+      pruned += node.alive;
+      node.alive = false;
+      continue;
+    }
+    std::vector<PropagationResult> results =
+        propagator_->Simulate(states[node.parent], propagator_->MakeReference(parent, node.control));
+    if (validity_->Check(results) != Rejection::kNone) {
+      node.alive = false;
+      ++pruned;
+      continue;
+    }
+    for (std::size_t j = 0; j < results.size(); ++j) states[n].push_back(Particle{results[j].end_state, params[j]});
+    extend(node, states[n], std::move(results));
+  }
+  RebuildSelection();
+  return pruned;
 }
 
 PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream rng, const TerminationCondition& ptc,
@@ -130,32 +246,23 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
   nodes_.push_back(root);
   nodes_[0].parent = -1;
   nodes_[0].depth = 0;
-  GridNodeSelector grid(config_.grid_cell_m);
-  grid.Add(0, root.mean_tip_m);
-  // The progress pool: the nodes with the most progress, best first (a short sorted list).
-  auto better = [&](int a, int b) {
-    const BeliefNode& na = nodes_[a];
-    const BeliefNode& nb = nodes_[b];
-    if (na.entered_count != nb.entered_count) return na.entered_count > nb.entered_count;
-    if (na.near_count != nb.near_count) return na.near_count > nb.near_count;
-    if (na.goal_fraction != nb.goal_fraction) return na.goal_fraction > nb.goal_fraction;
-    if (na.mean_goal_distance_m != nb.mean_goal_distance_m) return na.mean_goal_distance_m < nb.mean_goal_distance_m;
-    return a < b;
-  };
-  std::vector<int> pool{0};
-  auto add_to_pool = [&](int node) {
-    if (config_.progress_bias <= 0.0) return;
-    pool.insert(std::upper_bound(pool.begin(), pool.end(), node, better), node);
-    if (static_cast<int>(pool.size()) > config_.progress_pool) pool.pop_back();
-  };
+  nodes_[0].alive = true;
+  if (nodes_[0].tips_m.size() != nodes_[0].particles.size() || nodes_[0].in_goal.size() != nodes_[0].particles.size()) {
+    // A root without its particles' summary: evaluate them where they are.
+    Reference none;
+    none.dt_s = propagator_->control_period_s();
+    Summarize(propagator_->Simulate(nodes_[0].particles, none), &nodes_[0]);
+  }
+  grid_ = std::make_unique<GridNodeSelector>(config_.grid_cell_m);
+  grid_->Add(0, root.mean_tip_m);
+  pool_ = {0};
 
   PlannerResult result;
   PlannerMetrics& m = result.metrics;
   int best = 0;
-  std::vector<PropagationResult> best_results;
   double last_report = 0.0;
-  auto count_steps = [&](const Propagation& p) {
-    for (const PropagationResult& r : p.results) m.simulated_steps += r.steps;
+  auto count_steps = [&](const std::vector<PropagationResult>& results) {
+    for (const PropagationResult& r : results) m.simulated_steps += r.steps;
   };
   int lead = 0;  // the most advanced node so far
   auto record = [&](int node) {
@@ -164,27 +271,113 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
                                         n.mean_goal_distance_m});
   };
   record(0);
+  // The node's particles as results (end states and goal distances), for the plan's record.
+  auto node_results = [&](int node) {
+    std::vector<PropagationResult> out(nodes_[node].particles.size());
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      out[i].end_state = nodes_[node].particles[i].state;
+      out[i].goal_distance_m = nodes_[node].goal_distances_m[i];
+      out[i].tip_position_m = nodes_[node].tips_m[i];
+    }
+    return out;
+  };
   auto finish = [&](PlannerStatus status, int node) {
     if (status == PlannerStatus::kExactSolution && m.progress.back().node != node) record(node);
     result.status = status;
     ExtractPlan(node, &result);
     m.nodes = static_cast<std::int64_t>(nodes_.size());
-    m.grid_cells = static_cast<std::int64_t>(grid.cells());
+    m.grid_cells = static_cast<std::int64_t>(grid_->cells());
     m.wall_time_s = elapsed();
     return result;
   };
+  // The best node (the plan on timeout): the largest goal fraction; with the progress bias on,
+  // ties go to the most advanced node.
+  auto is_best = [&](int node) {
+    const double fc = nodes_[node].goal_fraction, fb = nodes_[best].goal_fraction;
+    return fc > fb || (config_.progress_bias > 0.0 && fc == fb && Better(node, best));
+  };
+  int round = 0;
+  // A candidate goal node: confirm it by the settle hold, then validate it. True when it is the
+  // solution; otherwise the search goes on (after augmenting the belief when validation failed).
+  int pending = -1;
+  int solution = -1;
+  auto try_candidate = [&](int child) {
+    int confirmed = child;
+    if (config_.settle_time_s > 0.0) {
+      Control hold;
+      const Control& u = nodes_[child].control;
+      hold.target_position_m = u.target_position_m;
+      hold.target_rotation_vector = u.target_rotation_vector;
+      hold.q_target_rad = u.q_target_rad;
+      hold.duration_s = config_.settle_time_s;
+      hold.settle = true;
+      Propagation settled = propagator_->Propagate(nodes_[child], hold);
+      count_steps(settled.results);
+      if (validity_->Check(settled.results) != Rejection::kNone) return false;
+      nodes_.push_back(MakeChild(child, hold, std::move(settled)));
+      confirmed = static_cast<int>(nodes_.size()) - 1;
+      if (!goal_->Satisfied(nodes_[confirmed].goal_fraction)) {
+        nodes_.pop_back();  // not confirmed: keep growing from the unsettled child
+        return false;
+      }
+    }
+    if (validator_) {
+      const int size = validator_->size();
+      const int needed = static_cast<int>(std::ceil(config_.validation_bar * size - 1e-9));
+      const PlanValidator::Result v = validator_->Validate(PlanReference(confirmed), round, size - needed);
+      ValidationRecord rec{m.iterations, round, static_cast<int>(nodes_[0].particles.size()), v.successes, v.trials,
+                           v.successes >= needed};
+      m.validation.push_back(rec);
+      if (!rec.passed && round < config_.validation_rounds && !v.counterexamples.empty()) {
+        if (confirmed != child) nodes_.pop_back();
+        std::vector<ModelParams> add(v.counterexamples.begin(),
+                                     v.counterexamples.begin() +
+                                         std::min<std::size_t>(v.counterexamples.size(), config_.validation_add));
+        m.particles_added += static_cast<std::int64_t>(add.size());
+        m.nodes_pruned += AddParticles(add);
+        ++round;
+        // The ranking changed with the new particles: the lead, the best node and any live node
+        // that now holds the goal are found again.
+        lead = 0;
+        best = 0;
+        pending = -1;
+        for (int n = 1; n < static_cast<int>(nodes_.size()); ++n) {
+          if (!nodes_[n].alive) continue;
+          if (Better(n, lead)) lead = n;
+          if (is_best(n)) best = n;
+          if (goal_->Satisfied(nodes_[n].goal_fraction) && !nodes_[n].control.settle &&
+              (pending < 0 || Better(n, pending))) {
+            pending = n;
+          }
+        }
+        record(lead);
+        return false;
+      }
+    }
+    result.final_results = node_results(confirmed);
+    solution = confirmed;
+    return true;
+  };
 
-  while (!ptc(m.iterations)) {
+  for (;;) {
+    if (pending >= 0) {
+      const int candidate = pending;
+      pending = -1;
+      if (try_candidate(candidate)) return finish(PlannerStatus::kExactSolution, solution);
+      continue;
+    }
+    if (ptc(m.iterations)) break;
     ++m.iterations;
     if (progress && elapsed() - last_report >= 1.0) {
       last_report = elapsed();
-      progress(m.iterations, static_cast<std::int64_t>(nodes_.size()), last_report);
+      progress(SearchProgress{m.iterations, static_cast<std::int64_t>(nodes_.size()), last_report,
+                              static_cast<int>(nodes_[0].particles.size()), round, nodes_[lead].goal_fraction});
     }
     int from = -1;
     if (config_.progress_bias > 0.0 && rng.Uniform01() < config_.progress_bias) {
-      from = pool[rng.Index(pool.size())];
+      from = pool_[rng.Index(pool_.size())];
     } else {
-      from = grid.Select(rng);
+      from = grid_->Select(rng);
     }
     Control u;
     if (!sampler_->Sample(nodes_[from], rng, &u)) {
@@ -192,53 +385,25 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
       continue;
     }
     Propagation p = propagator_->Propagate(nodes_[from], u);
-    count_steps(p);
+    count_steps(p.results);
     const Rejection why = validity_->Check(p.results);
     if (why != Rejection::kNone) {
       ++m.rejected[static_cast<int>(why)];
       continue;
     }
-    std::vector<PropagationResult> results = p.results;  // kept for the plan's final outcome
     nodes_.push_back(MakeChild(from, u, std::move(p)));
     const int child = static_cast<int>(nodes_.size()) - 1;
-    grid.Add(child, nodes_[child].mean_tip_m);
-    add_to_pool(child);
-    if (better(child, lead)) {
+    grid_->Add(child, nodes_[child].mean_tip_m);
+    AddToPool(child);
+    if (Better(child, lead)) {
       lead = child;
       record(child);
     }
-    // The best node (the plan on timeout): the largest goal fraction; with the progress bias on,
-    // ties go to the most advanced node.
-    const double fc = nodes_[child].goal_fraction, fb = nodes_[best].goal_fraction;
-    if (fc > fb || (config_.progress_bias > 0.0 && fc == fb && better(child, best))) {
-      best = child;
-      best_results = results;
-    }
+    if (is_best(child)) best = child;
     if (!goal_->Satisfied(nodes_[child].goal_fraction)) continue;
-    if (config_.settle_time_s <= 0.0) {
-      result.final_results = std::move(results);
-      return finish(PlannerStatus::kExactSolution, child);
-    }
-    // Confirm: hold the reference for the settle time; the goal must still hold, validly.
-    Control hold;
-    hold.target_position_m = u.target_position_m;
-    hold.target_rotation_vector = u.target_rotation_vector;
-    hold.q_target_rad = u.q_target_rad;
-    hold.duration_s = config_.settle_time_s;
-    hold.settle = true;
-    Propagation settled = propagator_->Propagate(nodes_[child], hold);
-    count_steps(settled);
-    if (validity_->Check(settled.results) != Rejection::kNone) continue;
-    std::vector<PropagationResult> settled_results = settled.results;
-    nodes_.push_back(MakeChild(child, hold, std::move(settled)));
-    const int confirmed = static_cast<int>(nodes_.size()) - 1;
-    if (goal_->Satisfied(nodes_[confirmed].goal_fraction)) {
-      result.final_results = std::move(settled_results);
-      return finish(PlannerStatus::kExactSolution, confirmed);
-    }
-    nodes_.pop_back();  // not confirmed: keep growing from the unsettled child
+    if (try_candidate(child)) return finish(PlannerStatus::kExactSolution, solution);
   }
-  result.final_results = best == 0 ? std::vector<PropagationResult>{} : best_results;
+  result.final_results = best == 0 ? std::vector<PropagationResult>{} : node_results(best);
   return finish(PlannerStatus::kTimeout, best);
 }
 

@@ -35,8 +35,12 @@ struct BeliefNode {
   int entered_count = 0;              ///< particles past PlannerConfig's entry plane (progress ranking)
   std::vector<Eigen::Vector3d> tips_m;   ///< each particle's tip position (world), in particle order
   std::vector<double> goal_distances_m;  ///< each particle's dist(q), in particle order
+  std::vector<std::uint8_t> in_goal;     ///< each particle's Goal::Reached, in particle order
   int depth = 0;
   double time_s = 0.0;
+  /// False once a particle added to the belief made this node's segment (or an ancestor's) invalid:
+  /// the node stays in the tree (indices are stable) but is never expanded again.
+  bool alive = true;
 };
 
 /// The outcome of integrating a control from a node.
@@ -57,6 +61,9 @@ class StatePropagator {
   virtual ~StatePropagator() = default;
   /// Simulates every particle of `from` through the reference segment of `u`.
   virtual Propagation Propagate(const BeliefNode& from, const Control& u) = 0;
+  /// Simulates the given particles through `reference` (e.g. particles added to a belief, through
+  /// a segment the tree already has). An empty reference evaluates them where they are.
+  virtual std::vector<PropagationResult> Simulate(const std::vector<Particle>& particles, const Reference& reference) = 0;
   /// The reference segment of `u` from `from` (what Propagate simulates).
   virtual Reference MakeReference(const BeliefNode& from, const Control& u) const = 0;
   /// The control period (s): the references' dt.
@@ -72,10 +79,31 @@ class ValidityChecker {
 class Goal {
  public:
   virtual ~Goal() = default;
-  /// Fraction of particles whose dist(q) < d*.
-  virtual double Fraction(const std::vector<PropagationResult>& results) const = 0;
+  /// Whether one particle is in the goal (dist(q) < d*, stable).
+  virtual bool Reached(const PropagationResult& r) const = 0;
   /// More than gamma of the particles are in the goal.
   virtual bool Satisfied(double fraction) const = 0;
+  /// The fraction of `results` that Reached the goal (0 for none).
+  double Fraction(const std::vector<PropagationResult>& results) const;
+};
+
+/// Replays a candidate plan on particles the belief did not plan with, drawn from the method's own
+/// belief distribution: the test that a plan fits the distribution, not only its N particles.
+class PlanValidator {
+ public:
+  struct Result {
+    int successes = 0;
+    int trials = 0;
+    /// The failing particles' parameters, in draw order (candidates to join the belief).
+    std::vector<ModelParams> counterexamples;
+  };
+  virtual ~PlanValidator() = default;
+  /// The size of each validation set.
+  virtual int size() const = 0;
+  /// Replays `plan` (the whole reference from the shared initial state b0) on validation set
+  /// `round` (each round its own held-out draws). May stop early once more than `max_failures`
+  /// particles failed (then trials < the set's size).
+  virtual Result Validate(const Reference& plan, int round, int max_failures) = 0;
 };
 
 /// Where the tree is sparse: a coarse grid over the particles' mean tip position. Selection picks
@@ -140,6 +168,14 @@ struct PlannerConfig {
   Eigen::Vector3d progress_entry_point_m = Eigen::Vector3d::Zero();  ///< world frame
   Eigen::Vector3d progress_entry_normal = Eigen::Vector3d::UnitZ();  ///< world frame, pointing back
   // With progress_bias > 0, the timeout plan's node breaks goal-fraction ties by this ranking too.
+  /// Held-out validation (with a PlanValidator): a confirmed goal node's plan passes when at least
+  /// validation_bar of its validation set succeeds. Otherwise up to validation_add of the failing
+  /// particles join the belief (every live node is re-simulated for them, nodes they make invalid
+  /// are pruned with their subtrees) and the search goes on, for at most validation_rounds rounds;
+  /// the candidate of the last round is accepted whatever its validation. 0 rounds: validate only.
+  double validation_bar = 0.95;
+  int validation_rounds = 0;
+  int validation_add = 3;
 };
 
 /// Whether a tip position is past the config's entry plane (false when the plane is off).
@@ -151,15 +187,25 @@ bool PastEntry(const PlannerConfig& config, const Eigen::Vector3d& tip_m);
 void SummarizeParticles(const PlannerConfig& config, const std::vector<Eigen::Vector3d>& tips_m,
                         const std::vector<double>& goal_distances_m, BeliefNode* node);
 
-/// Reports progress: (iterations, nodes, elapsed seconds). Called about once a second.
-using ProgressCallback = std::function<void(std::int64_t, std::int64_t, double)>;
+/// Where a search stands, for progress lines.
+struct SearchProgress {
+  std::int64_t iterations = 0;
+  std::int64_t nodes = 0;
+  double elapsed_s = 0.0;
+  int particles = 0;              ///< the belief's size (grows with augmentation)
+  int round = 0;                  ///< validation rounds done
+  double lead_goal_fraction = 0;  ///< goal fraction of the most advanced node
+};
+/// Reports progress; called about once a second.
+using ProgressCallback = std::function<void(const SearchProgress&)>;
 
 /// The expansive space tree search (the paper's MB-EST loop).
 class ExpansiveTreePlanner {
  public:
+  /// `validator` may be null: then every confirmed goal node is the solution.
   ExpansiveTreePlanner(std::unique_ptr<ControlSampler> sampler, std::unique_ptr<StatePropagator> propagator,
                        std::unique_ptr<ValidityChecker> validity, std::unique_ptr<Goal> goal,
-                       const PlannerConfig& config);
+                       const PlannerConfig& config, std::unique_ptr<PlanValidator> validator = nullptr);
 
   /// Grows a tree from `root` until the goal or `ptc`. Deterministic for a given stream and
   /// iteration budget, whatever the thread count.
@@ -169,16 +215,31 @@ class ExpansiveTreePlanner {
   /// The tree of the last Solve (for tests and tools).
   const std::vector<BeliefNode>& tree() const { return nodes_; }
 
+  /// Adds particles with these parameters (at the root's shared initial state) to every node of
+  /// the tree: each live node's segment is simulated for them from its parent's states, in tree
+  /// order; a node whose segment they make invalid is pruned with its subtree. Then the selection
+  /// grid and the progress pool are rebuilt. Used by Solve after a failed validation; public for
+  /// tests. Returns the number of nodes pruned.
+  std::int64_t AddParticles(const std::vector<ModelParams>& params);
+
  private:
   BeliefNode MakeChild(int parent, const Control& u, Propagation&& p) const;
+  void Summarize(const std::vector<PropagationResult>& results, BeliefNode* node) const;
   void ExtractPlan(int node, PlannerResult* result) const;
+  Reference PlanReference(int node) const;
+  bool Better(int a, int b) const;
+  void AddToPool(int node);
+  void RebuildSelection();
 
   std::unique_ptr<ControlSampler> sampler_;
   std::unique_ptr<StatePropagator> propagator_;
   std::unique_ptr<ValidityChecker> validity_;
   std::unique_ptr<Goal> goal_;
+  std::unique_ptr<PlanValidator> validator_;
   PlannerConfig config_;
   std::vector<BeliefNode> nodes_;
+  std::unique_ptr<GridNodeSelector> grid_;
+  std::vector<int> pool_;  ///< the progress pool: the most advanced live nodes, best first
 };
 
 }  // namespace rcap

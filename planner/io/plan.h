@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -49,6 +50,26 @@ struct ProgressRecord {
   double mean_goal_distance_m = 0.0;
 };
 
+/// One validation of a candidate plan on held-out particles (PlannerConfig::validation_*).
+struct ValidationRecord {
+  std::int64_t iteration = 0;  ///< the iteration that found the candidate
+  int round = 0;               ///< 0 for the first candidate; +1 after each augmentation
+  int particles = 0;           ///< the belief's particle count when the candidate was found
+  int successes = 0;
+  int trials = 0;              ///< validation particles replayed (fewer than the set once it cannot pass)
+  bool passed = false;
+};
+
+/// A plan's predicted success under the evaluation distribution: successes of `trials` held-out
+/// executions and their Wilson 95 % interval (trials 0: no estimate; the bounds are then NaN).
+struct RobustnessEstimate {
+  int successes = 0;
+  int trials = 0;
+  double lower = std::numeric_limits<double>::quiet_NaN();
+  double upper = std::numeric_limits<double>::quiet_NaN();
+  double rate() const { return trials > 0 ? static_cast<double>(successes) / trials : std::numeric_limits<double>::quiet_NaN(); }
+};
+
 struct PlannerMetrics {
   double wall_time_s = 0.0;
   std::int64_t iterations = 0;
@@ -60,6 +81,10 @@ struct PlannerMetrics {
   /// Where the search spent its iterations: one record each time the most advanced node changed,
   /// from the root on (the confirmed goal node last, when solved).
   std::vector<ProgressRecord> progress;
+  /// Every validated candidate, in order (empty without validation).
+  std::vector<ValidationRecord> validation;
+  std::int64_t particles_added = 0;  ///< counterexamples that joined the belief
+  std::int64_t nodes_pruned = 0;     ///< nodes invalid for an added particle (with their subtrees)
 };
 
 }  // namespace rcap

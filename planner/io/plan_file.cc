@@ -1,5 +1,6 @@
 #include "planner/io/plan_file.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -62,6 +63,10 @@ void WritePlanFile(const std::string& path, const PlanFileHeader& h, const std::
     f.SetAttr("time_budget_s", h.time_budget_s);
     f.SetAttr("max_iterations", h.max_iterations);
     f.SetAttr("draw_scale", h.draw_scale);
+    f.SetAttr("design", h.design);
+    f.SetAttr("validation_particles", h.validation_particles);
+    f.SetAttr("validation_rounds", h.validation_rounds);
+    f.SetAttr("estimate_particles", h.estimate_particles);
     f.SetAttr("command_line", h.command_line);
     f.SetAttr("config", h.config_text);
     f.SetAttr("rcap_version", h.rcap_version);
@@ -71,9 +76,10 @@ void WritePlanFile(const std::string& path, const PlanFileHeader& h, const std::
     // A flat table, one row per trajectory (pandas: pd.DataFrame({k: f["summary"][k][:] ...})).
     const h5::Node summary = f.CreateGroup("summary");
     const hsize_t n = plans.size();
-    std::vector<std::int64_t> index, status, iterations, nodes, steps, controls, cells;
+    std::vector<std::int64_t> index, status, iterations, nodes, steps, controls, cells, nparticles, added, est_k, est_n,
+        validations;
     std::vector<std::uint8_t> solved;
-    Rows wall, frac, duration;
+    Rows wall, frac, duration, est_rate, est_lo, est_hi;
     std::vector<std::vector<std::int64_t>> rejected(static_cast<int>(Rejection::kCount));
     for (const StoredPlan& p : plans) {
       index.push_back(static_cast<std::int64_t>(p.index));
@@ -87,6 +93,14 @@ void WritePlanFile(const std::string& path, const PlanFileHeader& h, const std::
       wall.push_back(p.metrics.wall_time_s);
       frac.push_back(p.metrics.goal_fraction);
       duration.push_back(p.reference.duration_s());
+      nparticles.push_back(static_cast<std::int64_t>(p.particles.size()));
+      added.push_back(p.metrics.particles_added);
+      validations.push_back(static_cast<std::int64_t>(p.metrics.validation.size()));
+      est_k.push_back(p.estimate.successes);
+      est_n.push_back(p.estimate.trials);
+      est_rate.push_back(p.estimate.rate());
+      est_lo.push_back(p.estimate.lower);
+      est_hi.push_back(p.estimate.upper);
       for (int r = 1; r < static_cast<int>(Rejection::kCount); ++r) rejected[r].push_back(p.metrics.rejected[r]);
     }
     summary.Write("trajectory", index, {n});
@@ -101,6 +115,14 @@ void WritePlanFile(const std::string& path, const PlanFileHeader& h, const std::
     summary.Write("goal_fraction", frac, {n});
     summary.Write("controls", controls, {n});
     summary.Write("duration_s", duration, {n});
+    summary.Write("particles", nparticles, {n});
+    summary.Write("particles_added", added, {n});
+    summary.Write("validations", validations, {n});
+    summary.Write("estimate_successes", est_k, {n});
+    summary.Write("estimate_trials", est_n, {n});
+    summary.Write("estimate_rate", est_rate, {n});
+    summary.Write("estimate_lower", est_lo, {n});
+    summary.Write("estimate_upper", est_hi, {n});
     for (int r = 1; r < static_cast<int>(Rejection::kCount); ++r) summary.Write(kRejectionColumns[r], rejected[r], {n});
 
     const h5::Node all = f.CreateGroup("trajectories");
@@ -115,6 +137,34 @@ void WritePlanFile(const std::string& path, const PlanFileHeader& h, const std::
       g.SetAttr("goal_fraction", p.metrics.goal_fraction);
       g.SetAttr("grid_cells", p.metrics.grid_cells);
       for (int r = 1; r < static_cast<int>(Rejection::kCount); ++r) g.SetAttr(kRejectionColumns[r], p.metrics.rejected[r]);
+      g.SetAttr("duration_s", p.reference.duration_s());
+      g.SetAttr("particles_added", p.metrics.particles_added);
+      g.SetAttr("nodes_pruned", p.metrics.nodes_pruned);
+      g.SetAttr("estimate_successes", static_cast<std::int64_t>(p.estimate.successes));
+      g.SetAttr("estimate_trials", static_cast<std::int64_t>(p.estimate.trials));
+      g.SetAttr("estimate_lower", p.estimate.lower);
+      g.SetAttr("estimate_upper", p.estimate.upper);
+
+      const h5::Node vg = g.CreateGroup("validation");
+      {
+        std::vector<std::int64_t> it, round, particles, succ, trials;
+        std::vector<std::uint8_t> passed;
+        for (const ValidationRecord& v : p.metrics.validation) {
+          it.push_back(v.iteration);
+          round.push_back(v.round);
+          particles.push_back(v.particles);
+          succ.push_back(v.successes);
+          trials.push_back(v.trials);
+          passed.push_back(v.passed);
+        }
+        const hsize_t nv = p.metrics.validation.size();
+        vg.Write("iteration", it, {nv});
+        vg.Write("round", round, {nv});
+        vg.Write("particles", particles, {nv});
+        vg.Write("successes", succ, {nv});
+        vg.Write("trials", trials, {nv});
+        vg.Write("passed", passed, {nv});
+      }
 
       const h5::Node pg = g.CreateGroup("progress");
       std::vector<std::int64_t> it, node, entered, near;
@@ -185,6 +235,9 @@ void WritePlanFile(const std::string& path, const PlanFileHeader& h, const std::
       parts.Write("stiffness_Nm_per_rad", k, {np});
       parts.Write("damping_Nms_per_rad", d, {np});
       parts.Write("final_goal_distance_m", p.final_goal_distance_m, {p.final_goal_distance_m.size()});
+      std::vector<std::int64_t> round_added;
+      for (int r : p.AddedInRound()) round_added.push_back(r);
+      parts.Write("added_in_round", round_added, {np});
     }
   } catch (...) {
     std::remove(tmp.c_str());
@@ -196,14 +249,28 @@ void WritePlanFile(const std::string& path, const PlanFileHeader& h, const std::
   }
 }
 
+std::vector<int> StoredPlan::AddedInRound() const {
+  std::vector<int> out(particles.size(), -1);
+  // Validation record r saw the belief before round r's additions.
+  for (std::size_t r = 0; r < metrics.validation.size(); ++r) {
+    const std::size_t from = static_cast<std::size_t>(metrics.validation[r].particles);
+    const std::size_t to = r + 1 < metrics.validation.size() ? static_cast<std::size_t>(metrics.validation[r + 1].particles)
+                                                              : particles.size();
+    for (std::size_t i = from; i < std::min(to, particles.size()); ++i) out[i] = metrics.validation[r].round;
+  }
+  return out;
+}
+
 PlanFile ReadPlanFile(const std::string& path) {
   const h5::Node f = h5::OpenFile(path);
   if (!f.HasAttr("format") || f.StringAttr("format") != kPlansFormat) {
     f.Fail("not an rcap plans file (root attribute 'format' is not '" + std::string(kPlansFormat) + "')");
   }
-  if (f.IntAttr("format_version") != kPlansFormatVersion) {
-    f.Fail("plans format version " + std::to_string(f.IntAttr("format_version")) + " is not supported (expected " +
-           std::to_string(kPlansFormatVersion) + ")");
+  const std::int64_t version = f.IntAttr("format_version");
+  if (version < kPlansOldestReadableVersion || version > kPlansFormatVersion) {
+    f.Fail("plans format version " + std::to_string(version) + " is not supported (this rcap reads versions " +
+           std::to_string(kPlansOldestReadableVersion) + " to " + std::to_string(kPlansFormatVersion) +
+           "; re-run rcap-plan)");
   }
   PlanFile out;
   PlanFileHeader& h = out.header;
@@ -215,6 +282,12 @@ PlanFile ReadPlanFile(const std::string& path) {
   h.time_budget_s = f.DoubleAttr("time_budget_s");
   h.max_iterations = f.IntAttr("max_iterations");
   h.draw_scale = f.StringAttr("draw_scale");
+  if (version >= 2) {
+    h.design = f.StringAttr("design");
+    h.validation_particles = f.IntAttr("validation_particles");
+    h.validation_rounds = f.IntAttr("validation_rounds");
+    h.estimate_particles = f.IntAttr("estimate_particles");
+  }
   h.command_line = f.StringAttr("command_line");
   h.config_text = f.StringAttr("config");
   h.rcap_version = f.StringAttr("rcap_version");
@@ -233,6 +306,28 @@ PlanFile ReadPlanFile(const std::string& path) {
     p.metrics.goal_fraction = g.DoubleAttr("goal_fraction");
     p.metrics.grid_cells = g.IntAttr("grid_cells");
     for (int r = 1; r < static_cast<int>(Rejection::kCount); ++r) p.metrics.rejected[r] = g.IntAttr(kRejectionColumns[r]);
+    if (version >= 2) {
+      p.metrics.particles_added = g.IntAttr("particles_added");
+      p.metrics.nodes_pruned = g.IntAttr("nodes_pruned");
+      p.estimate.successes = static_cast<int>(g.IntAttr("estimate_successes"));
+      p.estimate.trials = static_cast<int>(g.IntAttr("estimate_trials"));
+      p.estimate.lower = g.DoubleAttr("estimate_lower");
+      p.estimate.upper = g.DoubleAttr("estimate_upper");
+      const h5::Node vg = g.OpenGroup("validation");
+      const std::vector<std::int64_t> it = vg.ReadInts("iteration"), round = vg.ReadInts("round"),
+                                      particles = vg.ReadInts("particles"), succ = vg.ReadInts("successes"),
+                                      trials = vg.ReadInts("trials"), passed = vg.ReadInts("passed");
+      const std::size_t nv = it.size();
+      if (round.size() != nv || particles.size() != nv || succ.size() != nv || trials.size() != nv ||
+          passed.size() != nv) {
+        vg.Fail("validation datasets differ in length");
+      }
+      for (std::size_t i = 0; i < nv; ++i) {
+        p.metrics.validation.push_back(ValidationRecord{it[i], static_cast<int>(round[i]), static_cast<int>(particles[i]),
+                                                        static_cast<int>(succ[i]), static_cast<int>(trials[i]),
+                                                        passed[i] != 0});
+      }
+    }
 
     if (g.Has("progress")) {  // files before the progress history lack it
       const h5::Node pg = g.OpenGroup("progress");

@@ -12,7 +12,11 @@
 namespace rcap {
 
 inline constexpr const char* kPlansFormat = "rcap-plans";
-inline constexpr std::int64_t kPlansFormatVersion = 1;
+/// Version 2 added the particle design and validation settings, each trajectory's validation
+/// records and robustness estimate, and the summary columns for them. Version 1 files are read
+/// (without those).
+inline constexpr std::int64_t kPlansFormatVersion = 2;
+inline constexpr std::int64_t kPlansOldestReadableVersion = 1;
 
 /// Provenance and request, stored as root attributes.
 struct PlanFileHeader {
@@ -24,6 +28,10 @@ struct PlanFileHeader {
   double time_budget_s = 0;
   std::int64_t max_iterations = 0;
   std::string draw_scale;
+  std::string design;                    ///< particle design ("random", "lhs"; "" before version 2)
+  std::int64_t validation_particles = 0;
+  std::int64_t validation_rounds = 0;
+  std::int64_t estimate_particles = 0;
   std::string command_line;
   std::string config_text;  ///< rcap-plan's config file text, if any
   std::string rcap_version;
@@ -37,8 +45,13 @@ struct StoredPlan {
   PlannerMetrics metrics;
   std::vector<Control> controls;
   Reference reference;
+  /// The final belief: the design's particles, then those added by augmentation.
   std::vector<ModelParams> particles;
   std::vector<double> final_goal_distance_m;  ///< per particle, at the plan's end (planner's view)
+  RobustnessEstimate estimate;               ///< trials 0: none
+  /// The round in which each particle joined the belief (-1: the design), derived from the
+  /// validation records.
+  std::vector<int> AddedInRound() const;
   bool solved() const { return status == PlannerStatus::kExactSolution; }
 };
 

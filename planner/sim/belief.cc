@@ -1,5 +1,7 @@
 #include "planner/sim/belief.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
@@ -14,28 +16,167 @@ double Draw(const CounterRng& rng, std::uint64_t i, std::uint64_t slot, double l
   return scale == DrawScale::kLogUniform ? rng.LogUniform(i, slot, lo, hi) : rng.Uniform(i, slot, lo, hi);
 }
 
+// The design's key: apart from the random draws' (seed, stream).
+constexpr std::uint64_t kDesignTag = 0x6c68730000000000ULL;  // "lhs"
+constexpr int kDesignCandidates = 64;
+
+// One varied dimension of a design: its interval and whether it is on the log2 axis.
+struct Dimension {
+  double lo, hi;
+  bool log;
+  double (*get)(const ModelParams&);
+  void (*set)(ModelParams&, double);
+};
+
 }  // namespace
+
+ModelParams PlanningParams(const Scenario& scenario, Uncertainty uncertainty, DrawScale scale, const CounterRng& rng,
+                           std::uint64_t i) {
+  const ScenarioConfig& c = scenario.config();
+  ModelParams p = scenario.NominalParams();
+  if (uncertainty == Uncertainty::kNominal) return p;
+  p.offset_x_m = rng.Uniform(i, kSlotOffsetX, c.grasp_offset.x_min_m, c.grasp_offset.x_max_m);
+  p.offset_y_m = rng.Uniform(i, kSlotOffsetY, c.grasp_offset.y_min_m, c.grasp_offset.y_max_m);
+  if (uncertainty != Uncertainty::kOffsetAndModel) return p;
+  p.friction = Draw(rng, i, kSlotFriction, c.friction.plan_min, c.friction.plan_max, scale);
+  if (c.stiffness_Nm_per_rad) {
+    p.stiffness_Nm_per_rad =
+        Draw(rng, i, kSlotStiffness, c.stiffness_Nm_per_rad->plan_min, c.stiffness_Nm_per_rad->plan_max, scale);
+    p.damping_Nms_per_rad =
+        Draw(rng, i, kSlotDamping, c.damping_Nms_per_rad->plan_min, c.damping_Nms_per_rad->plan_max, scale);
+  }
+  return p;
+}
 
 std::vector<ModelParams> DrawPlanningParams(const Scenario& scenario, int n, std::uint64_t seed,
                                             Uncertainty uncertainty, DrawScale scale, std::uint64_t stream) {
   if (n < 1) throw std::invalid_argument("particle count must be >= 1");
-  const ScenarioConfig& c = scenario.config();
   const CounterRng rng(seed, stream);
+  std::vector<ModelParams> out;
+  for (int i = 0; i < n; ++i) out.push_back(PlanningParams(scenario, uncertainty, scale, rng, i));
+  return out;
+}
+
+std::vector<ModelParams> DesignPlanningParams(const Scenario& scenario, int n, std::uint64_t seed,
+                                              Uncertainty uncertainty, DrawScale scale, std::uint64_t stream,
+                                              Design design) {
+  if (design == Design::kRandom) return DrawPlanningParams(scenario, n, seed, uncertainty, scale, stream);
+  if (n < 1) throw std::invalid_argument("particle count must be >= 1");
   std::vector<ModelParams> out(n, scenario.NominalParams());
   if (uncertainty == Uncertainty::kNominal) return out;
-  for (int i = 0; i < n; ++i) {
-    ModelParams& p = out[i];
-    // Slots are fixed per parameter so adding a parameter never shifts another's draws.
-    p.offset_x_m = rng.Uniform(i, 0, c.grasp_offset.x_min_m, c.grasp_offset.x_max_m);
-    p.offset_y_m = rng.Uniform(i, 1, c.grasp_offset.y_min_m, c.grasp_offset.y_max_m);
-    if (uncertainty != Uncertainty::kOffsetAndModel) continue;
-    p.friction = Draw(rng, i, 2, c.friction.plan_min, c.friction.plan_max, scale);
+  const ScenarioConfig& c = scenario.config();
+  const bool log = scale == DrawScale::kLogUniform;
+  std::vector<Dimension> dims = {
+      {c.grasp_offset.x_min_m, c.grasp_offset.x_max_m, false, [](const ModelParams& p) { return p.offset_x_m; },
+       [](ModelParams& p, double v) { p.offset_x_m = v; }},
+      {c.grasp_offset.y_min_m, c.grasp_offset.y_max_m, false, [](const ModelParams& p) { return p.offset_y_m; },
+       [](ModelParams& p, double v) { p.offset_y_m = v; }},
+  };
+  if (uncertainty == Uncertainty::kOffsetAndModel) {
+    dims.push_back({c.friction.plan_min, c.friction.plan_max, log, [](const ModelParams& p) { return p.friction; },
+                    [](ModelParams& p, double v) { p.friction = v; }});
     if (c.stiffness_Nm_per_rad) {
-      p.stiffness_Nm_per_rad = Draw(rng, i, 3, c.stiffness_Nm_per_rad->plan_min, c.stiffness_Nm_per_rad->plan_max, scale);
-      p.damping_Nms_per_rad = Draw(rng, i, 4, c.damping_Nms_per_rad->plan_min, c.damping_Nms_per_rad->plan_max, scale);
+      dims.push_back({c.stiffness_Nm_per_rad->plan_min, c.stiffness_Nm_per_rad->plan_max, log,
+                      [](const ModelParams& p) { return p.stiffness_Nm_per_rad; },
+                      [](ModelParams& p, double v) { p.stiffness_Nm_per_rad = v; }});
+      dims.push_back({c.damping_Nms_per_rad->plan_min, c.damping_Nms_per_rad->plan_max, log,
+                      [](const ModelParams& p) { return p.damping_Nms_per_rad; },
+                      [](ModelParams& p, double v) { p.damping_Nms_per_rad = v; }});
+    }
+  }
+  const std::size_t d = dims.size();
+  // Candidate c's permutations: level[k][i] is the lattice index of point i in dimension k.
+  const CounterRng rng(seed, stream ^ kDesignTag);
+  std::vector<std::vector<int>> best;
+  double best_score = -1.0;
+  for (int cand = 0; cand < (n > 1 ? kDesignCandidates : 1); ++cand) {
+    std::vector<std::vector<int>> level(d, std::vector<int>(n));
+    for (std::size_t k = 0; k < d; ++k) {
+      for (int i = 0; i < n; ++i) level[k][i] = i;
+      for (int i = n - 1; i > 0; --i) {  // Fisher-Yates, one draw per swap
+        const double u = rng.Uniform01(static_cast<std::uint64_t>(cand) * d + k, static_cast<std::uint64_t>(i));
+        const int j = std::min(i, static_cast<int>(u * (i + 1)));
+        std::swap(level[k][i], level[k][j]);
+      }
+    }
+    double score = n > 1 ? INFINITY : 0.0;
+    for (int a = 0; a < n; ++a) {
+      for (int b = a + 1; b < n; ++b) {
+        double dist2 = 0.0;
+        for (std::size_t k = 0; k < d; ++k) {
+          const double du = static_cast<double>(level[k][a] - level[k][b]) / (n - 1);
+          dist2 += du * du;
+        }
+        score = std::min(score, dist2);
+      }
+    }
+    if (score > best_score) {
+      best_score = score;
+      best = std::move(level);
+    }
+  }
+  for (std::size_t k = 0; k < d; ++k) {
+    const Dimension& dim = dims[k];
+    for (int i = 0; i < n; ++i) {
+      const double u = n > 1 ? static_cast<double>(best[k][i]) / (n - 1) : 0.5;
+      double v = dim.log ? std::exp2(std::log2(dim.lo) + u * (std::log2(dim.hi) - std::log2(dim.lo)))
+                         : dim.lo + u * (dim.hi - dim.lo);
+      if (u == 0.0) v = dim.lo;  // the ends exactly, whatever the rounding
+      if (u == 1.0) v = dim.hi;
+      dim.set(out[i], v);
     }
   }
   return out;
+}
+
+std::string VarySpec::Name() const {
+  if (friction && stiffness && damping) return "all";
+  std::string s;
+  for (auto [on, name] : {std::pair{friction, "friction"}, {stiffness, "stiffness"}, {damping, "damping"}}) {
+    if (on) s += (s.empty() ? "" : ",") + std::string(name);
+  }
+  return s.empty() ? "none" : s;
+}
+
+VarySpec ParseVary(const std::string& text, const Scenario& scenario) {
+  VarySpec v;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    if (item == "all") {
+      v.friction = true;
+      v.stiffness = v.damping = scenario.elastic();
+    } else if (item == "friction") {
+      v.friction = true;
+    } else if (item == "stiffness" || item == "damping") {
+      if (!scenario.elastic()) {
+        throw std::invalid_argument("--vary " + item + ": scenario '" + scenario.name() + "' has a rigid part");
+      }
+      (item == "stiffness" ? v.stiffness : v.damping) = true;
+    } else if (item != "none") {
+      throw std::invalid_argument("--vary: unknown parameter '" + item + "' (friction, stiffness, damping, all, none)");
+    }
+  }
+  return v;
+}
+
+VarySpec VaryAll(const Scenario& scenario) { return ParseVary("all", scenario); }
+
+ModelParams EvaluationParams(const Scenario& s, const VarySpec& vary, const CounterRng& rng, std::uint64_t draw) {
+  const ScenarioConfig& c = s.config();
+  ModelParams p = s.NominalParams();
+  p.offset_x_m = rng.Uniform(draw, kSlotOffsetX, c.grasp_offset.x_min_m, c.grasp_offset.x_max_m);
+  p.offset_y_m = rng.Uniform(draw, kSlotOffsetY, c.grasp_offset.y_min_m, c.grasp_offset.y_max_m);
+  if (vary.friction) p.friction = rng.LogUniform(draw, kSlotFriction, c.friction.eval_min, c.friction.eval_max);
+  if (vary.stiffness) {
+    p.stiffness_Nm_per_rad =
+        rng.LogUniform(draw, kSlotStiffness, c.stiffness_Nm_per_rad->eval_min, c.stiffness_Nm_per_rad->eval_max);
+  }
+  if (vary.damping) {
+    p.damping_Nms_per_rad =
+        rng.LogUniform(draw, kSlotDamping, c.damping_Nms_per_rad->eval_min, c.damping_Nms_per_rad->eval_max);
+  }
+  return p;
 }
 
 std::vector<Particle> MakeParticles(const Scenario& scenario, const std::vector<ModelParams>& params) {

@@ -1,27 +1,61 @@
 #pragma once
-// Drawing particle parameters theta for a belief (the paper's b0) and summarising outcomes.
+// Particle parameters theta for a belief (the paper's b0) and for executions: random draws and
+// space-filling designs over the planning box, draws from the evaluation distribution, and
+// summaries of outcomes.
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "planner/base/random.h"
 #include "planner/sim/particles.h"
 #include "planner/sim/scenario.h"
 
 namespace rcap {
 
-/// Which parameters vary across particles: EST (none), B-EST (grasp offset), MB-EST (all).
-enum class Uncertainty { kNominal, kGraspOffset, kOffsetAndModel };
+/// Parameter p of draw i is Uniform01(i, slot p) of a counter key; slots are fixed per parameter so
+/// adding a parameter never shifts another's draws.
+enum DrawSlot : std::uint64_t { kSlotOffsetX = 0, kSlotOffsetY = 1, kSlotFriction = 2, kSlotStiffness = 3, kSlotDamping = 4 };
 
-/// How model parameters are drawn within their planning interval.
-enum class DrawScale { kUniform, kLogUniform };
+/// Draw i of the planning distribution of `uncertainty` from `rng`: the grasp offset uniform within
+/// its bounds, model parameters (kOffsetAndModel) in their planning intervals by `scale`, the rest
+/// nominal.
+ModelParams PlanningParams(const Scenario& scenario, Uncertainty uncertainty, DrawScale scale, const CounterRng& rng,
+                           std::uint64_t i);
 
 /// Draws n parameter vectors from the scenario's planning intervals. Draw i uses only the counter
-/// stream (seed, stream, i): the first particles are the same whatever n is. The grasp offset is
-/// uniform within its bounds; friction, stiffness and damping follow `scale`.
+/// stream (seed, stream, i): the first particles are the same whatever n is.
 std::vector<ModelParams> DrawPlanningParams(const Scenario& scenario, int n, std::uint64_t seed,
                                             Uncertainty uncertainty, DrawScale scale = DrawScale::kUniform,
                                             std::uint64_t stream = 0);
+
+/// n particles over the planning box of `uncertainty`. kRandom: DrawPlanningParams. kLatinHypercube:
+/// every varied dimension (offset x, offset y; friction, stiffness, damping for kOffsetAndModel, on the
+/// log2 axis with kLogUniform) takes each of the n lattice values lo + (hi - lo) k / (n - 1),
+/// k = 0..n-1, exactly once (both ends included; n = 1 takes the middle); of 64 random permutation
+/// sets keyed by (seed, stream), the one whose closest pair of points (unit-cube coordinates) is
+/// farthest apart. Deterministic; independent of threads.
+std::vector<ModelParams> DesignPlanningParams(const Scenario& scenario, int n, std::uint64_t seed,
+                                              Uncertainty uncertainty, DrawScale scale, std::uint64_t stream,
+                                              Design design);
+
+/// Which model parameters vary across executions; the rest stay nominal. The grasp offset always
+/// varies (uniform within its bounds).
+struct VarySpec {
+  bool friction = false;
+  bool stiffness = false;
+  bool damping = false;
+  std::string Name() const;  ///< "friction", "stiffness,damping", "all", "none"
+};
+/// "friction", "stiffness,damping", "all", "none" or any comma list; throws std::invalid_argument.
+/// Stiffness/damping need an elastic scenario.
+VarySpec ParseVary(const std::string& text, const Scenario& scenario);
+/// Every uncertain model parameter of the scenario ("all").
+VarySpec VaryAll(const Scenario& scenario);
+
+/// Draw i of the evaluation distribution from `rng`: varied parameters log2-uniform over their
+/// evaluation intervals, the offset uniform within its bounds, the rest nominal.
+ModelParams EvaluationParams(const Scenario& s, const VarySpec& vary, const CounterRng& rng, std::uint64_t i);
 
 /// Particles sharing the scenario's initial state b0, one per parameter vector.
 std::vector<Particle> MakeParticles(const Scenario& scenario, const std::vector<ModelParams>& params);

@@ -38,6 +38,8 @@ const char* const kKeys[] = {
     "sampler.align_jitter_m", "sampler.progress_bias",
     "sampler.progress_pool", "sampler.progress_distance_m",
     "sampler.progress_entry_height_m",
+    "belief.design", "belief.scale",
+    "validation.particles", "validation.bar", "validation.rounds", "validation.add", "validation.estimate_particles",
     "grasp_offset.x_min_m", "grasp_offset.x_max_m", "grasp_offset.y_min_m", "grasp_offset.y_max_m",
     "friction.nominal", "friction.plan_min", "friction.plan_max", "friction.eval_min", "friction.eval_max",
     "stiffness.nominal", "stiffness.plan_min", "stiffness.plan_max", "stiffness.eval_min", "stiffness.eval_max",
@@ -163,6 +165,22 @@ bool IsDescendant(const mjModel& m, int body, int ancestor) {
 }
 
 }  // namespace
+
+const char* DrawScaleName(DrawScale s) { return s == DrawScale::kLogUniform ? "log-uniform" : "uniform"; }
+
+DrawScale ParseDrawScale(const std::string& s) {
+  if (s == "uniform") return DrawScale::kUniform;
+  if (s == "log-uniform") return DrawScale::kLogUniform;
+  throw std::invalid_argument("draw scale must be uniform or log-uniform, got '" + s + "'");
+}
+
+const char* DesignName(Design d) { return d == Design::kLatinHypercube ? "lhs" : "random"; }
+
+Design ParseDesign(const std::string& s) {
+  if (s == "random") return Design::kRandom;
+  if (s == "lhs") return Design::kLatinHypercube;
+  throw std::invalid_argument("particle design must be random or lhs, got '" + s + "'");
+}
 
 ScenarioConfig LoadScenarioConfig(const std::string& ini_path) {
   std::ifstream file(ini_path);
@@ -310,6 +328,25 @@ ScenarioConfig LoadScenarioConfig(const std::string& ini_path) {
   sm.progress_bias = ini.Number("sampler.progress_bias", sm.progress_bias);
   ini.InRange("sampler.progress_bias", sm.progress_bias, 0.0, 1.0);
   sm.progress_pool = ini.Integer("sampler.progress_pool", sm.progress_pool, 1.0, 1e6);
+
+  try {
+    c.belief.design = ParseDesign(ini.String("belief.design", DesignName(c.belief.design)));
+  } catch (const std::invalid_argument& e) {
+    ini.Fail("belief.design", e.what());
+  }
+  try {
+    c.belief.scale = ParseDrawScale(ini.String("belief.scale", DrawScaleName(c.belief.scale)));
+  } catch (const std::invalid_argument& e) {
+    ini.Fail("belief.scale", e.what());
+  }
+  ValidationConfig& v = c.validation;
+  v.particles = ini.Integer("validation.particles", v.particles, 0, 100000);
+  v.bar = ini.Number("validation.bar", v.bar);
+  ini.InRange("validation.bar", v.bar, 0.0, 1.0);
+  v.rounds = ini.Integer("validation.rounds", v.rounds, 0, 255);
+  v.add = ini.Integer("validation.add", v.add, 1, 1000);
+  v.estimate_particles = ini.Integer("validation.estimate_particles", v.estimate_particles, 0, 1000000);
+  if (v.rounds > 0 && v.particles == 0) ini.Fail("validation.rounds", "augmentation rounds need validation.particles > 0");
 
   GraspOffsetBounds& g = c.grasp_offset;
   g.x_min_m = ini.Number("grasp_offset.x_min_m", g.x_min_m);

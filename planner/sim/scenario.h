@@ -117,6 +117,44 @@ struct SamplerConfig {
   double progress_entry_height_m = std::numeric_limits<double>::quiet_NaN();
 };
 
+/// Which parameters vary across particles: EST (none), B-EST (grasp offset), MB-EST (all).
+enum class Uncertainty { kNominal, kGraspOffset, kOffsetAndModel };
+
+/// How model parameters are spread within their planning interval: uniformly, or log2-uniformly
+/// (the evaluation's scale).
+enum class DrawScale { kUniform, kLogUniform };
+const char* DrawScaleName(DrawScale s);           ///< "uniform", "log-uniform"
+DrawScale ParseDrawScale(const std::string& s);   ///< throws std::invalid_argument
+
+/// How a particle set is placed in the planning box: independent random draws, or a maximin Latin
+/// hypercube on the lattice that includes both ends of every interval (DesignPlanningParams).
+enum class Design { kRandom, kLatinHypercube };
+const char* DesignName(Design d);          ///< "random", "lhs"
+Design ParseDesign(const std::string& s);  ///< throws std::invalid_argument
+
+/// The planning belief's particles (docs/PLANNING.md): how they are placed and spread.
+struct BeliefConfig {
+  Design design = Design::kRandom;
+  DrawScale scale = DrawScale::kUniform;
+};
+
+/// Held-out validation of candidate plans, counterexample-guided augmentation and the robustness
+/// estimate every plan carries (docs/PLANNING.md).
+struct ValidationConfig {
+  /// Validation set size M per round (drawn from the method's own belief distribution); 0: no
+  /// validation (and no augmentation).
+  int particles = 0;
+  /// A candidate passes when at least this fraction of its validation set succeeds.
+  double bar = 0.95;
+  /// At most this many augmentation rounds (failing validation particles join the belief).
+  int rounds = 0;
+  /// Failing validation particles added to the belief per round.
+  int add = 3;
+  /// The robustness estimate: the final plan replayed on this many held-out draws of the evaluation
+  /// distribution (every uncertain parameter log2-uniform over its evaluation interval); 0: none.
+  int estimate_particles = 0;
+};
+
 struct ScenarioConfig {
   std::string name;
   std::string description;
@@ -133,6 +171,8 @@ struct ScenarioConfig {
   ValidityConfig validity;
   GraspOffsetBounds grasp_offset;
   SamplerConfig sampler;
+  BeliefConfig belief;
+  ValidationConfig validation;
   ParameterRange friction;
   std::optional<ParameterRange> stiffness_Nm_per_rad;  ///< elastic parts only
   std::optional<ParameterRange> damping_Nms_per_rad;   ///< elastic parts only

@@ -17,11 +17,13 @@ struct ToyWorld {
   int propagations = 0;
 };
 
-PropagationResult ToyResult(double x) {
+// A particle with offset_x_m = e needs x >= 1 + e (the others need x >= 1).
+PropagationResult ToyResult(double x, double extra = 0.0) {
   PropagationResult r;
   r.tip_position_m = Eigen::Vector3d(x, 0, 0);
-  r.goal_distance_m = std::max(0.0, 1.0 - x);
-  r.peak_torque_ratio = (x >= 0.4 && x <= 0.5) ? 2.0 : 0.1;
+  r.goal_distance_m = std::max(0.0, 1.0 + extra - x);
+  // Torque violations at x in [0.4, 0.5]; a "fragile" particle (e < 0) also beyond x = 1.1.
+  r.peak_torque_ratio = (x >= 0.4 && x <= 0.5) || (extra < 0 && x > 1.1) ? 2.0 : 0.1;
   r.steps = 10;
   return r;
 }
@@ -43,8 +45,18 @@ class ToyPropagator final : public StatePropagator {
     ++world_->propagations;
     Propagation p;
     p.reference = MakeReference(from, u);
-    p.results.assign(from.particles.size(), ToyResult(u.q_target_rad[0]));
+    for (const Particle& particle : from.particles) p.results.push_back(ToyResult(u.q_target_rad[0], particle.params.offset_x_m));
     return p;
+  }
+  std::vector<PropagationResult> Simulate(const std::vector<Particle>& particles, const Reference& ref) override {
+    std::vector<PropagationResult> out;
+    for (const Particle& particle : particles) {
+      // The toy's state is its x: the end of the reference, or where the particle stands.
+      const double x = ref.points.empty() ? (particle.state.mj.empty() ? 0.0 : particle.state.mj[0]) : ref.points.back().q[0];
+      out.push_back(ToyResult(x, particle.params.offset_x_m));
+      out.back().end_state.mj = {x};
+    }
+    return out;
   }
   Reference MakeReference(const BeliefNode& from, const Control& u) const override {
     JointMotionLimits fast;
@@ -104,6 +116,119 @@ TEST(PlannerTest, ToyProblemIsSolvedAndThePlanIsAPathFromTheRoot) {
   // The reference concatenates the plan's segments.
   EXPECT_EQ(r.reference.points.back().q[0], x);
   EXPECT_EQ(static_cast<std::int64_t>(planner->tree().size()), r.metrics.nodes);
+}
+
+// Fails while the plan ends short of 1 + extra, offering a particle that needs that much.
+class ToyValidator final : public PlanValidator {
+ public:
+  explicit ToyValidator(double extra, std::vector<int>* rounds) : extra_(extra), rounds_(rounds) {}
+  int size() const override { return 10; }
+  Result Validate(const Reference& plan, int round, int max_failures) override {
+    rounds_->push_back(round);
+    EXPECT_EQ(max_failures, 0) << "bar 1.0 of 10 allows no failure";
+    Result r;
+    r.trials = 10;
+    if (plan.points.back().q[0] >= 1.0 + extra_) {
+      r.successes = 10;
+    } else {
+      ModelParams hard;
+      hard.offset_x_m = extra_;
+      r.counterexamples.assign(4, hard);
+    }
+    return r;
+  }
+
+ private:
+  double extra_;
+  std::vector<int>* rounds_;
+};
+
+std::unique_ptr<ExpansiveTreePlanner> ValidatedToyPlanner(ToyWorld* w, std::unique_ptr<PlanValidator> v, int rounds) {
+  PlannerConfig config;
+  config.grid_cell_m = 0.1;
+  config.settle_time_s = 0.05;
+  config.validation_bar = 1.0;
+  config.validation_rounds = rounds;
+  config.validation_add = 1;
+  GoalConfig goal;
+  goal.threshold_m = 1e-9;
+  goal.gamma = 0.9;  // every particle
+  return std::make_unique<ExpansiveTreePlanner>(std::make_unique<ToySampler>(), std::make_unique<ToyPropagator>(w),
+                                                std::make_unique<AssemblyValidityChecker>(ValidityConfig{}),
+                                                std::make_unique<AssemblyGoal>(goal), config, std::move(v));
+}
+
+// A candidate that fails validation makes a failing particle join the belief; the search goes on
+// until the plan holds that particle in the goal too.
+TEST(PlannerTest, FailedValidationAddsAParticleThatIsInTheGoalAtTheEnd) {
+  ToyWorld world;
+  std::vector<int> rounds;
+  auto planner = ValidatedToyPlanner(&world, std::make_unique<ToyValidator>(0.5, &rounds), 3);
+  const PlannerResult r = planner->Solve(ToyRoot(), RandomStream(2, 5), [](std::int64_t it) { return it >= 20000; });
+  ASSERT_EQ(r.status, PlannerStatus::kExactSolution);
+  ASSERT_GE(r.metrics.validation.size(), 2u);
+  EXPECT_FALSE(r.metrics.validation.front().passed);
+  EXPECT_EQ(r.metrics.validation.front().particles, 2);
+  EXPECT_TRUE(r.metrics.validation.back().passed);
+  EXPECT_EQ(r.metrics.validation.back().particles, 3);
+  EXPECT_EQ(r.metrics.validation.back().round, 1);
+  EXPECT_EQ(rounds.front(), 0);
+  EXPECT_EQ(rounds.back(), 1) << "each round validates on its own set";
+  EXPECT_EQ(r.metrics.particles_added, 1) << "validation_add = 1 of the 4 counterexamples";
+  ASSERT_EQ(planner->tree().front().particles.size(), 3u);
+  EXPECT_EQ(planner->tree().front().particles[2].params.offset_x_m, 0.5);
+  // The plan's end holds the added particle in the goal: x >= 1.5.
+  EXPECT_GE(r.reference.points.back().q[0], 1.5);
+  ASSERT_EQ(r.final_results.size(), 3u);
+  EXPECT_EQ(r.final_results[2].goal_distance_m, 0.0);
+  EXPECT_EQ(r.metrics.goal_fraction, 1.0);
+  // Every live node carries all three particles, each with its own progress.
+  for (const BeliefNode& n : planner->tree()) {
+    if (!n.alive) continue;
+    ASSERT_EQ(n.particles.size(), 3u);
+    ASSERT_EQ(n.in_goal.size(), 3u);
+    EXPECT_EQ(n.goal_distances_m[2], std::max(0.0, 1.5 - n.tips_m[2].x()));
+    EXPECT_EQ(n.tips_m[2].x(), n.tips_m[0].x()) << "the toy's particles move together";
+  }
+  // Without rounds the first candidate is accepted whatever its validation.
+  ToyWorld w2;
+  std::vector<int> rounds2;
+  const PlannerResult once = ValidatedToyPlanner(&w2, std::make_unique<ToyValidator>(0.5, &rounds2), 0)
+                                 ->Solve(ToyRoot(), RandomStream(2, 5), [](std::int64_t it) { return it >= 20000; });
+  ASSERT_EQ(once.status, PlannerStatus::kExactSolution);
+  ASSERT_EQ(once.metrics.validation.size(), 1u);
+  EXPECT_EQ(once.metrics.particles_added, 0);
+}
+
+// A particle that makes part of the tree invalid prunes those nodes and their subtrees.
+TEST(PlannerTest, AddedParticlesPruneTheNodesTheyMakeInvalid) {
+  ToyWorld world;
+  auto planner = ToyPlanner(&world, 0.0);
+  const PlannerResult r = planner->Solve(ToyRoot(), RandomStream(1, 1), [](std::int64_t it) { return it >= 300; });
+  const std::size_t nodes = planner->tree().size();
+  ModelParams fragile;
+  fragile.offset_x_m = -0.5;  // invalid beyond x = 1.1
+  const std::int64_t pruned = planner->AddParticles({fragile});
+  const std::vector<BeliefNode>& tree = planner->tree();
+  ASSERT_EQ(tree.size(), nodes);
+  std::int64_t dead = 0;
+  for (std::size_t i = 1; i < tree.size(); ++i) {
+    const BeliefNode& n = tree[i];
+    dead += !n.alive;
+    if (!tree[n.parent].alive) {
+      EXPECT_FALSE(n.alive) << "a pruned node's subtree is pruned";
+    }
+    if (n.alive) {
+      EXPECT_LE(n.mean_tip_m.x(), 1.1);
+      EXPECT_EQ(n.particles.size(), 3u);
+    }
+    if (n.mean_tip_m.x() > 1.1) {
+      EXPECT_FALSE(n.alive);
+    }
+  }
+  EXPECT_EQ(dead, pruned);
+  EXPECT_GT(pruned, 0);
+  EXPECT_EQ(tree.front().particles.size(), 3u);
 }
 
 TEST(PlannerTest, SameStreamSameTreeAndBudgetStops) {

@@ -1,6 +1,7 @@
 // Plans file: round trip, bad files, and the rcap-plan / rcap-export command lines.
 #include "planner/io/plan_file.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -53,8 +54,14 @@ StoredPlan SamplePlan(std::uint64_t index, int controls, int points) {
     pt.qdd.setConstant(1.0 / (k + 3));
     p.reference.points.push_back(pt);
   }
-  p.particles = {ModelParams{0.001, -0.0015, 0.3, 0, 0}, ModelParams{-0.002, 0.0005, 3.5, 1.5, 0.25}};
-  p.final_goal_distance_m = {0.0005, 0.02};
+  p.particles = {ModelParams{0.001, -0.0015, 0.3, 0, 0}, ModelParams{-0.002, 0.0005, 3.5, 1.5, 0.25},
+                 ModelParams{0.002, 0.002, 4.0, 0, 0}, ModelParams{-0.002, 0.001, 0.0625, 0, 0}};
+  p.final_goal_distance_m = {0.0005, 0.02, 0.001, 0.0};
+  // Two validations: the first failed and added particles 2 and 3, the second passed.
+  p.metrics.validation = {ValidationRecord{40, 0, 2, 31, 40, false}, ValidationRecord{95, 1, 4, 39, 40, true}};
+  p.metrics.particles_added = 2;
+  p.metrics.nodes_pruned = 5 + static_cast<std::int64_t>(index);
+  p.estimate = RobustnessEstimate{93, 100, 0.862, 0.9656};
   return p;
 }
 
@@ -68,6 +75,10 @@ TEST(PlanFileTest, RoundTripsEveryField) {
   h.time_budget_s = 60;
   h.max_iterations = 0;
   h.draw_scale = "uniform";
+  h.design = "lhs";
+  h.validation_particles = 40;
+  h.validation_rounds = 6;
+  h.estimate_particles = 100;
   h.command_line = "rcap-plan --method mbest";
   h.config_text = "";
   h.rcap_version = "0.1.0 (test)";
@@ -82,6 +93,10 @@ TEST(PlanFileTest, RoundTripsEveryField) {
   EXPECT_EQ(f.header.scenario_ini, h.scenario_ini);
   EXPECT_EQ(f.header.seed, 42u);
   EXPECT_EQ(f.header.config_text, "");
+  EXPECT_EQ(f.header.design, "lhs");
+  EXPECT_EQ(f.header.validation_particles, 40);
+  EXPECT_EQ(f.header.validation_rounds, 6);
+  EXPECT_EQ(f.header.estimate_particles, 100);
   ASSERT_EQ(f.plans.size(), 2u);
   for (size_t i = 0; i < plans.size(); ++i) {
     const StoredPlan &a = plans[i], &b = f.plans[i];
@@ -121,12 +136,63 @@ TEST(PlanFileTest, RoundTripsEveryField) {
     EXPECT_EQ(a.particles[1].friction, b.particles[1].friction);
     EXPECT_EQ(a.particles[1].damping_Nms_per_rad, b.particles[1].damping_Nms_per_rad);
     EXPECT_EQ(a.final_goal_distance_m, b.final_goal_distance_m);
+    ASSERT_EQ(b.metrics.validation.size(), 2u);
+    for (size_t r = 0; r < 2; ++r) {
+      const ValidationRecord &x = a.metrics.validation[r], &y = b.metrics.validation[r];
+      EXPECT_EQ(x.iteration, y.iteration);
+      EXPECT_EQ(x.round, y.round);
+      EXPECT_EQ(x.particles, y.particles);
+      EXPECT_EQ(x.successes, y.successes);
+      EXPECT_EQ(x.trials, y.trials);
+      EXPECT_EQ(x.passed, y.passed);
+    }
+    EXPECT_EQ(a.metrics.particles_added, b.metrics.particles_added);
+    EXPECT_EQ(a.metrics.nodes_pruned, b.metrics.nodes_pruned);
+    EXPECT_EQ(a.estimate.successes, b.estimate.successes);
+    EXPECT_EQ(a.estimate.trials, b.estimate.trials);
+    EXPECT_EQ(a.estimate.lower, b.estimate.lower);
+    EXPECT_EQ(a.estimate.upper, b.estimate.upper);
+    EXPECT_EQ(b.AddedInRound(), (std::vector<int>{-1, -1, 0, 0}));
   }
   // The flat summary table has one row per trajectory.
   const h5::Node raw = h5::OpenFile(path);
   const h5::Node summary = raw.OpenGroup("summary");
   EXPECT_EQ(summary.ReadInts("solved"), (std::vector<std::int64_t>{1, 0}));
   EXPECT_EQ(summary.ReadDoubles("wall_time_s"), (std::vector<double>{1.25, 2.25}));
+  EXPECT_EQ(summary.ReadDoubles("estimate_rate"), (std::vector<double>{0.93, 0.93}));
+  EXPECT_EQ(summary.ReadInts("particles"), (std::vector<std::int64_t>{4, 4}));
+  EXPECT_EQ(raw.OpenGroup("trajectories").OpenGroup("000000").OpenGroup("particles").ReadInts("added_in_round"),
+            (std::vector<std::int64_t>{-1, -1, 0, 0}));
+}
+
+// Version 1 files (before validation and estimates) are read; newer versions are refused.
+TEST(PlanFileTest, VersionOneIsReadNewerIsRefused) {
+  PlanFileHeader h;
+  h.scenario = "peg";
+  h.method = "best";
+  const std::string path = Temp("v1.h5");
+  WritePlanFile(path, h, {SamplePlan(0, 2, 10)});
+  {
+    const h5::Node f = h5::OpenFile(path, /*writable=*/true);
+    f.SetAttr("format_version", std::int64_t{1});
+  }
+  const PlanFile v1 = ReadPlanFile(path);
+  ASSERT_EQ(v1.plans.size(), 1u);
+  EXPECT_EQ(v1.header.design, "");
+  EXPECT_TRUE(v1.plans[0].metrics.validation.empty());
+  EXPECT_EQ(v1.plans[0].estimate.trials, 0);
+  EXPECT_TRUE(std::isnan(v1.plans[0].estimate.rate()));
+  EXPECT_EQ(v1.plans[0].particles.size(), 4u);
+  {
+    const h5::Node f = h5::OpenFile(path, /*writable=*/true);
+    f.SetAttr("format_version", kPlansFormatVersion + 1);
+  }
+  try {
+    ReadPlanFile(path);
+    ADD_FAILURE() << "a newer version was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("format version 3 is not supported"), std::string::npos) << e.what();
+  }
 }
 
 TEST(PlanFileTest, BadFilesAreNamed) {

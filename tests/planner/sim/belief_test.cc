@@ -1,0 +1,129 @@
+// Particle designs over the planning box and draws from the evaluation distribution.
+#include "planner/sim/belief.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "tests/support/peg_fixture.h"
+
+namespace rcap {
+namespace {
+
+class BeliefTest : public testing::MujocoTest {
+ protected:
+  Scenario peg_ = LoadScenario("peg");
+  Scenario elastic_ = LoadScenario("elastic");
+};
+
+// Lattice index of v in [lo, hi] with n levels (log2 axis if `log`), or -1 if v is off the lattice.
+int LatticeIndex(double v, double lo, double hi, bool log, int n) {
+  const double u = log ? (std::log2(v) - std::log2(lo)) / (std::log2(hi) - std::log2(lo)) : (v - lo) / (hi - lo);
+  const double k = u * (n - 1);
+  return std::abs(k - std::round(k)) < 1e-9 ? static_cast<int>(std::round(k)) : -1;
+}
+
+// A Latin hypercube on the lattice: every varied dimension takes each of the n levels exactly once,
+// both ends of every interval included exactly (MB-EST on ELASTIC: 5 dimensions).
+TEST_F(BeliefTest, LatinHypercubeCoversEveryLevelOfEveryDimensionAndBothEnds) {
+  const ScenarioConfig& c = elastic_.config();
+  for (int n : {2, 5, 10, 17}) {
+    const std::vector<ModelParams> d =
+        DesignPlanningParams(elastic_, n, 7, Uncertainty::kOffsetAndModel, DrawScale::kLogUniform, 4, Design::kLatinHypercube);
+    ASSERT_EQ(static_cast<int>(d.size()), n);
+    struct Dim {
+      double lo, hi;
+      bool log;
+      double (*get)(const ModelParams&);
+    };
+    const Dim dims[] = {
+        {c.grasp_offset.x_min_m, c.grasp_offset.x_max_m, false, [](const ModelParams& p) { return p.offset_x_m; }},
+        {c.grasp_offset.y_min_m, c.grasp_offset.y_max_m, false, [](const ModelParams& p) { return p.offset_y_m; }},
+        {c.friction.plan_min, c.friction.plan_max, true, [](const ModelParams& p) { return p.friction; }},
+        {c.stiffness_Nm_per_rad->plan_min, c.stiffness_Nm_per_rad->plan_max, true,
+         [](const ModelParams& p) { return p.stiffness_Nm_per_rad; }},
+        {c.damping_Nms_per_rad->plan_min, c.damping_Nms_per_rad->plan_max, true,
+         [](const ModelParams& p) { return p.damping_Nms_per_rad; }},
+    };
+    for (const Dim& dim : dims) {
+      std::set<int> levels;
+      double lo = INFINITY, hi = -INFINITY;
+      for (const ModelParams& p : d) {
+        const int k = LatticeIndex(dim.get(p), dim.lo, dim.hi, dim.log, n);
+        EXPECT_GE(k, 0) << dim.get(p) << " is off the lattice";
+        levels.insert(k);
+        lo = std::min(lo, dim.get(p));
+        hi = std::max(hi, dim.get(p));
+      }
+      EXPECT_EQ(static_cast<int>(levels.size()), n) << "each level once";
+      EXPECT_EQ(lo, dim.lo) << "the interval's lower end exactly";
+      EXPECT_EQ(hi, dim.hi) << "the interval's upper end exactly";
+    }
+  }
+  // One particle: the middle of the box (offset 0, the geometric middle of each log interval).
+  const ModelParams one =
+      DesignPlanningParams(peg_, 1, 7, Uncertainty::kOffsetAndModel, DrawScale::kLogUniform, 0, Design::kLatinHypercube)[0];
+  EXPECT_NEAR(one.offset_x_m, 0.0, 1e-15);
+  EXPECT_NEAR(one.friction, std::sqrt(peg_.config().friction.plan_min * peg_.config().friction.plan_max), 1e-12);
+}
+
+// The design is the most spread-out of its candidates: its closest pair is farther apart than that
+// of independent random draws, typically; and it is a pure function of (seed, stream).
+TEST_F(BeliefTest, DesignIsDeterministicAndSpreadOut) {
+  auto closest = [&](const std::vector<ModelParams>& d) {
+    const ScenarioConfig& c = peg_.config();
+    double best = INFINITY;
+    for (std::size_t a = 0; a < d.size(); ++a) {
+      for (std::size_t b = a + 1; b < d.size(); ++b) {
+        const double dx = (d[a].offset_x_m - d[b].offset_x_m) / (c.grasp_offset.x_max_m - c.grasp_offset.x_min_m);
+        const double dy = (d[a].offset_y_m - d[b].offset_y_m) / (c.grasp_offset.y_max_m - c.grasp_offset.y_min_m);
+        const double dm = std::log2(d[a].friction / d[b].friction) / std::log2(c.friction.plan_max / c.friction.plan_min);
+        best = std::min(best, dx * dx + dy * dy + dm * dm);
+      }
+    }
+    return best;
+  };
+  double design_sum = 0, random_sum = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const auto a = DesignPlanningParams(peg_, 10, seed, Uncertainty::kOffsetAndModel, DrawScale::kLogUniform, 2,
+                                        Design::kLatinHypercube);
+    const auto b = DesignPlanningParams(peg_, 10, seed, Uncertainty::kOffsetAndModel, DrawScale::kLogUniform, 2,
+                                        Design::kLatinHypercube);
+    for (int i = 0; i < 10; ++i) {
+      EXPECT_EQ(a[i].offset_x_m, b[i].offset_x_m);
+      EXPECT_EQ(a[i].friction, b[i].friction);
+    }
+    design_sum += closest(a);
+    random_sum += closest(DrawPlanningParams(peg_, 10, seed, Uncertainty::kOffsetAndModel, DrawScale::kLogUniform, 2));
+  }
+  EXPECT_GT(design_sum, 3 * random_sum) << "maximin designs spread out far more than random draws";
+  const auto other = DesignPlanningParams(peg_, 10, 1, Uncertainty::kOffsetAndModel, DrawScale::kLogUniform, 3,
+                                          Design::kLatinHypercube);
+  const auto first = DesignPlanningParams(peg_, 10, 1, Uncertainty::kOffsetAndModel, DrawScale::kLogUniform, 2,
+                                          Design::kLatinHypercube);
+  int same = 0;
+  for (int i = 0; i < 10; ++i) same += other[i].offset_x_m == first[i].offset_x_m && other[i].friction == first[i].friction;
+  EXPECT_LT(same, 10) << "another stream (trajectory) gets another design";
+}
+
+// B-EST's design varies the offset only; model parameters stay nominal. Random designs are the draws.
+TEST_F(BeliefTest, DesignFollowsTheMethodsUncertainty) {
+  const auto best = DesignPlanningParams(peg_, 6, 3, Uncertainty::kGraspOffset, DrawScale::kLogUniform, 0,
+                                         Design::kLatinHypercube);
+  for (const ModelParams& p : best) EXPECT_EQ(p.friction, peg_.config().friction.nominal);
+  EXPECT_EQ(std::set<double>({best[0].offset_x_m, best[1].offset_x_m, best[2].offset_x_m, best[3].offset_x_m,
+                              best[4].offset_x_m, best[5].offset_x_m})
+                .size(),
+            6u);
+  const auto random = DesignPlanningParams(peg_, 6, 3, Uncertainty::kOffsetAndModel, DrawScale::kUniform, 0, Design::kRandom);
+  const auto draws = DrawPlanningParams(peg_, 6, 3, Uncertainty::kOffsetAndModel, DrawScale::kUniform, 0);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(random[i].friction, draws[i].friction);
+  EXPECT_EQ(ParseDesign("lhs"), Design::kLatinHypercube);
+  EXPECT_THROW(ParseDesign("sobol"), std::invalid_argument);
+  EXPECT_EQ(ParseDrawScale(DrawScaleName(DrawScale::kLogUniform)), DrawScale::kLogUniform);
+}
+
+}  // namespace
+}  // namespace rcap
