@@ -49,6 +49,7 @@ rcap_test_suite(rcap_planner_tests LIBS rcap_planner SOURCES
   planner/est/planner_test.cc
   planner/est/peg_planning_test.cc
   planner/est/benchmark_planning_test.cc
+  planner/est/robustness_test.cc
 )
 
 rcap_test_suite(rcap_evaluator_tests LIBS rcap_evaluator rcap_planner EXES rcap-plan rcap-evaluate rcap-stats SOURCES

@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
   return rcap::cli::Run("rcap-plan", [&] {
     rcap::InstallMujocoHandlers();
     std::string scenario_name, method, out, config, scale, design;
-    int particles = 0, trajectories = 0, threads = 0, validation = 0, rounds = 0, estimate = 0;
+    int particles = 0, trajectories = 0, threads = 0, validation = 0, rounds = 0, estimate = 0, shorten = 0;
     std::uint64_t seed = 0;
     double time_budget = 0;
     std::int64_t max_iterations = 0;
@@ -38,6 +38,8 @@ int main(int argc, char** argv) {
         "(default: validation.rounds)")(
         "estimate", po::value(&estimate), "held-out executions of each solved plan for its robustness estimate, 0: "
         "none (default: validation.estimate_particles)")(
+        "shorten", po::value(&shorten), "candidate changes the shortening pass tries on each solved plan, 0: none "
+        "(default: shorten.checks)")(
         "threads", po::value(&threads)->default_value(0), "OpenMP threads (0: default)")(
         "out", po::value(&out)->default_value("plans.h5"), "output HDF5 file (written to OUT.tmp, then renamed)");
     po::options_description cli("Usage: rcap-plan [options]");
@@ -91,6 +93,10 @@ int main(int argc, char** argv) {
       if (rounds < 0 || rounds > 255) throw po::error("--rounds must be in [0, 255]");
       req.validation_rounds = rounds;
     }
+    if (vm.count("shorten")) {
+      if (shorten < 0 || shorten > 100000) throw po::error("--shorten must be in [0, 100000]");
+      req.shorten_checks = shorten;
+    }
     if (vm.count("estimate")) {
       if (estimate < 0 || estimate > 1000000) throw po::error("--estimate must be in [0, 1000000]");
       req.estimate_particles = estimate;
@@ -142,6 +148,10 @@ int main(int argc, char** argv) {
                                            static_cast<long long>(p.metrics.nodes), solved);
       if (p.solved()) {
         line += rcap::cli::Format("; plan %.1f s of motion", p.reference.duration_s());
+        if (p.metrics.shorten.checks > 0) {
+          line += rcap::cli::Format(" (searched %.1f s; %d of %d shortenings kept)", p.metrics.shorten.duration_before_s,
+                                    p.metrics.shorten.accepted, p.metrics.shorten.checks);
+        }
         if (!p.metrics.validation.empty()) {
           const rcap::ValidationRecord& v = p.metrics.validation.back();
           line += rcap::cli::Format("; validation %d/%d after %zu round(s), %lld particles added", v.successes, v.trials,

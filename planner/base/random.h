@@ -38,6 +38,8 @@ class RandomStream {
   RandomStream(std::uint64_t seed, std::uint64_t stream) : rng_(seed, stream) {}
   double Uniform01() { return rng_.Uniform01(next_++, 0); }
   double Uniform(double lo, double hi) { return rng_.Uniform(next_++, 0, lo, hi); }
+  /// 64 raw bits (e.g. the key of a keyed sub-stream).
+  std::uint64_t Bits() { return rng_.Bits(next_++, 0); }
   /// Uniform integer in [0, n), n > 0.
   std::uint64_t Index(std::uint64_t n);
   std::uint64_t draws() const { return next_; }

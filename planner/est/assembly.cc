@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 
+#include "planner/base/hash.h"
 #include "planner/base/intervals.h"
 
 namespace rcap {
@@ -46,7 +47,9 @@ PlanRequest ResolveRequest(const Scenario& s, PlanRequest req) {
   if (!req.validation_rounds) req.validation_rounds = c.validation.rounds;
   if (*req.validation_particles == 0) req.validation_rounds = 0;
   if (!req.estimate_particles) req.estimate_particles = c.validation.estimate_particles;
-  if (*req.validation_particles < 0 || *req.validation_rounds < 0 || *req.estimate_particles < 0) {
+  if (!req.shorten_checks) req.shorten_checks = c.shorten.checks;
+  if (*req.validation_particles < 0 || *req.validation_rounds < 0 || *req.estimate_particles < 0 ||
+      *req.shorten_checks < 0) {
     throw std::invalid_argument("validation and estimate sizes must be >= 0");
   }
   if (*req.validation_rounds > 255) throw std::invalid_argument("at most 255 validation rounds");
@@ -64,6 +67,7 @@ std::uint64_t ValidationStream(std::uint64_t k, int round) {
 }
 
 std::uint64_t EstimateStream(std::uint64_t k) { return 0x6573740000000000ULL | k; }  // "est"
+std::uint64_t ShortenStream(std::uint64_t k) { return 0x7368720000000000ULL | k; }   // "shr"
 
 PlanReplayer::PlanReplayer(const Scenario& s, int threads) : scenario_(s), propagator_(s, threads) {}
 
@@ -133,105 +137,158 @@ RobustnessEstimate EstimateRobustness(const Scenario& s, const Reference& plan, 
   return e;
 }
 
+namespace {
+
+// The stream of a call's move pick, apart from every move's (whose ids are name hashes | 1 << 63).
+constexpr std::uint64_t kPickStream = 0x7069636b;  // "pick"
+
+// Draw slots of a move, in order: each call to Next() takes the next slot of its own stream.
+class MoveDraws {
+ public:
+  MoveDraws(std::uint64_t key, std::uint64_t stream) : rng_(key, stream) {}
+  double Uniform(double lo, double hi) { return rng_.Uniform(0, slot_++, lo, hi); }
+  double Uniform01() { return rng_.Uniform01(0, slot_++); }
+  std::size_t Index(std::size_t n) {
+    return std::min(n - 1, static_cast<std::size_t>(Uniform01() * static_cast<double>(n)));
+  }
+
+ private:
+  CounterRng rng_;
+  std::uint64_t slot_ = 0;
+};
+
+}  // namespace
+
 CartesianControlSampler::CartesianControlSampler(const Scenario& s)
     : scenario_(s), ik_(s.model(), s.tip_site()) {
   const Pose goal = SitePoseAt(s.model(), s.goal_site(), s.config().initial_q_rad);
   goal_position_m_ = goal.position_m;
   goal_rotation_ = goal.rotation;
   start_rotation_ = ik_.Forward(s.config().initial_q_rad).rotation;
+  const std::vector<MoveConfig>& moves = s.config().sampler.moves;
+  if (moves.empty()) throw std::invalid_argument("a control sampler needs at least one move");
+  double total = 0.0;
+  for (const MoveConfig& m : moves) total += m.weight;
+  double sum = 0.0;
+  for (const MoveConfig& m : moves) {
+    sum += m.weight;
+    cumulative_.push_back(sum / total);
+    streams_.push_back(Fnv1a64(m.name.data(), m.name.size()) | (1ULL << 63));
+  }
 }
 
-bool CartesianControlSampler::Sample(const BeliefNode& from, RandomStream& rng, Control* u) {
+std::size_t CartesianControlSampler::Pick(std::uint64_t key) const {
+  const double u = CounterRng(key, kPickStream).Uniform01(0, 0);
+  for (std::size_t i = 0; i < cumulative_.size(); ++i) {
+    if (u < cumulative_[i]) return i;
+  }
+  return cumulative_.size() - 1;
+}
+
+MoveProposal CartesianControlSampler::Propose(const BeliefNode& from, std::size_t move, std::uint64_t key) {
   const SamplerConfig& c = scenario_.config().sampler;
-  // Every draw happens in a fixed order, whichever branch is taken, so streams stay aligned.
-  const double branch = rng.Uniform01();
-  const bool plunge = branch < c.goal_bias;
-  Eigen::Vector3d local, rotvec;
-  for (int i = 0; i < 3; ++i) local[i] = rng.Uniform(c.task_box_min_m[i], c.task_box_max_m[i]);
-  for (int i = 0; i < 3; ++i) rotvec[i] = rng.Uniform(-c.orientation_tolerance_rad, c.orientation_tolerance_rad);
-  const double duration = rng.Uniform(c.duration_min_s, c.duration_max_s);
-  if (c.local_bias > 0.0) {  // the local move's draws (only drawn when enabled: old streams unchanged)
-    Eigen::Vector3d step, turn;
-    for (int i = 0; i < 3; ++i) step[i] = rng.Uniform(-c.local_step_m[i], c.local_step_m[i]);
-    for (int i = 0; i < 3; ++i) turn[i] = rng.Uniform(-c.local_rotation_rad, c.local_rotation_rad);
-    if (!plunge && branch < c.goal_bias + c.local_bias) {
-      const Eigen::Vector3d here = goal_rotation_.transpose() * (ik_.Forward(from.q_reference_rad).position_m - goal_position_m_);
-      local = (here + step).cwiseMax(c.task_box_min_m).cwiseMin(c.task_box_max_m);
-      rotvec = (from.control.target_rotation_vector + turn)
-                   .cwiseMax(Eigen::Vector3d::Constant(-c.orientation_tolerance_rad))
-                   .cwiseMin(Eigen::Vector3d::Constant(c.orientation_tolerance_rad));
-    }
-  }
-  if (c.search_bias > 0.0) {  // the search move's draws (only drawn when enabled)
-    Eigen::Vector3d searched;
-    if (c.search_boxes_m.empty()) {
-      for (int i = 0; i < 2; ++i) searched[i] = rng.Uniform(c.task_box_min_m[i], c.task_box_max_m[i]);
-      searched[2] = c.search_height_m;
+  const MoveConfig& m = c.moves.at(move);
+  MoveDraws d(key, streams_[move]);
+  MoveProposal p;
+  const double dmin = std::isnan(m.duration_min_s) ? c.duration_min_s : m.duration_min_s;
+  const double dmax = std::isnan(m.duration_max_s) ? c.duration_max_s : m.duration_max_s;
+  p.duration_s = d.Uniform(dmin, std::max(dmin, dmax));
+  const Eigen::Vector3d here = goal_rotation_.transpose() * (ik_.Forward(from.q_reference_rad).position_m - goal_position_m_);
+  auto tilted = [&](double tilt) {  // about the goal frame's x and y axes, as a world rotation vector
+    Eigen::Vector3d t = Eigen::Vector3d::Zero();
+    for (int i = 0; i < 2; ++i) t[i] = d.Uniform(-tilt, tilt);
+    return Eigen::Vector3d(goal_rotation_ * t);
+  };
+  auto searched = [&](const std::vector<GoalFrameBox>& boxes, double height) {
+    Eigen::Vector3d local;
+    if (boxes.empty()) {
+      for (int i = 0; i < 2; ++i) local[i] = d.Uniform(c.task_box_min_m[i], c.task_box_max_m[i]);
+      local[2] = height;
     } else {
-      const SamplerConfig::Box& box = c.search_boxes_m[rng.Index(c.search_boxes_m.size())];
-      for (int i = 0; i < 3; ++i) searched[i] = rng.Uniform(box.min_m[i], box.max_m[i]);
+      const GoalFrameBox& box = boxes[d.Index(boxes.size())];
+      for (int i = 0; i < 3; ++i) local[i] = d.Uniform(box.min_m[i], box.max_m[i]);
     }
-    Eigen::Vector3d tilt = Eigen::Vector3d::Zero();
-    if (c.search_tilt_rad > 0.0) {
-      for (int i = 0; i < 2; ++i) tilt[i] = rng.Uniform(-c.search_tilt_rad, c.search_tilt_rad);
+    return local;
+  };
+  switch (m.type) {
+    case MoveConfig::Type::kUniform:
+      for (int i = 0; i < 3; ++i) p.local_m[i] = d.Uniform(c.task_box_min_m[i], c.task_box_max_m[i]);
+      for (int i = 0; i < 3; ++i) p.rotation_vector[i] = d.Uniform(-c.orientation_tolerance_rad, c.orientation_tolerance_rad);
+      break;
+    case MoveConfig::Type::kPlunge:
+      p.local_m = Eigen::Vector3d(0, 0, -m.depth_m);
+      p.goal_biased = true;
+      break;
+    case MoveConfig::Type::kLocal: {
+      Eigen::Vector3d step, turn;
+      for (int i = 0; i < 3; ++i) step[i] = d.Uniform(-m.step_m[i], m.step_m[i]);
+      for (int i = 0; i < 3; ++i) turn[i] = d.Uniform(-m.rotation_rad, m.rotation_rad);
+      p.local_m = (here + step).cwiseMax(c.task_box_min_m).cwiseMin(c.task_box_max_m);
+      p.rotation_vector = (from.control.target_rotation_vector + turn)
+                              .cwiseMax(Eigen::Vector3d::Constant(-c.orientation_tolerance_rad))
+                              .cwiseMin(Eigen::Vector3d::Constant(c.orientation_tolerance_rad));
+      break;
     }
-    const double lo = c.goal_bias + c.local_bias;
-    if (branch >= lo && branch < lo + c.search_bias) {
-      local = searched;
-      rotvec = goal_rotation_ * tilt;  // about the goal frame's axes, as a world rotation vector
+    case MoveConfig::Type::kSearch:
+      p.local_m = searched(m.boxes_m, m.height_m);
+      p.rotation_vector = tilted(m.tilt_rad);
+      break;
+    case MoveConfig::Type::kAlign: {
+      // An ordinary search move at the aim height unless the node is an endgame node.
+      const Eigen::Vector3d fallback = searched({}, m.height_m);
+      const double pick = d.Uniform01();
+      Eigen::Vector2d jitter;
+      for (int i = 0; i < 2; ++i) jitter[i] = d.Uniform(-m.jitter_m, m.jitter_m);
+      p.rotation_vector = tilted(m.tilt_rad);
+      if (!AlignedTarget(m, from, here, pick, jitter, &p.local_m)) p.local_m = fallback;
+      break;
     }
   }
-  if (c.align_bias > 0.0) {  // the aligned move's draws (only drawn when enabled)
-    const double pick = rng.Uniform01();
-    Eigen::Vector2d jitter;
-    for (int i = 0; i < 2; ++i) jitter[i] = rng.Uniform(-c.align_jitter_m, c.align_jitter_m);
-    // The first align_bias share of the search branch is aimed, at endgame nodes.
-    const double lo = c.goal_bias + c.local_bias;
-    if (branch >= lo && branch < lo + c.align_bias * c.search_bias) {
-      Eigen::Vector3d aligned;
-      if (AlignedTarget(from, pick, jitter, &aligned)) local = aligned;
-    }
-  }
-  if (plunge) {
-    local = Eigen::Vector3d(0, 0, -c.plunge_depth_m);
-    rotvec.setZero();
-  }
-  u->goal_biased = plunge;
+  return p;
+}
+
+bool CartesianControlSampler::Solve(const BeliefNode& from, const MoveProposal& p, Control* u) {
+  const SamplerConfig& c = scenario_.config().sampler;
+  u->goal_biased = p.goal_biased;
   u->settle = false;
-  u->target_position_m = goal_position_m_ + goal_rotation_ * local;
-  u->target_rotation_vector = rotvec;
+  u->target_position_m = goal_position_m_ + goal_rotation_ * p.local_m;
+  u->target_rotation_vector = p.rotation_vector;
   Pose target;
   target.position_m = u->target_position_m;
-  const double angle = rotvec.norm();
-  target.rotation = (angle > 0 ? Eigen::AngleAxisd(angle, rotvec / angle).toRotationMatrix() : Eigen::Matrix3d::Identity()) *
-                    start_rotation_;
+  const double angle = p.rotation_vector.norm();
+  target.rotation =
+      (angle > 0 ? Eigen::AngleAxisd(angle, p.rotation_vector / angle).toRotationMatrix() : Eigen::Matrix3d::Identity()) *
+      start_rotation_;
   const IkResult ik = ik_.Solve(target, from.q_reference_rad);
   if (!ik.converged) return false;
   u->q_target_rad = ik.q;
   const double distance = (ik_.Forward(from.q_reference_rad).position_m - target.position_m).norm();
-  u->duration_s = std::max(duration, distance / c.max_tip_speed_m_per_s);
+  u->duration_s = std::max(p.duration_s, distance / c.max_tip_speed_m_per_s);
   return true;
 }
 
-bool CartesianControlSampler::AlignedTarget(const BeliefNode& from, double pick, const Eigen::Vector2d& jitter_m,
-                                            Eigen::Vector3d* local) {
+bool CartesianControlSampler::Sample(const BeliefNode& from, RandomStream& rng, Control* u) {
+  const std::uint64_t key = rng.Bits();
+  return Solve(from, Propose(from, Pick(key), key), u);
+}
+
+bool CartesianControlSampler::AlignedTarget(const MoveConfig& m, const BeliefNode& from, const Eigen::Vector3d& here,
+                                            double pick, const Eigen::Vector2d& jitter_m, Eigen::Vector3d* local) const {
   const SamplerConfig& c = scenario_.config().sampler;
   const double threshold = scenario_.config().goal.threshold_m;
   std::vector<int> out;  // the particles not in the goal
   for (std::size_t i = 0; i < from.goal_distances_m.size(); ++i) {
     if (!(from.goal_distances_m[i] < threshold)) out.push_back(static_cast<int>(i));
   }
-  if (out.empty() || static_cast<int>(out.size()) > c.align_max_outside ||
-      from.tips_m.size() != from.goal_distances_m.size()) {
+  if (out.empty() || static_cast<int>(out.size()) > m.max_outside || from.tips_m.size() != from.goal_distances_m.size()) {
     return false;
   }
   const int k = out[std::min(out.size() - 1, static_cast<std::size_t>(pick * static_cast<double>(out.size())))];
   const Eigen::Vector3d tip = goal_rotation_.transpose() * (from.tips_m[k] - goal_position_m_);
-  const Eigen::Vector3d here = goal_rotation_.transpose() * (ik_.Forward(from.q_reference_rad).position_m - goal_position_m_);
   for (int i = 0; i < 2; ++i) {
     (*local)[i] = std::clamp(here[i] - tip[i] + jitter_m[i], c.task_box_min_m[i], c.task_box_max_m[i]);
   }
-  (*local)[2] = c.search_height_m;
+  (*local)[2] = m.height_m;
   return true;
 }
 
@@ -265,7 +322,7 @@ Rejection AssemblyValidityChecker::Check(const std::vector<PropagationResult>& r
 }
 
 PlannerConfig AssemblyPlannerConfig(const Scenario& s) {
-  const SamplerConfig& sm = s.config().sampler;
+  const SelectionConfig& sm = s.config().selection;
   PlannerConfig config;
   config.grid_cell_m = sm.grid_cell_m;
   config.settle_time_s = s.config().goal.settle_time_s;
@@ -358,7 +415,30 @@ PlannedTrajectory PlanTrajectory(const Scenario& s, const PlanRequest& request, 
   t.result = planner->Solve(root, RandomStream(req.seed, 2 * k + 1),
                             [&](std::int64_t iterations) { return budget.Exhausted(iterations); }, progress);
   t.particles.clear();
-  for (const Particle& p : planner->tree().front().particles) t.particles.push_back(p.params);
+  const std::vector<Particle>& belief = planner->tree().front().particles;
+  const std::size_t planned = t.result.plan_particles > 0 ? static_cast<std::size_t>(t.result.plan_particles) : belief.size();
+  for (std::size_t i = 0; i < std::min(planned, belief.size()); ++i) t.particles.push_back(belief[i].params);
+  if (t.result.status == PlannerStatus::kExactSolution && *req.shorten_checks > 0) {
+    std::vector<ModelParams> check_set;
+    if (req.method != Method::kEst) {
+      const CounterRng rng(req.seed, ShortenStream(k));
+      for (int i = 0; i < s.config().shorten.particles; ++i) {
+        check_set.push_back(PlanningParams(s, MethodUncertainty(req.method), *req.scale, rng, i));
+      }
+    }
+    const ShortenStats st = ShortenPlan(s, t.particles, check_set, *req.shorten_checks, req.threads, &t.result.controls);
+    ShortenRecord& rec = t.result.metrics.shorten;
+    rec.checks = st.checks;
+    rec.accepted = st.accepted;
+    rec.duration_before_s = st.duration_before_s;
+    rec.check_trials = static_cast<int>(check_set.size());
+    rec.check_successes_before = st.check_successes_before;
+    rec.check_successes_after = st.check_successes_after;
+    t.result.reference = ControlsReference(s, t.result.controls);
+    // The belief at the shortened plan's end (the plan's record of each particle).
+    ParticlePropagator propagator(s, req.threads);
+    t.result.final_results = propagator.Propagate(MakeParticles(s, t.particles), t.result.reference);
+  }
   if (t.result.status == PlannerStatus::kExactSolution && *req.estimate_particles > 0) {
     t.estimate = EstimateRobustness(s, t.result.reference, *req.estimate_particles, req.seed, k, req.threads);
   }

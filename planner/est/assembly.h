@@ -7,6 +7,7 @@
 #include <string>
 
 #include "planner/est/planner.h"
+#include "planner/est/shorten.h"
 #include "planner/io/plan_file.h"
 #include "planner/sim/assess.h"
 #include "planner/sim/belief.h"
@@ -34,6 +35,7 @@ struct PlanRequest {
   std::optional<int> validation_particles;  ///< validation set size (0: no validation)
   std::optional<int> validation_rounds;     ///< augmentation rounds (0: validate only)
   std::optional<int> estimate_particles;    ///< robustness estimate size (0: none)
+  std::optional<int> shorten_checks;        ///< shortening candidates (0: no shortening)
   int threads = 0;                        ///< OpenMP threads, 0: default
 };
 
@@ -51,6 +53,7 @@ std::vector<ModelParams> MethodParticles(const Scenario& s, const PlanRequest& r
 /// Apart from the planning particles' (seed, 2k) and the search's (seed, 2k+1), and from each other.
 std::uint64_t ValidationStream(std::uint64_t k, int round);
 std::uint64_t EstimateStream(std::uint64_t k);
+std::uint64_t ShortenStream(std::uint64_t k);
 
 /// Replays plans open loop from the shared initial state b0, with the settle hold, and gives the
 /// verdict (rcap::Assess) of each parameter vector: what the evaluator does, for the planner.
@@ -94,26 +97,47 @@ class HeldOutValidator final : public PlanValidator {
 RobustnessEstimate EstimateRobustness(const Scenario& s, const Reference& plan, int n, std::uint64_t seed,
                                       std::uint64_t k, int threads);
 
-/// sampleControl: a random Cartesian tip target (uniform in the scenario's task box, in the goal
-/// frame; orientation within the tolerance of the start orientation; with probability goal_bias a
-/// plunge on the goal axis, local_bias a local move, search_bias a search move at the search height
-/// or in a search box, tilted by up to search_tilt_rad: SamplerConfig), IK from the node's reference,
-/// a duration uniform in the interval and at least distance / max tip speed.
+/// What a move primitive proposes: a tip target in the goal frame, the target orientation as a
+/// world rotation vector applied to the start orientation, and a duration.
+struct MoveProposal {
+  Eigen::Vector3d local_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rotation_vector = Eigen::Vector3d::Zero();
+  double duration_s = 0.0;
+  bool goal_biased = false;
+};
+
+/// sampleControl: one of the scenario's move primitives (sampler.moves, [move.NAME] sections: uniform
+/// targets in the task box, plunges on the goal axis, local moves, search moves in search boxes,
+/// aimed endgame moves), picked with probability proportional to its weight; its Cartesian target
+/// solved by IK from the node's reference; a duration at least distance / max tip speed. Each call
+/// takes one 64-bit key from the engine's stream; the pick and every move's draws come from counter
+/// streams keyed by it (a move's own stream is keyed by its name too), so a move's proposals do not
+/// depend on the other moves or their weights.
 class CartesianControlSampler final : public ControlSampler {
  public:
   explicit CartesianControlSampler(const Scenario& s);
   bool Sample(const BeliefNode& from, RandomStream& rng, Control* u) override;
 
+  /// What move `move` (index into sampler.moves) proposes from `from` for call key `key`.
+  MoveProposal Propose(const BeliefNode& from, std::size_t move, std::uint64_t key);
+  /// The move a call with `key` picks.
+  std::size_t Pick(std::uint64_t key) const;
+  /// Turns a proposal into a control (IK from the node's reference); false without a solution.
+  bool Solve(const BeliefNode& from, const MoveProposal& p, Control* u);
+
  private:
-  // The aligned move's goal-frame target for `from` (SamplerConfig::align_bias), `pick` in [0, 1)
-  // choosing the particle; false unless 1 to align_max_outside particles are outside the goal.
-  bool AlignedTarget(const BeliefNode& from, double pick, const Eigen::Vector2d& jitter_m, Eigen::Vector3d* local);
+  // The aimed move's goal-frame target for `from`, `pick` in [0, 1) choosing the particle; false
+  // unless 1 to max_outside particles are outside the goal.
+  bool AlignedTarget(const MoveConfig& m, const BeliefNode& from, const Eigen::Vector3d& here, double pick,
+                     const Eigen::Vector2d& jitter_m, Eigen::Vector3d* local) const;
 
   const Scenario& scenario_;
   IkSolver ik_;
   Eigen::Vector3d goal_position_m_;
   Eigen::Matrix3d goal_rotation_;
   Eigen::Matrix3d start_rotation_;
+  std::vector<double> cumulative_;     ///< normalized cumulative move weights
+  std::vector<std::uint64_t> streams_;  ///< each move's stream id (a hash of its name)
 };
 
 /// integrate: the acceleration-limited reference segment of a control, simulated for every

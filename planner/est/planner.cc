@@ -284,6 +284,7 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
   auto finish = [&](PlannerStatus status, int node) {
     if (status == PlannerStatus::kExactSolution && m.progress.back().node != node) record(node);
     result.status = status;
+    result.plan_particles = static_cast<int>(nodes_[0].particles.size());
     ExtractPlan(node, &result);
     m.nodes = static_cast<std::int64_t>(nodes_.size());
     m.grid_cells = static_cast<std::int64_t>(grid_->cells());
@@ -297,6 +298,15 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
     return fc > fb || (config_.progress_bias > 0.0 && fc == fb && Better(node, best));
   };
   int round = 0;
+  // The validated candidate with the best rate so far (the solution if the budget ends first).
+  struct Candidate {
+    double rate = -1.0;
+    std::vector<Control> controls;
+    Reference reference;
+    std::vector<PropagationResult> final_results;
+    double goal_fraction = 0.0;
+    int particles = 0;
+  } kept;
   // A candidate goal node: confirm it by the settle hold, then validate it. True when it is the
   // solution; otherwise the search goes on (after augmenting the belief when validation failed).
   int pending = -1;
@@ -329,6 +339,13 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
                            v.successes >= needed};
       m.validation.push_back(rec);
       if (!rec.passed && round < config_.validation_rounds && !v.counterexamples.empty()) {
+        const double rate = v.trials > 0 ? static_cast<double>(v.successes) / v.trials : 0.0;
+        if (rate > kept.rate) {
+          PlannerResult plan;
+          ExtractPlan(confirmed, &plan);
+          kept = Candidate{rate, plan.controls, plan.reference, node_results(confirmed), nodes_[confirmed].goal_fraction,
+                           static_cast<int>(nodes_[0].particles.size())};
+        }
         if (confirmed != child) nodes_.pop_back();
         std::vector<ModelParams> add(v.counterexamples.begin(),
                                      v.counterexamples.begin() +
@@ -402,6 +419,18 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
     if (is_best(child)) best = child;
     if (!goal_->Satisfied(nodes_[child].goal_fraction)) continue;
     if (try_candidate(child)) return finish(PlannerStatus::kExactSolution, solution);
+  }
+  if (kept.rate >= 0.0) {  // the budget ended after a failed validation: the best candidate
+    result.status = PlannerStatus::kExactSolution;
+    result.controls = kept.controls;
+    result.reference = kept.reference;
+    result.final_results = kept.final_results;
+    result.plan_particles = kept.particles;
+    m.goal_fraction = kept.goal_fraction;
+    m.nodes = static_cast<std::int64_t>(nodes_.size());
+    m.grid_cells = static_cast<std::int64_t>(grid_->cells());
+    m.wall_time_s = elapsed();
+    return result;
   }
   result.final_results = best == 0 ? std::vector<PropagationResult>{} : node_results(best);
   return finish(PlannerStatus::kTimeout, best);

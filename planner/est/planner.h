@@ -147,6 +147,9 @@ struct PlannerResult {
   Reference reference;            ///< the concatenated reference of `controls`
   std::vector<PropagationResult> final_results;  ///< the last node's particles' results
   PlannerMetrics metrics;
+  /// The belief particles the plan was made for: the first plan_particles of the root's (fewer than
+  /// the final belief when the plan is a validated candidate kept from before later additions).
+  int plan_particles = 0;
 };
 
 struct PlannerConfig {
@@ -173,6 +176,8 @@ struct PlannerConfig {
   /// particles join the belief (every live node is re-simulated for them, nodes they make invalid
   /// are pruned with their subtrees) and the search goes on, for at most validation_rounds rounds;
   /// the candidate of the last round is accepted whatever its validation. 0 rounds: validate only.
+  /// When the budget ends after a failed validation, the candidate with the best validation rate so
+  /// far is the solution (status exact: it reached the goal for the belief it was planned with).
   double validation_bar = 0.95;
   int validation_rounds = 0;
   int validation_add = 3;

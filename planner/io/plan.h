@@ -70,6 +70,16 @@ struct RobustnessEstimate {
   double rate() const { return trials > 0 ? static_cast<double>(successes) / trials : std::numeric_limits<double>::quiet_NaN(); }
 };
 
+/// What the shortening pass did to a solved plan (checks 0: it did not run).
+struct ShortenRecord {
+  int checks = 0;
+  int accepted = 0;
+  double duration_before_s = 0.0;     ///< the search's plan
+  int check_trials = 0;               ///< the held-out check set's size
+  int check_successes_before = 0;
+  int check_successes_after = 0;
+};
+
 struct PlannerMetrics {
   double wall_time_s = 0.0;
   std::int64_t iterations = 0;
@@ -85,6 +95,7 @@ struct PlannerMetrics {
   std::vector<ValidationRecord> validation;
   std::int64_t particles_added = 0;  ///< counterexamples that joined the belief
   std::int64_t nodes_pruned = 0;     ///< nodes invalid for an added particle (with their subtrees)
+  ShortenRecord shorten;
 };
 
 }  // namespace rcap

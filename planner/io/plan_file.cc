@@ -79,7 +79,7 @@ void WritePlanFile(const std::string& path, const PlanFileHeader& h, const std::
     std::vector<std::int64_t> index, status, iterations, nodes, steps, controls, cells, nparticles, added, est_k, est_n,
         validations;
     std::vector<std::uint8_t> solved;
-    Rows wall, frac, duration, est_rate, est_lo, est_hi;
+    Rows wall, frac, duration, est_rate, est_lo, est_hi, searched;
     std::vector<std::vector<std::int64_t>> rejected(static_cast<int>(Rejection::kCount));
     for (const StoredPlan& p : plans) {
       index.push_back(static_cast<std::int64_t>(p.index));
@@ -94,6 +94,7 @@ void WritePlanFile(const std::string& path, const PlanFileHeader& h, const std::
       frac.push_back(p.metrics.goal_fraction);
       duration.push_back(p.reference.duration_s());
       nparticles.push_back(static_cast<std::int64_t>(p.particles.size()));
+      searched.push_back(p.metrics.shorten.checks > 0 ? p.metrics.shorten.duration_before_s : p.reference.duration_s());
       added.push_back(p.metrics.particles_added);
       validations.push_back(static_cast<std::int64_t>(p.metrics.validation.size()));
       est_k.push_back(p.estimate.successes);
@@ -115,6 +116,7 @@ void WritePlanFile(const std::string& path, const PlanFileHeader& h, const std::
     summary.Write("goal_fraction", frac, {n});
     summary.Write("controls", controls, {n});
     summary.Write("duration_s", duration, {n});
+    summary.Write("searched_duration_s", searched, {n});
     summary.Write("particles", nparticles, {n});
     summary.Write("particles_added", added, {n});
     summary.Write("validations", validations, {n});
@@ -144,6 +146,12 @@ void WritePlanFile(const std::string& path, const PlanFileHeader& h, const std::
       g.SetAttr("estimate_trials", static_cast<std::int64_t>(p.estimate.trials));
       g.SetAttr("estimate_lower", p.estimate.lower);
       g.SetAttr("estimate_upper", p.estimate.upper);
+      g.SetAttr("shorten_checks", static_cast<std::int64_t>(p.metrics.shorten.checks));
+      g.SetAttr("shorten_accepted", static_cast<std::int64_t>(p.metrics.shorten.accepted));
+      g.SetAttr("shorten_duration_before_s", p.metrics.shorten.duration_before_s);
+      g.SetAttr("shorten_check_trials", static_cast<std::int64_t>(p.metrics.shorten.check_trials));
+      g.SetAttr("shorten_check_successes_before", static_cast<std::int64_t>(p.metrics.shorten.check_successes_before));
+      g.SetAttr("shorten_check_successes_after", static_cast<std::int64_t>(p.metrics.shorten.check_successes_after));
 
       const h5::Node vg = g.CreateGroup("validation");
       {
@@ -313,6 +321,13 @@ PlanFile ReadPlanFile(const std::string& path) {
       p.estimate.trials = static_cast<int>(g.IntAttr("estimate_trials"));
       p.estimate.lower = g.DoubleAttr("estimate_lower");
       p.estimate.upper = g.DoubleAttr("estimate_upper");
+      ShortenRecord& sr = p.metrics.shorten;
+      sr.checks = static_cast<int>(g.IntAttr("shorten_checks"));
+      sr.accepted = static_cast<int>(g.IntAttr("shorten_accepted"));
+      sr.duration_before_s = g.DoubleAttr("shorten_duration_before_s");
+      sr.check_trials = static_cast<int>(g.IntAttr("shorten_check_trials"));
+      sr.check_successes_before = static_cast<int>(g.IntAttr("shorten_check_successes_before"));
+      sr.check_successes_after = static_cast<int>(g.IntAttr("shorten_check_successes_after"));
       const h5::Node vg = g.OpenGroup("validation");
       const std::vector<std::int64_t> it = vg.ReadInts("iteration"), round = vg.ReadInts("round"),
                                       particles = vg.ReadInts("particles"), succ = vg.ReadInts("successes"),

@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
 
 #include <boost/program_options.hpp>
@@ -31,14 +33,11 @@ const char* const kKeys[] = {
     "goal.site", "goal.threshold_m", "goal.lateral_tolerance_m", "goal.gamma", "goal.settle_time_s",
     "validity.torque_ratio_max", "validity.penetration_max_m", "validity.contact_force_max_N",
     "sampler.task_box_min_m", "sampler.task_box_max_m", "sampler.orientation_tolerance_rad",
-    "sampler.duration_min_s", "sampler.duration_max_s", "sampler.max_tip_speed_m_per_s", "sampler.goal_bias",
-    "sampler.plunge_depth_m", "sampler.grid_cell_m", "sampler.local_bias", "sampler.local_step_m",
-    "sampler.local_rotation_rad", "sampler.search_bias", "sampler.search_height_m", "sampler.search_boxes_m",
-    "sampler.search_tilt_rad", "sampler.align_bias", "sampler.align_max_outside",
-    "sampler.align_jitter_m", "sampler.progress_bias",
-    "sampler.progress_pool", "sampler.progress_distance_m",
-    "sampler.progress_entry_height_m",
+    "sampler.duration_min_s", "sampler.duration_max_s", "sampler.max_tip_speed_m_per_s",
+    "selection.grid_cell_m", "selection.progress_bias", "selection.progress_pool", "selection.progress_distance_m",
+    "selection.progress_entry_height_m",
     "belief.design", "belief.scale",
+    "shorten.checks", "shorten.particles",
     "validation.particles", "validation.bar", "validation.rounds", "validation.add", "validation.estimate_particles",
     "grasp_offset.x_min_m", "grasp_offset.x_max_m", "grasp_offset.y_min_m", "grasp_offset.y_max_m",
     "friction.nominal", "friction.plan_min", "friction.plan_max", "friction.eval_min", "friction.eval_max",
@@ -164,7 +163,156 @@ bool IsDescendant(const mjModel& m, int body, int ancestor) {
   return false;
 }
 
+// Where the sampler keys of earlier rcap versions went.
+const char* MovedKey(const std::string& key) {
+  static const std::pair<const char*, const char*> kMoved[] = {
+      {"sampler.goal_bias", "now the weight of a [move.NAME] section of type plunge"},
+      {"sampler.plunge_depth_m", "now depth_m of a [move.NAME] section of type plunge"},
+      {"sampler.local_bias", "now the weight of a [move.NAME] section of type local"},
+      {"sampler.local_step_m", "now step_m of a [move.NAME] section of type local"},
+      {"sampler.local_rotation_rad", "now rotation_rad of a [move.NAME] section of type local"},
+      {"sampler.search_bias", "now the weight of a [move.NAME] section of type search"},
+      {"sampler.search_height_m", "now height_m of a [move.NAME] section of type search"},
+      {"sampler.search_boxes_m", "now boxes_m of a [move.NAME] section of type search"},
+      {"sampler.search_tilt_rad", "now tilt_rad of a [move.NAME] section of type search"},
+      {"sampler.align_bias", "now the weight of a [move.NAME] section of type align"},
+      {"sampler.align_max_outside", "now max_outside of a [move.NAME] section of type align"},
+      {"sampler.align_jitter_m", "now jitter_m of a [move.NAME] section of type align"},
+      {"sampler.grid_cell_m", "now selection.grid_cell_m"},
+      {"sampler.progress_bias", "now selection.progress_bias"},
+      {"sampler.progress_pool", "now selection.progress_pool"},
+      {"sampler.progress_distance_m", "now selection.progress_distance_m"},
+      {"sampler.progress_entry_height_m", "now selection.progress_entry_height_m"},
+  };
+  for (const auto& [old_key, where] : kMoved) {
+    if (key == old_key) return where;
+  }
+  return nullptr;
+}
+
+// The move sections, validated; every error names the file and the field.
+std::vector<MoveConfig> ReadMoves(const std::string& file,
+                                  const std::vector<std::pair<std::string, std::map<std::string, std::string>>>& sections,
+                                  double timestep_s) {
+  using Type = MoveConfig::Type;
+  std::vector<MoveConfig> moves;
+  for (const auto& [name, fields] : sections) {
+    const std::string prefix = "move." + name + ".";
+    auto fail = [&](const std::string& field, const std::string& problem) -> void {
+      throw ScenarioError(file + ": field '" + prefix + field + "': " + problem);
+    };
+    auto numbers = [&](const std::string& field) {
+      std::istringstream in(fields.at(field));
+      std::vector<double> out;
+      std::string tok;
+      while (in >> tok) {
+        char* end = nullptr;
+        const double v = std::strtod(tok.c_str(), &end);
+        if (end == tok.c_str() || *end != '\0') fail(field, "'" + tok + "' is not a number");
+        if (!std::isfinite(v)) fail(field, "must be finite, got '" + tok + "'");
+        out.push_back(v);
+      }
+      if (out.empty()) fail(field, "empty");
+      return out;
+    };
+    auto number = [&](const std::string& field, double lo, double hi) {
+      const std::vector<double> v = numbers(field);
+      if (v.size() != 1) fail(field, "expected one number, got " + std::to_string(v.size()));
+      if (!(v[0] >= lo && v[0] <= hi)) {
+        fail(field, "must be in [" + Ini::Format(lo) + ", " + Ini::Format(hi) + "], got " + Ini::Format(v[0]));
+      }
+      return v[0];
+    };
+    MoveConfig m;
+    m.name = name;
+    const std::string type = fields.count("type") ? fields.at("type") : name;
+    if (type == "uniform") m.type = Type::kUniform;
+    else if (type == "plunge") m.type = Type::kPlunge;
+    else if (type == "local") m.type = Type::kLocal;
+    else if (type == "search") m.type = Type::kSearch;
+    else if (type == "align") m.type = Type::kAlign;
+    else fail("type", "unknown move type '" + type + "' (uniform, plunge, local, search, align)");
+    std::set<std::string> allowed = {"type", "weight", "duration_min_s", "duration_max_s"};
+    switch (m.type) {
+      case Type::kUniform: break;
+      case Type::kPlunge: allowed.insert("depth_m"); break;
+      case Type::kLocal: allowed.insert({"step_m", "rotation_rad"}); break;
+      case Type::kSearch: allowed.insert({"height_m", "boxes_m", "tilt_rad"}); break;
+      case Type::kAlign: allowed.insert({"height_m", "tilt_rad", "max_outside", "jitter_m"}); break;
+    }
+    for (const auto& [field, value] : fields) {
+      if (!allowed.count(field)) fail(field, "unknown key for a move of type " + std::string(MoveTypeName(m.type)));
+    }
+    if (!fields.count("weight")) fail("weight", "missing (required)");
+    m.weight = number("weight", 0.0, 1e6);
+    if (fields.count("duration_min_s")) m.duration_min_s = number("duration_min_s", timestep_s, 60.0);
+    if (fields.count("duration_max_s")) m.duration_max_s = number("duration_max_s", timestep_s, 60.0);
+    if (m.duration_min_s > m.duration_max_s) fail("duration_min_s", "min > max");
+    if (fields.count("depth_m")) m.depth_m = number("depth_m", -0.1, 0.1);
+    if (fields.count("step_m")) {
+      const std::vector<double> v = numbers("step_m");
+      if (v.size() != 3) fail("step_m", "expected 3 numbers, got " + std::to_string(v.size()));
+      for (double x : v) {
+        if (!(x >= 0.0 && x <= 0.5)) fail("step_m", "must be in [0, 0.5], got " + Ini::Format(x));
+      }
+      m.step_m = Eigen::Vector3d(v[0], v[1], v[2]);
+    }
+    if (fields.count("rotation_rad")) m.rotation_rad = number("rotation_rad", 0.0, 0.5);
+    if (fields.count("height_m")) m.height_m = number("height_m", -0.5, 0.5);
+    if (fields.count("tilt_rad")) m.tilt_rad = number("tilt_rad", 0.0, 0.5);
+    if (fields.count("jitter_m")) m.jitter_m = number("jitter_m", 0.0, 0.1);
+    if (fields.count("max_outside")) {
+      const double v = number("max_outside", 1.0, 1e6);
+      if (v != std::floor(v)) fail("max_outside", "must be an integer");
+      m.max_outside = static_cast<int>(v);
+    }
+    if (fields.count("boxes_m")) {
+      const std::vector<double> v = numbers("boxes_m");
+      if (v.size() % 6 != 0) {
+        fail("boxes_m", "expected boxes of 6 numbers (x y z min, x y z max), got " + std::to_string(v.size()) + " numbers");
+      }
+      for (std::size_t b = 0; b < v.size(); b += 6) {
+        GoalFrameBox box;
+        box.min_m = Eigen::Vector3d(v[b], v[b + 1], v[b + 2]);
+        box.max_m = Eigen::Vector3d(v[b + 3], v[b + 4], v[b + 5]);
+        for (int i = 0; i < 3; ++i) {
+          if (!(box.min_m[i] >= -0.5 && box.max_m[i] <= 0.5)) fail("boxes_m", "corners must be in [-0.5, 0.5]");
+          if (box.min_m[i] > box.max_m[i]) fail("boxes_m", "box " + std::to_string(b / 6 + 1) + ": min > max");
+        }
+        m.boxes_m.push_back(box);
+      }
+    }
+    moves.push_back(m);
+  }
+  if (sections.empty()) {  // the defaults: uniform moves and plunges
+    MoveConfig uniform, plunge;
+    uniform.name = "uniform";
+    uniform.weight = 0.9;
+    plunge.name = "plunge";
+    plunge.type = Type::kPlunge;
+    plunge.weight = 0.1;
+    moves = {uniform, plunge};
+  }
+  double total = 0.0;
+  for (const MoveConfig& m : moves) total += m.weight;
+  if (!(total > 0.0)) {
+    throw ScenarioError(file + ": field 'move." + moves.front().name + ".weight': the moves' weights sum to 0");
+  }
+  return moves;
+}
+
 }  // namespace
+
+const char* MoveTypeName(MoveConfig::Type t) {
+  switch (t) {
+    case MoveConfig::Type::kUniform: return "uniform";
+    case MoveConfig::Type::kPlunge: return "plunge";
+    case MoveConfig::Type::kLocal: return "local";
+    case MoveConfig::Type::kSearch: return "search";
+    case MoveConfig::Type::kAlign: return "align";
+  }
+  return "?";
+}
 
 const char* DrawScaleName(DrawScale s) { return s == DrawScale::kLogUniform ? "log-uniform" : "uniform"; }
 
@@ -191,12 +339,31 @@ ScenarioConfig LoadScenarioConfig(const std::string& ini_path) {
   po::options_description desc;
   for (const char* k : kKeys) desc.add_options()(k, po::value<std::string>());
   po::variables_map vm;
+  // [move.NAME] sections: NAME -> (key -> value), in order of first appearance.
+  std::vector<std::pair<std::string, std::map<std::string, std::string>>> moves;
   try {
     std::istringstream in(buffer.str());
-    po::store(po::parse_config_file(in, desc, /*allow_unregistered=*/false), vm);
+    const po::parsed_options parsed = po::parse_config_file(in, desc, /*allow_unregistered=*/true);
+    for (const po::option& o : parsed.options) {
+      if (!o.unregistered) continue;
+      const std::string& key = o.string_key;
+      const std::string value = o.value.empty() ? std::string() : o.value.front();
+      if (key.rfind("move.", 0) == 0 && key.find('.', 5) != std::string::npos) {
+        const std::string name = key.substr(5, key.find('.', 5) - 5), field = key.substr(key.find('.', 5) + 1);
+        auto it = std::find_if(moves.begin(), moves.end(), [&](const auto& m) { return m.first == name; });
+        if (it == moves.end()) it = moves.insert(moves.end(), {name, {}});
+        if (!it->second.emplace(field, value).second) {
+          throw ScenarioError(ini_path + ": field '" + key + "': given more than once");
+        }
+        continue;
+      }
+      if (const char* moved = MovedKey(key)) {
+        throw ScenarioError(ini_path + ": field '" + key + "': " + moved + " (docs/SCENARIOS.md)");
+      }
+      throw ScenarioError(ini_path + ": field '" + key + "': unknown key");
+    }
+    po::store(parsed, vm);
     po::notify(vm);
-  } catch (const po::unknown_option& e) {
-    throw ScenarioError(ini_path + ": field '" + e.get_option_name() + "': unknown key");
   } catch (const po::multiple_occurrences& e) {
     throw ScenarioError(ini_path + ": field '" + e.get_option_name() + "': given more than once");
   } catch (const po::error& e) {
@@ -271,63 +438,20 @@ ScenarioConfig LoadScenarioConfig(const std::string& ini_path) {
   if (sm.duration_min_s > sm.duration_max_s) ini.Fail("sampler.duration_min_s", "min > max");
   sm.max_tip_speed_m_per_s = ini.Number("sampler.max_tip_speed_m_per_s", sm.max_tip_speed_m_per_s);
   ini.InRange("sampler.max_tip_speed_m_per_s", sm.max_tip_speed_m_per_s, 1e-4, 1.0);
-  sm.goal_bias = ini.Number("sampler.goal_bias", sm.goal_bias);
-  ini.InRange("sampler.goal_bias", sm.goal_bias, 0.0, 1.0);
-  sm.plunge_depth_m = ini.Number("sampler.plunge_depth_m", sm.plunge_depth_m);
-  ini.InRange("sampler.plunge_depth_m", sm.plunge_depth_m, -0.1, 0.1);
-  sm.local_bias = ini.Number("sampler.local_bias", sm.local_bias);
-  ini.InRange("sampler.local_bias", sm.local_bias, 0.0, 1.0);
-  if (sm.goal_bias + sm.local_bias > 1.0) ini.Fail("sampler.local_bias", "goal_bias + local_bias > 1");
-  sm.local_step_m = ini.Vector3("sampler.local_step_m", sm.local_step_m);
-  for (int i = 0; i < 3; ++i) ini.InRange("sampler.local_step_m", sm.local_step_m[i], 0.0, 0.5);
-  sm.local_rotation_rad = ini.Number("sampler.local_rotation_rad", sm.local_rotation_rad);
-  ini.InRange("sampler.local_rotation_rad", sm.local_rotation_rad, 0.0, 0.5);
-  sm.search_bias = ini.Number("sampler.search_bias", sm.search_bias);
-  ini.InRange("sampler.search_bias", sm.search_bias, 0.0, 1.0);
-  if (sm.goal_bias + sm.local_bias + sm.search_bias > 1.0) {
-    ini.Fail("sampler.search_bias", "goal_bias + local_bias + search_bias > 1");
+  sm.moves = ReadMoves(ini_path, moves, c.timestep_s);
+
+  SelectionConfig& sel = c.selection;
+  sel.grid_cell_m = ini.Number("selection.grid_cell_m", sel.grid_cell_m);
+  ini.InRange("selection.grid_cell_m", sel.grid_cell_m, 1e-5, 1.0);
+  sel.progress_bias = ini.Number("selection.progress_bias", sel.progress_bias);
+  ini.InRange("selection.progress_bias", sel.progress_bias, 0.0, 1.0);
+  sel.progress_pool = ini.Integer("selection.progress_pool", sel.progress_pool, 1.0, 1e6);
+  sel.progress_distance_m = ini.Number("selection.progress_distance_m", sel.progress_distance_m);
+  ini.InRange("selection.progress_distance_m", sel.progress_distance_m, 0.0, 1.0);
+  if (ini.Has("selection.progress_entry_height_m")) {
+    sel.progress_entry_height_m = ini.Number("selection.progress_entry_height_m");
+    ini.InRange("selection.progress_entry_height_m", sel.progress_entry_height_m, -0.5, 0.5);
   }
-  sm.search_height_m = ini.Number("sampler.search_height_m", sm.search_height_m);
-  ini.InRange("sampler.search_height_m", sm.search_height_m, -0.5, 0.5);
-  sm.search_tilt_rad = ini.Number("sampler.search_tilt_rad", sm.search_tilt_rad);
-  ini.InRange("sampler.search_tilt_rad", sm.search_tilt_rad, 0.0, 0.5);
-  sm.align_bias = ini.Number("sampler.align_bias", sm.align_bias);
-  ini.InRange("sampler.align_bias", sm.align_bias, 0.0, 1.0);
-  if (sm.align_bias > 0.0 && sm.search_bias <= 0.0) ini.Fail("sampler.align_bias", "aligned moves need search_bias > 0");
-  sm.align_max_outside = ini.Integer("sampler.align_max_outside", sm.align_max_outside, 1.0, 1e6);
-  sm.align_jitter_m = ini.Number("sampler.align_jitter_m", sm.align_jitter_m);
-  ini.InRange("sampler.align_jitter_m", sm.align_jitter_m, 0.0, 0.1);
-  if (ini.Has("sampler.search_boxes_m")) {
-    const std::vector<double> v = ini.Numbers("sampler.search_boxes_m");
-    if (v.size() % 6 != 0) {
-      ini.Fail("sampler.search_boxes_m",
-               "expected boxes of 6 numbers (x y z min, x y z max), got " + std::to_string(v.size()) + " numbers");
-    }
-    for (std::size_t b = 0; b < v.size(); b += 6) {
-      SamplerConfig::Box box;
-      box.min_m = Eigen::Vector3d(v[b], v[b + 1], v[b + 2]);
-      box.max_m = Eigen::Vector3d(v[b + 3], v[b + 4], v[b + 5]);
-      for (int i = 0; i < 3; ++i) {
-        ini.InRange("sampler.search_boxes_m", box.min_m[i], -0.5, 0.5);
-        ini.InRange("sampler.search_boxes_m", box.max_m[i], -0.5, 0.5);
-        if (box.min_m[i] > box.max_m[i]) {
-          ini.Fail("sampler.search_boxes_m", "box " + std::to_string(b / 6 + 1) + ": min > max");
-        }
-      }
-      sm.search_boxes_m.push_back(box);
-    }
-  }
-  sm.progress_distance_m = ini.Number("sampler.progress_distance_m", sm.progress_distance_m);
-  ini.InRange("sampler.progress_distance_m", sm.progress_distance_m, 0.0, 1.0);
-  if (ini.Has("sampler.progress_entry_height_m")) {
-    sm.progress_entry_height_m = ini.Number("sampler.progress_entry_height_m");
-    ini.InRange("sampler.progress_entry_height_m", sm.progress_entry_height_m, -0.5, 0.5);
-  }
-  sm.grid_cell_m = ini.Number("sampler.grid_cell_m", sm.grid_cell_m);
-  ini.InRange("sampler.grid_cell_m", sm.grid_cell_m, 1e-5, 1.0);
-  sm.progress_bias = ini.Number("sampler.progress_bias", sm.progress_bias);
-  ini.InRange("sampler.progress_bias", sm.progress_bias, 0.0, 1.0);
-  sm.progress_pool = ini.Integer("sampler.progress_pool", sm.progress_pool, 1.0, 1e6);
 
   try {
     c.belief.design = ParseDesign(ini.String("belief.design", DesignName(c.belief.design)));
@@ -347,6 +471,9 @@ ScenarioConfig LoadScenarioConfig(const std::string& ini_path) {
   v.add = ini.Integer("validation.add", v.add, 1, 1000);
   v.estimate_particles = ini.Integer("validation.estimate_particles", v.estimate_particles, 0, 1000000);
   if (v.rounds > 0 && v.particles == 0) ini.Fail("validation.rounds", "augmentation rounds need validation.particles > 0");
+
+  c.shorten.checks = ini.Integer("shorten.checks", c.shorten.checks, 0, 100000);
+  c.shorten.particles = ini.Integer("shorten.particles", c.shorten.particles, 0, 100000);
 
   GraspOffsetBounds& g = c.grasp_offset;
   g.x_min_m = ini.Number("grasp_offset.x_min_m", g.x_min_m);

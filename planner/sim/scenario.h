@@ -51,69 +51,73 @@ struct ValidityConfig {
   double contact_force_max_N = 200.0;  ///< reject when any contact's normal force exceeds this
 };
 
+/// A box in the goal site's frame (m): min and max corners.
+struct GoalFrameBox {
+  Eigen::Vector3d min_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d max_m = Eigen::Vector3d::Zero();
+};
+
+/// One move primitive of the control sampler: a [move.NAME] section of the scenario INI
+/// (docs/PLANNING.md). A move proposes a Cartesian tip target in the goal frame, an orientation and
+/// a duration; the sampler picks one move per control with probability proportional to its weight,
+/// and each move draws from its own counter stream (keyed by its name), so adding, removing or
+/// reweighting one move changes no other move's draws.
+struct MoveConfig {
+  enum class Type {
+    kUniform,  ///< target uniform in the task box, orientation within the tolerance
+    kPlunge,   ///< on the goal axis, depth_m below the goal site, start orientation
+    kLocal,    ///< the node's reference displaced by up to step_m, turned by up to rotation_rad
+    kSearch,   ///< in one of boxes_m (or over the task box's lateral extent at height_m), tilted
+    kAlign,    ///< aimed so that a particle outside the goal comes over the opening (endgame)
+  };
+  std::string name;
+  Type type = Type::kUniform;
+  double weight = 0.0;
+  double depth_m = 0.003;                                      ///< plunge
+  Eigen::Vector3d step_m = Eigen::Vector3d(0.001, 0.001, 0.002);  ///< local
+  double rotation_rad = 0.01;                                  ///< local
+  double height_m = 0.0;                                       ///< search (without boxes), align
+  std::vector<GoalFrameBox> boxes_m;                           ///< search: one picked uniformly
+  /// search, align: the start orientation turned about the goal frame's x and y axes by angles
+  /// uniform in +-tilt_rad, so an edge or corner leads.
+  double tilt_rad = 0.0;
+  int max_outside = 1;       ///< align: at nodes with 1..max_outside particles outside the goal
+  double jitter_m = 0.0005;  ///< align: lateral jitter per axis
+  /// Durations uniform in [min, max] (NaN: the sampler's), at least distance / max tip speed.
+  double duration_min_s = std::numeric_limits<double>::quiet_NaN();
+  double duration_max_s = std::numeric_limits<double>::quiet_NaN();
+};
+const char* MoveTypeName(MoveConfig::Type t);  ///< "uniform", "plunge", "local", "search", "align"
+
 /// How the planners sample controls in this scenario (docs/PLANNING.md).
 struct SamplerConfig {
   /// Task box of Cartesian tip targets, in the goal site's frame (m): min and max corners.
   Eigen::Vector3d task_box_min_m = Eigen::Vector3d(-0.004, -0.004, -0.003);
   Eigen::Vector3d task_box_max_m = Eigen::Vector3d(0.004, 0.004, 0.035);
-  /// Target orientations: the start pose's tip orientation rotated by a random rotation vector
-  /// whose components are uniform in +-this (rad).
+  /// Uniform moves' orientations: the start pose's tip orientation rotated by a random rotation
+  /// vector whose components are uniform in +-this (rad); local moves stay within it.
   double orientation_tolerance_rad = 0.03;
   /// Segment durations are uniform in [min, max], and at least distance / max tip speed.
   double duration_min_s = 0.5;
   double duration_max_s = 2.0;
   double max_tip_speed_m_per_s = 0.02;
-  /// Probability of a plunge: the target on the goal axis, plunge_depth_m below the goal site.
-  double goal_bias = 0.1;
-  double plunge_depth_m = 0.003;
-  /// Probability of a local move: the target is the node's reference tip position displaced by
-  /// up to +-local_step_m per axis (goal frame, clamped to the task box), and the orientation the
-  /// node's target orientation turned by up to +-local_rotation_rad per axis (clamped to the
-  /// orientation tolerance). 0 (default): off, and no extra draws.
-  double local_bias = 0.0;
-  Eigen::Vector3d local_step_m = Eigen::Vector3d(0.001, 0.001, 0.002);
-  double local_rotation_rad = 0.01;
-  /// Probability of a search move: the target uniform in the task box's lateral extent at the goal
-  /// frame height search_height_m (e.g. just below an entry surface, so the part is pressed lightly
-  /// while it slides), start orientation. 0 (default): off, and no extra draws.
-  double search_bias = 0.0;
-  double search_height_m = 0.0;
-  /// Search boxes (goal frame, m): when given, a search move picks one box uniformly and its
-  /// target uniformly in that box (start orientation), instead of search_height_m. One box per
-  /// stage of a multi-join task, e.g. pressed lightly on an entry surface, floating along a
-  /// channel, pressed into a corner over a hole. Each is min and max corners; empty: unused.
-  struct Box {
-    Eigen::Vector3d min_m = Eigen::Vector3d::Zero();
-    Eigen::Vector3d max_m = Eigen::Vector3d::Zero();
-  };
-  std::vector<Box> search_boxes_m;
-  /// Search moves tilt the part: the start orientation turned about the goal frame's x and y axes
-  /// by angles uniform in +-this (rad), so an edge or corner leads into an opening. 0 (default):
-  /// upright, and no extra draws.
-  double search_tilt_rad = 0.0;
-  /// Aligned search moves, for the endgame of a belief search: at a node with at least one and at
-  /// most align_max_outside particles outside the goal (dist(q) >= the goal threshold), this share
-  /// of the search moves is aimed. One of those particles is picked uniformly, and the target is the
-  /// node's reference tip shifted laterally by minus that particle's tip offset from the goal axis
-  /// (so that its part comes over the opening), plus jitter uniform in +-align_jitter_m per lateral
-  /// axis, clamped to the task box, at search_height_m, tilted like any search move. Other nodes get
-  /// ordinary search moves. 0 (default): off, and no extra draws.
-  double align_bias = 0.0;
-  int align_max_outside = 1;
-  double align_jitter_m = 0.0005;
-  /// Cell size of the coarse grid over the particles' mean tip position (sampleWeighted).
+  /// The move primitives, in INI order. Without [move.*] sections: uniform 0.9, plunge 0.1 (3 mm).
+  std::vector<MoveConfig> moves;
+};
+
+/// Node selection (the paper's sampleWeighted), the [selection] section.
+struct SelectionConfig {
+  /// Cell size of the coarse grid over the particles' mean tip position.
   double grid_cell_m = 0.002;
-  /// Probability that sampleWeighted picks, instead of a grid cell, one of the progress_pool
-  /// nodes with the most progress (see progress_distance_m, then the goal fraction, then the
-  /// smallest mean dist(q)).
-  /// 0 (default): the grid only.
+  /// Probability that a node is picked, instead of by the grid, among the progress_pool nodes with
+  /// the most progress (entry plane, then progress_distance_m, then the goal fraction, then the
+  /// smallest mean dist(q)). 0: the grid only.
   double progress_bias = 0.0;
   int progress_pool = 10;
-  /// Progress ranking, first key: how many particles have dist(q) below this (m); 0: unused.
+  /// Progress ranking: how many particles have dist(q) below this (m); 0: unused.
   double progress_distance_m = 0.0;
-  /// Progress ranking, a key ahead of progress_distance_m: how many particles' tips are below
-  /// this height in the goal frame (e.g. through an entry surface, the first of several joins).
-  /// NaN (default): unused.
+  /// Progress ranking, a key ahead of progress_distance_m: how many particles' tips are below this
+  /// height in the goal frame (e.g. through the first of several joins). NaN: unused.
   double progress_entry_height_m = std::numeric_limits<double>::quiet_NaN();
 };
 
@@ -155,6 +159,13 @@ struct ValidationConfig {
   int estimate_particles = 0;
 };
 
+/// The shortening pass after a search (docs/PLANNING.md): drop, merge and speed up the plan's
+/// segments while the belief still reaches the goal and no more of a held-out check set fails.
+struct ShortenConfig {
+  int checks = 0;     ///< candidate plans to try (each a partial replay); 0: no shortening
+  int particles = 20; ///< held-out check set (method's belief distribution), besides the belief itself
+};
+
 struct ScenarioConfig {
   std::string name;
   std::string description;
@@ -171,8 +182,10 @@ struct ScenarioConfig {
   ValidityConfig validity;
   GraspOffsetBounds grasp_offset;
   SamplerConfig sampler;
+  SelectionConfig selection;
   BeliefConfig belief;
   ValidationConfig validation;
+  ShortenConfig shorten;
   ParameterRange friction;
   std::optional<ParameterRange> stiffness_Nm_per_rad;  ///< elastic parts only
   std::optional<ParameterRange> damping_Nms_per_rad;   ///< elastic parts only

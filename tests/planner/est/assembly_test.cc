@@ -1,8 +1,10 @@
-// The assembly scenario's control sampler: search moves land in the scenario's search boxes, each
-// box about equally often, with the start orientation; tilted search moves; aligned moves aim at a
-// particle not in the goal; the same stream gives the same controls.
+// The assembly scenario's control sampler as move primitives: moves are picked by weight and draw
+// from their own streams; search moves land in the scenario's search boxes, each box about equally
+// often, with the start orientation; tilted search moves; aligned moves aim at a particle not in the
+// goal; the same stream gives the same controls.
 #include "planner/est/assembly.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -44,16 +46,27 @@ std::string Variant(const std::string& name, const std::vector<std::pair<std::st
   return out.string();
 }
 
-// puzzle.ini with every search-move probability moved to the search boxes.
+// The index of a move by name (the test fails if it is missing).
+std::size_t MoveIndex(const Scenario& s, const std::string& name) {
+  const std::vector<MoveConfig>& moves = s.config().sampler.moves;
+  for (std::size_t i = 0; i < moves.size(); ++i) {
+    if (moves[i].name == name) return i;
+  }
+  ADD_FAILURE() << "no move '" << name << "'";
+  return 0;
+}
+
+// puzzle.ini with every move a search move (in the search boxes).
 std::string SearchOnlyPuzzle() {
-  return Variant("puzzle", {{"goal_bias = 0.1", "goal_bias = 0"}, {"search_bias = 0.5", "search_bias = 1"}});
+  return Variant("puzzle", {{"[move.uniform]\nweight = 0.4", "[move.uniform]\nweight = 0"},
+                            {"[move.plunge]\nweight = 0.1", "[move.plunge]\nweight = 0"}});
 }
 
 class AssemblySamplerTest : public testing::MujocoTest {};
 
 TEST_F(AssemblySamplerTest, SearchMovesLandInTheSearchBoxesEquallyOften) {
   const Scenario s = LoadScenario(SearchOnlyPuzzle());
-  const std::vector<SamplerConfig::Box>& boxes = s.config().sampler.search_boxes_m;
+  const std::vector<GoalFrameBox>& boxes = s.config().sampler.moves[MoveIndex(s, "search")].boxes_m;
   ASSERT_EQ(boxes.size(), 5u);
   const BeliefNode root = MakeRootNode(s, {ModelParams{}});
   const Pose goal = SitePoseAt(s.model(), s.goal_site(), s.config().initial_q_rad);
@@ -94,12 +107,12 @@ TEST_F(AssemblySamplerTest, SearchMovesLandInTheSearchBoxesEquallyOften) {
 
 TEST_F(AssemblySamplerTest, TiltedSearchMovesTurnThePartAboutTheGoalFramesHorizontalAxes) {
   const double tilt = 0.08;
-  const Scenario s = LoadScenario(
-      Variant("peg",
-              {{"goal_bias = 0.1", "goal_bias = 0"}, {"search_bias = 0.3", "search_bias = 1\nsearch_tilt_rad = 0.08"}},
-              "search_tilt_rad"));
-  const SamplerConfig& c = s.config().sampler;
-  ASSERT_EQ(c.search_tilt_rad, tilt);
+  const Scenario s = LoadScenario(Variant("peg", {{"[move.uniform]\nweight = 0.6", "[move.uniform]\nweight = 0"},
+                                                {"[move.plunge]\nweight = 0.1", "[move.plunge]\nweight = 0"},
+                                                {"[move.align]\nweight = 0.15", "[move.align]\nweight = 0"},
+                                                {"tilt_rad = 0.06", "tilt_rad = 0.08"}}));
+  const MoveConfig& c = s.config().sampler.moves[MoveIndex(s, "search")];
+  ASSERT_EQ(c.tilt_rad, tilt);
   const BeliefNode root = MakeRootNode(s, {ModelParams{}});
   const Pose goal = SitePoseAt(s.model(), s.goal_site(), s.config().initial_q_rad);
   IkSolver ik(s.model(), s.tip_site());
@@ -113,7 +126,7 @@ TEST_F(AssemblySamplerTest, TiltedSearchMovesTurnThePartAboutTheGoalFramesHorizo
     if (!sampler.Sample(root, rng, &u)) continue;
     ++sampled;
     const Eigen::Vector3d local = goal.rotation.transpose() * (u.target_position_m - goal.position_m);
-    EXPECT_NEAR(local.z(), c.search_height_m, 1e-12);
+    EXPECT_NEAR(local.z(), c.height_m, 1e-12);
     const Eigen::Vector3d about_goal_axes = goal.rotation.transpose() * u.target_rotation_vector;
     EXPECT_LE(about_goal_axes.head<2>().cwiseAbs().maxCoeff(), tilt + 1e-12);
     EXPECT_NEAR(about_goal_axes.z(), 0.0, 1e-12);
@@ -127,22 +140,23 @@ TEST_F(AssemblySamplerTest, TiltedSearchMovesTurnThePartAboutTheGoalFramesHorizo
   EXPECT_GT(largest.minCoeff(), 0.9 * tilt) << "tilts spread over the whole range about both axes";
 }
 
-// peg.ini with every move a search move, each aimed at endgame nodes (at most two particles outside
-// the goal), jitter `jitter_m`.
+// peg.ini with every move an aimed move (at endgame nodes: at most two particles outside the goal),
+// jitter `jitter_m`.
 std::string AlignOnlyPeg(const std::string& jitter_m) {
-  return Variant("peg",
-                 {{"goal_bias = 0.1", "goal_bias = 0"},
-                  {"search_bias = 0.3",
-                   "search_bias = 1\nalign_bias = 1\nalign_max_outside = 2\nalign_jitter_m = " + jitter_m}},
-                 "align_");
+  return Variant("peg", {{"[move.uniform]\nweight = 0.6", "[move.uniform]\nweight = 0"},
+                         {"[move.plunge]\nweight = 0.1", "[move.plunge]\nweight = 0"},
+                         {"[move.search]\nweight = 0.15", "[move.search]\nweight = 0"},
+                         {"max_outside = 1", "max_outside = 2"},
+                         {"jitter_m = 0.0005", "jitter_m = " + jitter_m}});
 }
 
 TEST_F(AssemblySamplerTest, AlignedMovesBringAParticleNotInTheGoalOverTheOpening) {
   const Scenario s = LoadScenario(AlignOnlyPeg("0"));
-  const SamplerConfig& c = s.config().sampler;
-  ASSERT_EQ(c.align_bias, 1.0);
-  ASSERT_EQ(c.align_max_outside, 2);
-  ASSERT_EQ(c.align_jitter_m, 0.0);
+  const SamplerConfig& sc = s.config().sampler;
+  const MoveConfig& c = sc.moves[MoveIndex(s, "align")];
+  ASSERT_EQ(c.weight, 0.15);
+  ASSERT_EQ(c.max_outside, 2);
+  ASSERT_EQ(c.jitter_m, 0.0);
   const Pose goal = SitePoseAt(s.model(), s.goal_site(), s.config().initial_q_rad);
   IkSolver ik(s.model(), s.tip_site());
   const Eigen::Vector3d here = goal.rotation.transpose() * (ik.Forward(s.config().initial_q_rad).position_m - goal.position_m);
@@ -162,7 +176,7 @@ TEST_F(AssemblySamplerTest, AlignedMovesBringAParticleNotInTheGoalOverTheOpening
     Control u;
     ASSERT_TRUE(sampler.Sample(node, rng, &u));
     const Eigen::Vector3d local = goal.rotation.transpose() * (u.target_position_m - goal.position_m);
-    EXPECT_NEAR(local.z(), c.search_height_m, 1e-12);
+    EXPECT_NEAR(local.z(), c.height_m, 1e-12);
     int which = -1;
     for (int i = 0; i < 3; ++i) {
       if ((local.head<2>() - (here.head<2>() - tips_local[i].head<2>())).norm() < 1e-12) which = i;
@@ -170,7 +184,7 @@ TEST_F(AssemblySamplerTest, AlignedMovesBringAParticleNotInTheGoalOverTheOpening
     ASSERT_GE(which, 0) << "target " << local.transpose() << " aligns no particle with the axis";
     ++aimed[which];
     const Eigen::Vector3d about_goal_axes = goal.rotation.transpose() * u.target_rotation_vector;
-    EXPECT_LE(about_goal_axes.head<2>().cwiseAbs().maxCoeff(), c.search_tilt_rad + 1e-12) << "tilted as search moves";
+    EXPECT_LE(about_goal_axes.head<2>().cwiseAbs().maxCoeff(), c.tilt_rad + 1e-12) << "tilted as search moves";
   }
   EXPECT_EQ(aimed[0], 0) << "the particle in the goal is never aimed at";
   // Uniform over the two others: binomial sd 0.025 at n = 400.
@@ -182,8 +196,8 @@ TEST_F(AssemblySamplerTest, AlignedMovesBringAParticleNotInTheGoalOverTheOpening
   Control far;
   ASSERT_TRUE(sampler.Sample(node, rng, &far));
   const Eigen::Vector3d far_local = goal.rotation.transpose() * (far.target_position_m - goal.position_m);
-  EXPECT_NEAR(far_local.x(), c.task_box_max_m.x(), 1e-12);
-  EXPECT_NEAR(far_local.y(), c.task_box_min_m.y(), 1e-12);
+  EXPECT_NEAR(far_local.x(), sc.task_box_max_m.x(), 1e-12);
+  EXPECT_NEAR(far_local.y(), sc.task_box_min_m.y(), 1e-12);
 
   // Every particle in the goal, or more than align_max_outside outside it: ordinary search moves,
   // uniform over the task box's lateral extent at the search height.
@@ -194,11 +208,11 @@ TEST_F(AssemblySamplerTest, AlignedMovesBringAParticleNotInTheGoalOverTheOpening
       Control u;
       if (!sampler.Sample(node, rng, &u)) continue;
       const Eigen::Vector3d local = goal.rotation.transpose() * (u.target_position_m - goal.position_m);
-      EXPECT_NEAR(local.z(), c.search_height_m, 1e-12);
+      EXPECT_NEAR(local.z(), c.height_m, 1e-12);
       lo = lo.cwiseMin(local.head<2>());
       hi = hi.cwiseMax(local.head<2>());
     }
-    const Eigen::Vector2d span = hi - lo, box = (c.task_box_max_m - c.task_box_min_m).head<2>();
+    const Eigen::Vector2d span = hi - lo, box = (sc.task_box_max_m - sc.task_box_min_m).head<2>();
     EXPECT_GT(span.minCoeff(), 0.8 * box.minCoeff()) << "not aimed: spread over the task box";
   }
 }
@@ -228,6 +242,44 @@ TEST_F(AssemblySamplerTest, AlignedMovesJitterWithinTheirBoundAndRepeatForTheSam
     largest = largest.cwiseMax(off.cwiseAbs());
   }
   EXPECT_GT(largest.minCoeff(), 0.9 * jitter) << "the jitter spans its range on both axes";
+}
+
+// Each move draws from its own stream: for the same call key, a move proposes the same target,
+// orientation and duration whatever the other moves and their weights; moves are picked in
+// proportion to their weights.
+TEST_F(AssemblySamplerTest, MovesDrawIndependentlyOfEachOthersWeights) {
+  const Scenario shipped = LoadScenario("peg");
+  // Other weights, one move fewer (no aimed moves) and one more (local moves) ahead of the others.
+  const Scenario other = LoadScenario(Variant("peg", {{"[move.uniform]\nweight = 0.6", "[move.local]\nweight = 0.5\n\n[move.uniform]\nweight = 0.1"},
+                                                      {"[move.plunge]\nweight = 0.1", "[move.plunge]\nweight = 0.3"},
+                                                      {"[move.align]\nweight = 0.15", "[move.unused]\ntype = align\nweight = 0"}}));
+  const BeliefNode root = MakeRootNode(shipped, {ModelParams{}, ModelParams{}});
+  CartesianControlSampler a(shipped), b(other);
+  for (const std::string name : {"uniform", "plunge", "search"}) {
+    const std::size_t ia = MoveIndex(shipped, name), ib = MoveIndex(other, name);
+    for (std::uint64_t key = 0; key < 200; ++key) {
+      const MoveProposal pa = a.Propose(root, ia, key * 0x9e3779b97f4a7c15ULL), pb = b.Propose(root, ib, key * 0x9e3779b97f4a7c15ULL);
+      ASSERT_EQ(pa.local_m, pb.local_m) << name << " key " << key;
+      ASSERT_EQ(pa.rotation_vector, pb.rotation_vector) << name;
+      ASSERT_EQ(pa.duration_s, pb.duration_s) << name;
+    }
+  }
+  // Another key, other draws.
+  const std::size_t search = MoveIndex(shipped, "search");
+  EXPECT_NE(a.Propose(root, search, 1).local_m, a.Propose(root, search, 2).local_m);
+  // Picks follow the weights (0.6, 0.1, 0.15, 0.15): chi-square with 3 dof, p = 0.999 at 16.3.
+  const std::vector<double> expected = {0.6, 0.1, 0.15, 0.15};
+  std::vector<int> count(4, 0);
+  const int n = 20000;
+  RandomStream keys(4, 4);
+  for (int k = 0; k < n; ++k) ++count[a.Pick(keys.Bits())];
+  double chi2 = 0;
+  for (int i = 0; i < 4; ++i) chi2 += (count[i] - n * expected[i]) * (count[i] - n * expected[i]) / (n * expected[i]);
+  EXPECT_LT(chi2, 16.3);
+  EXPECT_EQ(std::count(count.begin(), count.end(), 0), 0);
+  // A move of weight 0 is never picked.
+  const std::size_t unused = MoveIndex(other, "unused");
+  for (int k = 0; k < 2000; ++k) EXPECT_NE(b.Pick(keys.Bits()), unused);
 }
 
 TEST_F(AssemblySamplerTest, EntryPlaneOfThePuzzleIsAboveTheChannelAndBelowTheTopSurface) {

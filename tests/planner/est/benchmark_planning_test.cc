@@ -48,7 +48,7 @@ class PuzzleBeliefPlanningTest : public testing::MujocoTest, public ::testing::W
 
 TEST_P(PuzzleBeliefPlanningTest, SolvesAndEveryParticleReplaysToThePlannersOutcome) {
   const Scenario s = LoadScenario("puzzle");
-  PlanRequest req = EstRequest(1500);
+  PlanRequest req = EstRequest(2500);
   req.method = GetParam();
   req.particles = 3;
   req.scale = DrawScale::kLogUniform;

@@ -200,6 +200,24 @@ TEST(PlannerTest, FailedValidationAddsAParticleThatIsInTheGoalAtTheEnd) {
   EXPECT_EQ(once.metrics.particles_added, 0);
 }
 
+// When the budget ends after failed validations, the best candidate so far is the solution, with the
+// belief it was planned for.
+TEST(PlannerTest, BudgetAfterFailedValidationsKeepsTheBestCandidate) {
+  ToyWorld world;
+  std::vector<int> rounds;
+  // A particle needing x >= 101 joins after each failure: no later candidate can pass.
+  auto planner = ValidatedToyPlanner(&world, std::make_unique<ToyValidator>(100.0, &rounds), 5);
+  const PlannerResult r = planner->Solve(ToyRoot(), RandomStream(2, 5), [](std::int64_t it) { return it >= 3000; });
+  ASSERT_EQ(r.status, PlannerStatus::kExactSolution) << "the first candidate is kept";
+  ASSERT_GE(r.metrics.validation.size(), 1u);
+  EXPECT_FALSE(r.metrics.validation.front().passed);
+  EXPECT_EQ(r.plan_particles, 2) << "planned for the two particles it reached the goal with";
+  EXPECT_GE(planner->tree().front().particles.size(), 3u) << "a counterexample joined the belief";
+  EXPECT_GE(r.reference.points.back().q[0], 1.0) << "the kept plan reaches the original goal";
+  EXPECT_EQ(r.final_results.size(), 2u);
+  EXPECT_TRUE(r.controls.back().settle);
+}
+
 // A particle that makes part of the tree invalid prunes those nodes and their subtrees.
 TEST(PlannerTest, AddedParticlesPruneTheNodesTheyMakeInvalid) {
   ToyWorld world;

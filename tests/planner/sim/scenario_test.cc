@@ -31,7 +31,7 @@ void ReplaceFirst(std::string& text, const std::string& from, const std::string&
   text.replace(at, from.size(), to);
 }
 
-// A copy of peg.ini with `from` replaced by `to`, its MJCF path made absolute.
+// A copy of peg.ini with (the first) `from` replaced by `to`, its MJCF path made absolute.
 std::string WriteVariant(const std::string& name, const std::string& from, const std::string& to,
                          const std::string& mjcf = std::string(RCAP_TEST_DATA_DIR) + "/scenarios/peg/peg.xml") {
   std::string text = ReadFile(PegIni());
@@ -148,7 +148,7 @@ TEST_F(ScenarioTest, ResolvesNamesDirectoriesAndFiles) {
 // with the same message.
 struct BadCase {
   const char* name;
-  const char* from;  // regex on peg.ini
+  const char* from;  // text in peg.ini (its first occurrence)
   const char* to;
   const char* field;
   const char* problem;
@@ -171,21 +171,26 @@ const BadCase kBadCases[] = {
     {"stiffness_on_rigid", "[friction]", "[stiffness]\nnominal = 1\n[damping]\nnominal = 1\n[friction]",
      "stiffness.nominal", "is rigid"},
     {"duplicate", "gamma = 0.9", "gamma = 0.9\ngamma = 0.8", "goal.gamma", "more than once"},
-    {"search_box_count", "search_height_m = 0.0185", "search_boxes_m = 0 0 0 0.001 0.001",
-     "sampler.search_boxes_m", "expected boxes of 6 numbers (x y z min, x y z max), got 5 numbers"},
-    {"search_box_min_gt_max", "search_height_m = 0.0185",
-     "search_boxes_m = 0 0 0 0.001 0.001 0.001  0 0.002 0 0.001 0.001 0.001", "sampler.search_boxes_m",
+    {"search_box_count", "height_m = 0.0185\ntilt_rad = 0.06\n\n[move.align]", "boxes_m = 0 0 0 0.001 0.001\n[move.align]",
+     "move.search.boxes_m", "expected boxes of 6 numbers (x y z min, x y z max), got 5 numbers"},
+    {"search_box_min_gt_max", "height_m = 0.0185\ntilt_rad = 0.06\n\n[move.align]",
+     "boxes_m = 0 0 0 0.001 0.001 0.001  0 0.002 0 0.001 0.001 0.001\n[move.align]", "move.search.boxes_m",
      "box 2: min > max"},
-    {"search_tilt_range", "search_tilt_rad = 0.06", "search_tilt_rad = 0.7", "sampler.search_tilt_rad",
-     "must be in [0, 0.5], got 0.7"},
-    {"entry_height_range", "search_height_m = 0.0185", "progress_entry_height_m = 2", "sampler.progress_entry_height_m",
-     "must be in [-0.5, 0.5], got 2"},
-    {"align_without_search", "search_bias = 0.3", "search_bias = 0", "sampler.align_bias",
-     "aligned moves need search_bias > 0"},
-    {"align_outside_range", "align_max_outside = 1", "align_max_outside = 0",
-     "sampler.align_max_outside", "must be in [1, 1e+06], got 0"},
-    {"align_outside_integer", "align_max_outside = 1", "align_max_outside = 1.5",
-     "sampler.align_max_outside", "must be an integer"},
+    {"search_tilt_range", "tilt_rad = 0.06", "tilt_rad = 0.7", "move.search.tilt_rad", "must be in [0, 0.5], got 0.7"},
+    {"entry_height_range", "progress_pool = 10", "progress_pool = 10\nprogress_entry_height_m = 2",
+     "selection.progress_entry_height_m", "must be in [-0.5, 0.5], got 2"},
+    {"align_outside_range", "max_outside = 1", "max_outside = 0", "move.align.max_outside", "must be in [1, 1e+06], got 0"},
+    {"align_outside_integer", "max_outside = 1", "max_outside = 1.5", "move.align.max_outside", "must be an integer"},
+    {"move_key_of_another_type", "depth_m = 0.008", "depth_m = 0.008\ntilt_rad = 0.1", "move.plunge.tilt_rad",
+     "unknown key for a move of type plunge"},
+    {"move_unknown_type", "[move.search]", "[move.search]\ntype = spiral", "move.search.type", "unknown move type 'spiral'"},
+    {"move_without_weight", "[move.search]\nweight = 0.15", "[move.search]", "move.search.weight", "missing (required)"},
+    {"old_sampler_key", "[move.uniform]", "goal_bias = 0.1\n[move.uniform]", "sampler.goal_bias",
+     "now the weight of a [move.NAME] section of type plunge"},
+    {"validation_rounds_without_particles", "[selection]", "[validation]\nrounds = 3\n[selection]",
+     "validation.rounds", "augmentation rounds need validation.particles > 0"},
+    {"belief_design_unknown", "[selection]", "[belief]\ndesign = sobol\n[selection]", "belief.design",
+     "particle design must be random or lhs"},
 };
 
 TEST_F(ScenarioTest, BadFilesNameFileAndField) {

@@ -1,0 +1,39 @@
+#pragma once
+// The shortening pass after a search: plans a robot can afford to run. Drops, merges and speeds up
+// a solved plan's segments; every change is re-checked on the belief and on a held-out check set,
+// so the plan's robustness does not fall.
+
+#include <vector>
+
+#include "planner/io/plan.h"
+#include "planner/sim/scenario.h"
+
+namespace rcap {
+
+/// What the pass did.
+struct ShortenStats {
+  int checks = 0;    ///< candidate plans replayed
+  int accepted = 0;  ///< changes kept
+  double duration_before_s = 0.0;
+  double duration_after_s = 0.0;
+  int belief_successes_before = 0, belief_successes_after = 0;
+  int check_successes_before = 0, check_successes_after = 0;
+};
+
+/// The reference of a control sequence: rest-to-rest segments from the scenario's initial
+/// configuration through each control's joint target with its duration (the search's segments).
+Reference ControlsReference(const Scenario& s, const std::vector<Control>& controls);
+
+/// Shortens a solved plan (`controls`, the last one the settle hold, which is kept) in place.
+/// Candidates, in order: shortcuts that join the start of control i directly to the target of a
+/// later control j (the farthest j first, then halving the span), for i = 0, 1, ...; then each
+/// segment sped up to the scenario's tip-speed bound (sampler.max_tip_speed_m_per_s). A candidate
+/// is executed (with the settle hold, rcap::Assess) for the belief's particles and the check set,
+/// from the state before its first changed segment; it is kept when neither set has more failures
+/// than the current plan, and the pass stops after `max_checks` candidates. Deterministic for any
+/// thread count.
+ShortenStats ShortenPlan(const Scenario& s, const std::vector<ModelParams>& belief,
+                         const std::vector<ModelParams>& check_set, int max_checks, int threads,
+                         std::vector<Control>* controls);
+
+}  // namespace rcap

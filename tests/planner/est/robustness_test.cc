@@ -1,0 +1,156 @@
+// Held-out validation, the robustness estimate and the shortening pass, on real PEG plans.
+#include <cstring>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "planner/est/assembly.h"
+#include "planner/est/shorten.h"
+#include "tests/support/peg_fixture.h"
+
+namespace rcap {
+namespace {
+
+class RobustnessTest : public testing::MujocoTest {
+ protected:
+  Scenario scenario_ = LoadScenario("peg");
+
+  // Plans with no validation, estimate or shortening unless a test asks for them.
+  static PlanRequest Request(Method m, int particles, std::uint64_t seed, std::int64_t iterations) {
+    PlanRequest r;
+    r.method = m;
+    r.particles = particles;
+    r.seed = seed;
+    r.time_budget_s = 0;
+    r.max_iterations = iterations;
+    r.scale = DrawScale::kLogUniform;
+    r.design = Design::kRandom;
+    r.validation_particles = 0;
+    r.estimate_particles = 0;
+    r.shorten_checks = 0;
+    return r;
+  }
+
+  // Executes a plan (with the settle hold) for one parameter vector: the evaluator's verdict.
+  Failure Execute(const Reference& plan, const ModelParams& p) {
+    ParticleSimulator sim(scenario_);
+    const PropagationResult r =
+        sim.Simulate(Particle{InitialState(scenario_), p}, WithHold(plan, scenario_.config().goal.settle_time_s));
+    return Assess(r, scenario_.config().validity, scenario_.config().goal);
+  }
+};
+
+// The held-out streams are apart from the planning particles' (seed, 2k) and search's (seed, 2k+1)
+// streams of every trajectory, from the evaluator's, and from each other.
+TEST_F(RobustnessTest, HeldOutStreamsNeverMeetThePlanningStreams) {
+  std::set<std::uint64_t> seen;
+  for (std::uint64_t k : {0ull, 1ull, 7ull, 99999ull, (1ull << 40) - 1}) {
+    for (int r = 0; r < 256; ++r) EXPECT_TRUE(seen.insert(ValidationStream(k, r)).second);
+    EXPECT_TRUE(seen.insert(EstimateStream(k)).second);
+    EXPECT_TRUE(seen.insert(ShortenStream(k)).second);
+  }
+  for (std::uint64_t s : seen) {
+    EXPECT_GE(s, 1ull << 56) << "held-out streams live above every planning stream 2k, 2k+1 of k < 2^55";
+    EXPECT_NE(s, 0x65766131ull) << "and apart from rcap-evaluate's";
+  }
+  // The validation sets differ from the belief and from each other round by round.
+  PlanRequest req = ResolveRequest(scenario_, Request(Method::kMbest, 5, 3, 1));
+  req.validation_particles = 8;
+  const HeldOutValidator v(scenario_, req, 0, 1);
+  const std::vector<ModelParams> belief = MethodParticles(scenario_, req, 0);
+  const std::vector<ModelParams> r0 = v.Set(0), r1 = v.Set(1);
+  ASSERT_EQ(r0.size(), 8u);
+  for (const ModelParams& a : r0) {
+    for (const ModelParams& b : belief) EXPECT_NE(a.offset_x_m, b.offset_x_m);
+    for (const ModelParams& b : r1) EXPECT_NE(a.friction, b.friction);
+    EXPECT_GE(a.friction, scenario_.config().friction.plan_min);
+    EXPECT_LE(a.friction, scenario_.config().friction.plan_max);
+  }
+}
+
+// An EST plan fits the nominal model: held-out draws fail some of the time, and the estimate and
+// the validator count exactly the executions that fail when replayed one by one.
+TEST_F(RobustnessTest, EstimateAndValidationCountTheExecutionsThatFail) {
+  const PlannedTrajectory t = PlanTrajectory(scenario_, Request(Method::kEst, 1, 11, 3000), 0);
+  ASSERT_EQ(t.result.status, PlannerStatus::kExactSolution);
+  const int n = 24;
+  const RobustnessEstimate e = EstimateRobustness(scenario_, t.result.reference, n, 11, 0, 2);
+  EXPECT_EQ(e.trials, n);
+  EXPECT_GT(e.successes, 0);
+  EXPECT_LT(e.successes, n) << "a nominal plan fails some off-nominal executions";
+  EXPECT_LE(e.lower, e.rate());
+  EXPECT_GE(e.upper, e.rate());
+  // The same draws, executed one at a time.
+  const CounterRng rng(11, EstimateStream(0));
+  int successes = 0;
+  for (int i = 0; i < n; ++i) successes += Execute(t.result.reference, EvaluationParams(scenario_, VaryAll(scenario_), rng, i)) == Failure::kNone;
+  EXPECT_EQ(successes, e.successes);
+
+  PlanRequest req = ResolveRequest(scenario_, Request(Method::kMbest, 3, 11, 1));
+  req.validation_particles = 16;
+  HeldOutValidator validator(scenario_, req, 0, 2);
+  const PlanValidator::Result all = validator.Validate(t.result.reference, 0, 16);
+  EXPECT_EQ(all.trials, 16);
+  EXPECT_EQ(all.successes + static_cast<int>(all.counterexamples.size()), 16);
+  ASSERT_FALSE(all.counterexamples.empty());
+  for (const ModelParams& p : all.counterexamples) EXPECT_NE(Execute(t.result.reference, p), Failure::kNone);
+  // With at most one failure allowed, replays stop after the batch that saw the second.
+  const PlanValidator::Result early = validator.Validate(t.result.reference, 0, 1);
+  if (all.counterexamples.size() >= 2) {
+    EXPECT_GE(early.counterexamples.size(), 2u);
+    EXPECT_LE(early.trials, all.trials);
+    EXPECT_EQ(early.counterexamples.front().offset_x_m, all.counterexamples.front().offset_x_m);
+  }
+}
+
+// Shortening a plan with a detour removes it; the belief still reaches the goal and the check set
+// fails no more often; the result is the same for 1 and 2 threads.
+TEST_F(RobustnessTest, ShorteningDropsADetourWithoutLosingSuccesses) {
+  const PlannedTrajectory t = PlanTrajectory(scenario_, Request(Method::kEst, 1, 11, 3000), 0);
+  ASSERT_EQ(t.result.status, PlannerStatus::kExactSolution);
+  // A detour first: up, sideways, back over the start.
+  std::vector<Control> controls;
+  IkSolver ik(scenario_.model(), scenario_.tip_site());
+  Pose start = ik.Forward(scenario_.config().initial_q_rad);
+  for (const Eigen::Vector3d& d : {Eigen::Vector3d(0, 0, 0.01), Eigen::Vector3d(0.015, 0.01, 0.01), Eigen::Vector3d(0, 0, 0)}) {
+    Pose p = start;
+    p.position_m += d;
+    Control u;
+    const IkResult r = ik.Solve(p, controls.empty() ? scenario_.config().initial_q_rad : controls.back().q_target_rad);
+    ASSERT_TRUE(r.converged);
+    u.q_target_rad = r.q;
+    u.duration_s = 2.0;
+    controls.push_back(u);
+  }
+  controls.insert(controls.end(), t.result.controls.begin(), t.result.controls.end());
+  const std::vector<ModelParams> belief = t.particles;
+  std::vector<ModelParams> checks;
+  const CounterRng rng(5, 9);
+  for (int i = 0; i < 6; ++i) checks.push_back(PlanningParams(scenario_, Uncertainty::kGraspOffset, DrawScale::kUniform, rng, i));
+
+  std::vector<Control> one = controls, two = controls;
+  const ShortenStats a = ShortenPlan(scenario_, belief, checks, 25, 1, &one);
+  const ShortenStats b = ShortenPlan(scenario_, belief, checks, 25, 2, &two);
+  EXPECT_GT(a.accepted, 0);
+  EXPECT_LT(a.duration_after_s, a.duration_before_s - 6.0) << "the 6 s detour goes";
+  EXPECT_GE(a.check_successes_after, a.check_successes_before);
+  EXPECT_GE(a.belief_successes_after, a.belief_successes_before);
+  EXPECT_LE(a.checks, 25);
+  EXPECT_TRUE(one.back().settle) << "the settle hold stays the last control";
+  ASSERT_EQ(one.size(), two.size());
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    EXPECT_EQ(one[i].q_target_rad, two[i].q_target_rad);
+    EXPECT_EQ(one[i].duration_s, two[i].duration_s);
+  }
+  EXPECT_EQ(a.checks, b.checks);
+  // Replayed from scratch, the shortened plan does what the pass says.
+  const Reference ref = ControlsReference(scenario_, one);
+  EXPECT_NEAR(ref.duration_s(), a.duration_after_s, 1e-9);
+  EXPECT_EQ(Execute(ref, belief[0]), Failure::kNone) << "the nominal particle still succeeds";
+  int successes = 0;
+  for (const ModelParams& p : checks) successes += Execute(ref, p) == Failure::kNone;
+  EXPECT_EQ(successes, a.check_successes_after);
+}
+
+}  // namespace
+}  // namespace rcap
