@@ -24,7 +24,8 @@ BIN ?= build/release
 OUT ?= out/$(PRESET)
 SCENARIO_INI := data/scenarios/$(SCENARIO)/$(SCENARIO).ini
 METHODS ?= est best mbest
-# Particle-count ablation (the paper's Fig. 8): extra MB-EST plan sets with these N (empty: none).
+# Particle-count ablation (the paper's Fig. 8): extra MB-EST plan sets with these N (empty: none),
+# planned without augmentation (validation rounds 0), so N stays what it says.
 ABLATION_PARTICLES ?=
 ABLATION_TRAJECTORIES ?= $(TRAJECTORIES)
 # Named friction conditions for the Table-I table (empty: no table), executions per plan and condition.
@@ -36,8 +37,14 @@ CURVE_PARAM ?= friction
 HEATMAP ?=
 HEATMAP_BINS ?= 16
 
+# MB-EST's draw scale (empty: the scenario's belief.scale); augmentation rounds of the main plan sets
+# (empty: the scenario's validation.rounds); extra rcap-plan flags for every plan set.
+MBEST_DRAW_SCALE ?=
+ROUNDS ?=
+PLAN_FLAGS ?=
 PLAN = $(BIN)/planner/rcap-plan --scenario $(SCENARIO) --seed $(SEED) --time-budget $(TIME_BUDGET_S) \
-  --max-iterations $(MAX_ITERATIONS)
+  --max-iterations $(MAX_ITERATIONS) $(PLAN_FLAGS)
+MBEST_SCALE_FLAG = $(if $(MBEST_DRAW_SCALE),--draw-scale $(MBEST_DRAW_SCALE))
 EVALUATE = $(BIN)/evaluator/rcap-evaluate --seed $(SEED)
 STATS = $(BIN)/stats/rcap-stats
 
@@ -46,7 +53,11 @@ OUTCOMES := $(foreach m,$(METHODS),$(OUT)/outcomes_$(m).h5)
 ABLATION_PLANS := $(foreach n,$(ABLATION_PARTICLES),$(OUT)/ablation/plans_mbest_N$(n).h5)
 ABLATION_OUTCOMES := $(foreach n,$(ABLATION_PARTICLES),$(OUT)/ablation/outcomes_mbest_N$(n).h5)
 CONDITION_OUTCOMES := $(if $(CONDITIONS),$(foreach m,$(METHODS),$(OUT)/conditions_$(m).h5))
-CONFIG := $(SCENARIO_INI) $(PRESET_FILE) $(SCENARIO_SETTINGS) pipelines/study.mk
+# What a plan depends on: the scenario (INI and every MJCF file of it and the robot), the preset, the
+# pipeline and the planner binary; replays and statistics depend on their binaries too.
+SCENARIO_MJCF := $(wildcard data/scenarios/$(SCENARIO)/*.xml data/robots/iiwa7/*.xml)
+CONFIG := $(SCENARIO_INI) $(SCENARIO_MJCF) $(PRESET_FILE) $(SCENARIO_SETTINGS) pipelines/study.mk \
+  $(wildcard $(BIN)/planner/rcap-plan)
 HEATMAP_X := $(word 1,$(HEATMAP))
 HEATMAP_Y := $(word 2,$(HEATMAP))
 HEATMAP_CSV := $(if $(HEATMAP),$(OUT)/heatmap_$(HEATMAP_X)_$(HEATMAP_Y).csv)
@@ -62,20 +73,21 @@ $(OUT) $(OUT)/ablation:
 
 # EST plans with one nominal particle; the belief planners with N particles.
 $(OUT)/plans_%.h5: $(CONFIG) | $(OUT)
-	$(PLAN) --method $* --particles $(PARTICLES) --trajectories $(TRAJECTORIES) \
-	  $(if $(filter mbest,$*),--draw-scale $(MBEST_DRAW_SCALE)) --out $@
+	$(PLAN) --method $* --particles $(PARTICLES) --trajectories $(TRAJECTORIES) $(if $(ROUNDS),--rounds $(ROUNDS)) \
+	  $(if $(filter mbest,$*),$(MBEST_SCALE_FLAG)) --out $@
 
 $(OUT)/ablation/plans_mbest_N%.h5: $(CONFIG) | $(OUT)/ablation
 	$(PLAN) --method mbest --particles $* --trajectories $(ABLATION_TRAJECTORIES) \
-	  --draw-scale $(MBEST_DRAW_SCALE) --out $@
+	  $(MBEST_SCALE_FLAG) --rounds 0 --out $@
 
-$(OUT)/outcomes_%.h5: $(OUT)/plans_%.h5
+EVALUATE_BIN := $(wildcard $(BIN)/evaluator/rcap-evaluate)
+$(OUT)/outcomes_%.h5: $(OUT)/plans_%.h5 $(EVALUATE_BIN)
 	$(EVALUATE) --plans $< --vary $(VARY) --executions $(EXECUTIONS) --out $@
 
-$(OUT)/ablation/outcomes_%.h5: $(OUT)/ablation/plans_%.h5
+$(OUT)/ablation/outcomes_%.h5: $(OUT)/ablation/plans_%.h5 $(EVALUATE_BIN)
 	$(EVALUATE) --plans $< --vary $(VARY) --executions $(EXECUTIONS) --out $@
 
-$(OUT)/conditions_%.h5: $(OUT)/plans_%.h5 $(CONDITIONS)
+$(OUT)/conditions_%.h5: $(OUT)/plans_%.h5 $(CONDITIONS) $(EVALUATE_BIN)
 	$(EVALUATE) --plans $< --conditions $(CONDITIONS) --executions $(CONDITION_EXECUTIONS) --out $@
 
 $(CURVE_CSV): $(OUTCOMES)

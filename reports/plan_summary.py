@@ -4,7 +4,9 @@
 usage: /usr/bin/python3 reports/plan_summary.py PLANS.h5 [PLANS.h5 ...]
 
 One Markdown row per file: scenario, method, N, trajectories, solved rate, median / max wall time of the
-solved ones, median iterations and nodes, simulated particle-steps per second, rejections.
+solved ones, median iterations and nodes, simulated particle-steps per second, rejections, the solved
+plans' median duration (after shortening; the search's in parentheses when shortened), median
+particles added by augmentation, and the median robustness estimate (held-out executions).
 """
 import sys
 
@@ -31,15 +33,27 @@ def row(path):
         budget = " + ".join(b for b in (f"{float(f.attrs['time_budget_s']):g} s" if f.attrs["time_budget_s"] > 0 else "",
                                          f"{int(f.attrs['max_iterations'])} it" if f.attrs["max_iterations"] > 0 else "")
                             if b)
+        duration = "-"
+        if solved.any():
+            duration = f"{np.median(s['duration_s'][solved]):.1f}"
+            searched = s.get("searched_duration_s")
+            if searched is not None and np.any(searched[solved] != s["duration_s"][solved]):
+                duration += f" ({np.median(searched[solved]):.1f})"
+        added = f"{np.median(s['particles_added'][solved]):.0f}" if solved.any() and "particles_added" in s else "-"
+        estimate = "-"
+        if solved.any() and "estimate_trials" in s and np.any(s["estimate_trials"][solved] > 0):
+            est = s["estimate_rate"][solved]
+            estimate = f"{100 * np.nanmedian(est):.1f} %"
         return (f"| {text(f.attrs['scenario'])} | {text(f.attrs['method'])} | {int(f.attrs['particles'])} | {k} "
                 f"| {solved.sum()}/{k} ({100.0 * solved.mean():.0f} %) | {med} | {mx} "
                 f"| {np.median(s['iterations']):.0f} | {np.median(s['nodes']):.0f} | {rate:,.0f} | {rejected} "
-                f"| {budget} |")
+                f"| {budget} | {duration} | {added} | {estimate} |")
 
 
 HEADER = ("| scenario | method | N | K | solved | median s (solved) | max s (solved) | median iterations "
-          "| median nodes | particle-steps/s | rejected | budget |")
-RULE = "|---|---|---|---|---|---|---|---|---|---|---|---|"
+          "| median nodes | particle-steps/s | rejected | budget | median plan s (searched) | median added "
+          "| median robustness estimate |")
+RULE = "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 
 
 def main(paths):

@@ -140,6 +140,74 @@ def plot_planning(plans, path):
 UNITS = {"stiffness": "N m/rad", "damping": "N m s/rad", "friction": "1"}
 
 
+def plan_estimates(plans_path):
+    """trajectory -> (estimate successes, trials) of the solved plans with an estimate."""
+    out = {}
+    with h5py.File(plans_path, "r") as f:
+        for name in f["trajectories"]:
+            g = f["trajectories"][name]
+            if text(g.attrs["status"]) == "exact" and int(g.attrs.get("estimate_trials", 0)) > 0:
+                out[int(g.attrs["index"])] = (int(g.attrs["estimate_successes"]), int(g.attrs["estimate_trials"]))
+    return out
+
+
+def measured_per_plan(outcomes_path):
+    """trajectory -> (successes, executions) in an outcomes file."""
+    with h5py.File(outcomes_path, "r") as f:
+        plan, success = f["outcomes"]["plan"][:], f["outcomes"]["success"][:]
+    return {int(p): (int(success[plan == p].sum()), int((plan == p).sum())) for p in np.unique(plan)}
+
+
+def plot_calibration(rows, path):
+    """Predicted (the plan's robustness estimate) against measured success, one marker per plan."""
+    fig, ax = plt.subplots(figsize=(4.8, 4.6))
+    for name, points in rows.items():
+        if not points:
+            continue
+        pred = np.array([p[0] for p in points])
+        meas = np.array([p[1] for p in points])
+        perr = np.array([[p[0] - p[2], p[3] - p[0]] for p in points]).T
+        merr = np.array([[p[1] - p[4], p[5] - p[1]] for p in points]).T
+        ax.errorbar(pred, meas, xerr=perr, yerr=merr, fmt="o", ms=4, capsize=2, label=name, alpha=0.8)
+    ax.plot([0, 1], [0, 1], color="grey", lw=1, ls="--")
+    ax.set_xlim(-0.02, 1.02)
+    ax.set_ylim(-0.02, 1.02)
+    ax.set_xlabel("predicted: held-out estimate at planning time")
+    ax.set_ylabel("measured: success over the replays")
+    ax.set_title("Robustness estimate vs replays (Wilson 95 %)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def octave_table(outcomes_paths, labels, parameter):
+    """Markdown rows: success per log2 octave of `parameter` for each outcomes file, and the minimum."""
+    edges = None
+    rows = []
+    for path, name in zip(outcomes_paths, labels):
+        with h5py.File(path, "r") as f:
+            key_lo, key_hi = f"eval_min_{parameter}", f"eval_max_{parameter}"
+            if key_lo not in f.attrs or len(f["outcomes"]["success"]) == 0:
+                continue
+            lo, hi = float(f.attrs[key_lo]), float(f.attrs[key_hi])
+            column = {"stiffness": "stiffness_Nm_per_rad", "damping": "damping_Nms_per_rad"}.get(parameter, parameter)
+            x, success = f["outcomes"][column][:], f["outcomes"]["success"][:].astype(bool)
+        octaves = max(1, int(round(math.log2(hi / lo))))
+        edges = [lo * 2 ** (k * math.log2(hi / lo) / octaves) for k in range(octaves + 1)]
+        rates = []
+        for k in range(octaves):
+            inside = (x >= edges[k]) & ((x < edges[k + 1]) if k + 1 < octaves else (x <= edges[k + 1] * (1 + 1e-12)))
+            rates.append(100.0 * success[inside].mean() if inside.any() else float("nan"))
+        rows.append(f"| {name} | " + " | ".join("-" if math.isnan(r) else f"{r:.1f} %" for r in rates) +
+                    f" | {np.nanmin(rates):.1f} % |")
+    if edges is None:
+        return []
+    head = "| method | " + " | ".join(f"{a:.3g}–{b:.3g}" for a, b in zip(edges[:-1], edges[1:])) + " | lowest octave |"
+    return [head, "|" + "---|" * (len(edges) + 1)] + rows
+
+
 def plot_heatmaps(path, figure):
     rows = csv_rows(path)
     labels = list(dict.fromkeys(r["label"] for r in rows))
@@ -227,6 +295,52 @@ def main():
             for b in names[i + 1:]:
                 less, two = fisher_less(args.rcap_stats, counts[a], counts[b])
                 lines.append(f"| {a} | {b} | {less} | {two} |")
+
+    if len(names) >= 2:
+        lines += ["", "Difference of the pooled success rates with a 95 % interval from a bootstrap that resamples "
+                  "whole plans (`rcap-stats difference`):", "",
+                  "| A | B | A − B (points) | 95 % plan bootstrap |", "|---|---|---|---|"]
+        by_label = {label(p): o for p, o in zip(args.plans, args.outcomes)}
+        for i, a in enumerate(names):
+            for b in names[i + 1:]:
+                out = subprocess.run([args.rcap_stats, "difference", "--format", "csv", by_label[b], by_label[a]],
+                                     check=True, capture_output=True, text=True).stdout.splitlines()
+                d = dict(zip(out[0].split(","), out[1].split(",")))
+                lines.append(f"| {b} | {a} | {100 * float(d['difference']):+.1f} | "
+                             f"[{100 * float(d['lower']):+.1f}, {100 * float(d['upper']):+.1f}] |")
+
+    octaves = octave_table(args.outcomes, [label(p) for p in args.plans], args.parameter)
+    if octaves:
+        lines += ["", f"Success per octave of {args.parameter} (the evaluation interval in log2 octaves):", ""]
+        lines += octaves
+
+    calibration = {}
+    table = []
+    for p, o in zip(args.plans, args.outcomes):
+        est, meas = plan_estimates(p), measured_per_plan(o)
+        points = []
+        for k in sorted(set(est) & set(meas)):
+            (ek, en), (mk, mn) = est[k], meas[k]
+            elo, ehi = wilson(ek, en)
+            mlo, mhi = wilson(mk, mn)
+            points.append((ek / en, mk / mn, elo, ehi, mlo, mhi))
+            table.append(f"| {label(p)} | {k} | {ek}/{en} = {100 * ek / en:.1f} % [{100 * elo:.1f}, {100 * ehi:.1f}] | "
+                         f"{mk}/{mn} = {100 * mk / mn:.1f} % [{100 * mlo:.1f}, {100 * mhi:.1f}] |")
+        calibration[label(p)] = points
+    if table:
+        calibration_png = stem + "_calibration.png"
+        plot_calibration(calibration, calibration_png)
+        figures.append(calibration_png)
+        inside = sum(1 for pts in calibration.values() for q in pts if q[4] <= q[0] <= q[5])
+        total = sum(len(pts) for pts in calibration.values())
+        lines += ["", "## Predicted vs measured robustness", "",
+                  "Each solved plan carries a robustness estimate: at planning time it was executed under held-out "
+                  "draws of the evaluation distribution (a stream of its own, never the planning particles nor "
+                  "these replays' draws). Here it is set against the replays above, plan by plan "
+                  f"({inside} of {total} estimates lie within the measured rate's Wilson interval).", "",
+                  f"![calibration]({rel(calibration_png)})", "",
+                  "| method | trajectory | predicted (Wilson 95 %) | measured (Wilson 95 %) |", "|---|---|---|---|"]
+        lines += table
 
     curve_png = stem + f"_success_{args.parameter}.png"
     plot_curves(read_curves(args.curve), curve_png, args.parameter,

@@ -1,6 +1,7 @@
 # rcap statistics: Fisher's exact test, binomial intervals, binned success curves, reports.
 add_library(rcap_stats
   binning.cc
+  bootstrap.cc
   fisher.cc
   gate.cc
   report.cc

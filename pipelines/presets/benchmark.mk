@@ -4,10 +4,9 @@
 # A few minutes on 2 cores. The gate's baseline is data/baselines/benchmark_peg.csv.
 SCENARIO := peg
 TRAJECTORIES := 6
-PARTICLES := 3
+PARTICLES := 5
 TIME_BUDGET_S := 0
 MAX_ITERATIONS := 3000
-MBEST_DRAW_SCALE := log-uniform
 EXECUTIONS := 300
 VARY := friction
 BINS := 16

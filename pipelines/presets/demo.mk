@@ -1,20 +1,20 @@
-# Demo scale (make demo): PEG, three methods, a report in a few minutes on 2 cores.
-# MB-EST draws its planning particles log-uniformly: uniform draws on [1/16, 4] make most particles
-# high-friction, and those rarely solve on PEG's sharp rim (docs/PLANNING.md).
+# Demo scale (make demo): PEG, three methods, a report in about ten minutes on 2 cores. Iteration
+# budgets, not wall time, so the numbers are the same on every machine whatever its load. B-EST and
+# MB-EST plan with the same N and the scenario's validation, augmentation and shortening; MB-EST's
+# particles and validation draws also cover friction (log-uniform, peg.ini's [belief]).
 SCENARIO := peg
 TRAJECTORIES := 4
-PARTICLES := 3
-TIME_BUDGET_S := 30
-MAX_ITERATIONS := 0
-MBEST_DRAW_SCALE := log-uniform
+PARTICLES := 5
+TIME_BUDGET_S := 0
+MAX_ITERATIONS := 3000
 EXECUTIONS := 200
 VARY := friction
 BINS := 12
 BOOTSTRAP := 500
 SEED := 1
-# Fig. 8 ablation: MB-EST with 1 and 5 particles next to the main N = 3 (2 plans each).
-ABLATION_PARTICLES := 1 5
+# Fig. 8 ablation: MB-EST with 1 and 3 particles next to the main N = 5 (2 plans each).
+ABLATION_PARTICLES := 1 3
 ABLATION_TRAJECTORIES := 2
-# Table I: the four named PEG materials, 8 executions per plan and material.
+# Table I: the four named PEG materials, 16 executions per plan and material.
 CONDITIONS := data/conditions/peg_materials.csv
-CONDITION_EXECUTIONS := 8
+CONDITION_EXECUTIONS := 16

@@ -1,10 +1,10 @@
-# Paper scale: 50 plans per method, 4000 replays each (the paper's Section VI). Hours on 2 cores.
+# Paper scale: 50 plans per method, 4000 replays each (the paper's Section VI). Hours on 2 cores;
+# iteration budgets, so the study is the same on every machine.
 SCENARIO := peg
 TRAJECTORIES := 50
 PARTICLES := 10
-TIME_BUDGET_S := 300
-MAX_ITERATIONS := 0
-MBEST_DRAW_SCALE := uniform
+TIME_BUDGET_S := 0
+MAX_ITERATIONS := 10000
 EXECUTIONS := 4000
 VARY := friction
 BINS := 200

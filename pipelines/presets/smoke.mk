@@ -1,10 +1,12 @@
-# Smoke scale: a minute, for CI.
+# Smoke scale: about a minute, for CI. Smaller validation, estimate and shortening than the
+# scenario's, so every method solves and replays within deterministic iteration budgets.
 SCENARIO := peg
 TRAJECTORIES := 2
 PARTICLES := 3
 TIME_BUDGET_S := 0
-MAX_ITERATIONS := 800
-MBEST_DRAW_SCALE := log-uniform
+MAX_ITERATIONS := 2500
+ROUNDS := 1
+PLAN_FLAGS := --validation 8 --estimate 20 --shorten 8
 EXECUTIONS := 40
 VARY := friction
 BINS := 8

@@ -152,10 +152,11 @@ int main(int argc, char** argv) {
           line += rcap::cli::Format(" (searched %.1f s; %d of %d shortenings kept)", p.metrics.shorten.duration_before_s,
                                     p.metrics.shorten.accepted, p.metrics.shorten.checks);
         }
-        if (!p.metrics.validation.empty()) {
-          const rcap::ValidationRecord& v = p.metrics.validation.back();
-          line += rcap::cli::Format("; validation %d/%d after %zu round(s), %lld particles added", v.successes, v.trials,
-                                    p.metrics.validation.size(), static_cast<long long>(p.metrics.particles_added));
+        if (p.metrics.solution_validation >= 0) {
+          const rcap::ValidationRecord& v = p.metrics.validation[p.metrics.solution_validation];
+          line += rcap::cli::Format("; validation %d/%d (candidate %d of %zu, %lld particles added)", v.successes,
+                                    v.trials, p.metrics.solution_validation + 1, p.metrics.validation.size(),
+                                    static_cast<long long>(p.metrics.particles_added));
         }
         if (p.estimate.trials > 0) {
           line += rcap::cli::Format("; robustness estimate %d/%d = %.1f %% (Wilson 95 %% [%.1f, %.1f] %%)",

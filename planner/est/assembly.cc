@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
@@ -71,13 +72,16 @@ std::uint64_t ShortenStream(std::uint64_t k) { return 0x7368720000000000ULL | k;
 
 PlanReplayer::PlanReplayer(const Scenario& s, int threads) : scenario_(s), propagator_(s, threads) {}
 
-std::vector<Failure> PlanReplayer::Replay(const Reference& plan, const std::vector<ModelParams>& params) {
+std::vector<Failure> PlanReplayer::Replay(const Reference& plan, const std::vector<ModelParams>& params,
+                                          std::vector<double>* goal_distances_m) {
   const Reference executed = WithHold(plan, scenario_.config().goal.settle_time_s);
   const std::vector<PropagationResult> results = propagator_.Propagate(MakeParticles(scenario_, params), executed);
   std::vector<Failure> out;
+  if (goal_distances_m) goal_distances_m->clear();
   for (const PropagationResult& r : results) {
     steps_ += r.steps;
     out.push_back(Assess(r, scenario_.config().validity, scenario_.config().goal));
+    if (goal_distances_m) goal_distances_m->push_back(r.goal_distance_m);
   }
   return out;
 }
@@ -100,23 +104,26 @@ std::vector<ModelParams> HeldOutValidator::Set(int round) const {
   return out;
 }
 
-PlanValidator::Result HeldOutValidator::Validate(const Reference& plan, int round, int max_failures) {
+PlanValidator::Result HeldOutValidator::Validate(const Reference& plan, int round) {
   const std::vector<ModelParams> set = Set(round);
+  std::vector<double> distance;
+  const std::vector<Failure> verdicts = replayer_.Replay(plan, set, &distance);
   Result r;
-  const int batch = 2 * std::max(1, replayer_.threads());
-  for (int begin = 0; begin < size_; begin += batch) {
-    const std::vector<ModelParams> part(set.begin() + begin, set.begin() + std::min(size_, begin + batch));
-    const std::vector<Failure> verdicts = replayer_.Replay(plan, part);
-    for (std::size_t i = 0; i < part.size(); ++i) {
-      ++r.trials;
-      if (verdicts[i] == Failure::kNone) {
-        ++r.successes;
-      } else {
-        r.counterexamples.push_back(part[i]);
-      }
+  r.trials = size_;
+  std::vector<std::size_t> failed;
+  for (std::size_t i = 0; i < set.size(); ++i) {
+    if (verdicts[i] == Failure::kNone) {
+      ++r.successes;
+    } else {
+      failed.push_back(i);
     }
-    if (static_cast<int>(r.counterexamples.size()) > max_failures) break;
   }
+  // Nearest first: not inserted, by final distance; then validity failures.
+  auto rank = [&](std::size_t i) {
+    return verdicts[i] == Failure::kNotInserted ? distance[i] : std::numeric_limits<double>::infinity();
+  };
+  std::stable_sort(failed.begin(), failed.end(), [&](std::size_t a, std::size_t b) { return rank(a) < rank(b); });
+  for (std::size_t i : failed) r.counterexamples.push_back(set[i]);
   return r;
 }
 

@@ -60,8 +60,10 @@ std::uint64_t ShortenStream(std::uint64_t k);
 class PlanReplayer {
  public:
   PlanReplayer(const Scenario& s, int threads);
-  /// The verdict of executing `plan` (WithHold of the scenario's settle time) for each of `params`.
-  std::vector<Failure> Replay(const Reference& plan, const std::vector<ModelParams>& params);
+  /// The verdict of executing `plan` (WithHold of the scenario's settle time) for each of `params`;
+  /// with `goal_distances_m`, also each execution's final dist(q).
+  std::vector<Failure> Replay(const Reference& plan, const std::vector<ModelParams>& params,
+                              std::vector<double>* goal_distances_m = nullptr);
   std::int64_t simulated_steps() const { return steps_; }
   int threads() const { return propagator_.threads(); }
 
@@ -73,12 +75,13 @@ class PlanReplayer {
 
 /// The validation sets of trajectory k: round r's set is draws 0..size-1 of the method's belief
 /// distribution (its uncertainty and scale, planning intervals) keyed (seed, ValidationStream(k, r)).
-/// Replays run in batches of 2 x threads and stop once more than max_failures particles failed.
+/// Counterexamples come nearest first: the failing particles that ended closest to the goal (those
+/// that broke a validity bound last), ties in draw order.
 class HeldOutValidator final : public PlanValidator {
  public:
   HeldOutValidator(const Scenario& s, const PlanRequest& resolved, std::uint64_t k, int threads);
   int size() const override { return size_; }
-  Result Validate(const Reference& plan, int round, int max_failures) override;
+  Result Validate(const Reference& plan, int round) override;
   /// Round r's parameter vectors (for tests and tools).
   std::vector<ModelParams> Set(int round) const;
 

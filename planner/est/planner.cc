@@ -306,6 +306,7 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
     std::vector<PropagationResult> final_results;
     double goal_fraction = 0.0;
     int particles = 0;
+    int validation = -1;
   } kept;
   // A candidate goal node: confirm it by the settle hold, then validate it. True when it is the
   // solution; otherwise the search goes on (after augmenting the belief when validation failed).
@@ -334,7 +335,7 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
     if (validator_) {
       const int size = validator_->size();
       const int needed = static_cast<int>(std::ceil(config_.validation_bar * size - 1e-9));
-      const PlanValidator::Result v = validator_->Validate(PlanReference(confirmed), round, size - needed);
+      const PlanValidator::Result v = validator_->Validate(PlanReference(confirmed), round);
       ValidationRecord rec{m.iterations, round, static_cast<int>(nodes_[0].particles.size()), v.successes, v.trials,
                            v.successes >= needed};
       m.validation.push_back(rec);
@@ -344,7 +345,7 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
           PlannerResult plan;
           ExtractPlan(confirmed, &plan);
           kept = Candidate{rate, plan.controls, plan.reference, node_results(confirmed), nodes_[confirmed].goal_fraction,
-                           static_cast<int>(nodes_[0].particles.size())};
+                           static_cast<int>(nodes_[0].particles.size()), static_cast<int>(m.validation.size()) - 1};
         }
         if (confirmed != child) nodes_.pop_back();
         std::vector<ModelParams> add(v.counterexamples.begin(),
@@ -372,6 +373,7 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
       }
     }
     result.final_results = node_results(confirmed);
+    m.solution_validation = static_cast<int>(m.validation.size()) - 1;
     solution = confirmed;
     return true;
   };
@@ -427,6 +429,7 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
     result.final_results = kept.final_results;
     result.plan_particles = kept.particles;
     m.goal_fraction = kept.goal_fraction;
+    m.solution_validation = kept.validation;
     m.nodes = static_cast<std::int64_t>(nodes_.size());
     m.grid_cells = static_cast<std::int64_t>(grid_->cells());
     m.wall_time_s = elapsed();

@@ -94,16 +94,15 @@ class PlanValidator {
   struct Result {
     int successes = 0;
     int trials = 0;
-    /// The failing particles' parameters, in draw order (candidates to join the belief).
+    /// The failing particles' parameters, the most useful first (candidates to join the belief).
     std::vector<ModelParams> counterexamples;
   };
   virtual ~PlanValidator() = default;
   /// The size of each validation set.
   virtual int size() const = 0;
-  /// Replays `plan` (the whole reference from the shared initial state b0) on validation set
-  /// `round` (each round its own held-out draws). May stop early once more than `max_failures`
-  /// particles failed (then trials < the set's size).
-  virtual Result Validate(const Reference& plan, int round, int max_failures) = 0;
+  /// Replays `plan` (the whole reference from the shared initial state b0) on every particle of
+  /// validation set `round` (each round its own held-out draws).
+  virtual Result Validate(const Reference& plan, int round) = 0;
 };
 
 /// Where the tree is sparse: a coarse grid over the particles' mean tip position. Selection picks

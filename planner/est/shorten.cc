@@ -169,26 +169,53 @@ ShortenStats ShortenPlan(const Scenario& s, const std::vector<ModelParams>& beli
     return true;
   };
 
-  // Shortcuts: control i goes straight to the target of a later control j (the settle hold stays).
+  // The fastest a segment may go: the tip-speed bound (MakeSegment keeps the joint limits).
+  auto fastest = [&](const std::vector<Control>& c, int k) {
+    return std::max(s.model().opt.timestep, tip_distance(from_q(c, k), c[k].q_target_rad) / vmax);
+  };
+  // 1. Every segment at once at the tip-speed bound (the settle hold keeps its duration).
+  {
+    std::vector<Control> candidate = *controls;
+    bool faster = false;
+    for (int k = 0; k + 1 < static_cast<int>(candidate.size()); ++k) {
+      const double d = fastest(candidate, k);
+      if (candidate[k].duration_s > d * 1.05) {
+        candidate[k].duration_s = d;
+        faster = true;
+      }
+    }
+    if (faster) attempt(candidate, 0);
+  }
+  // 2. Shortcuts: control i goes straight to the target of a later control j (the settle hold stays):
+  // for each i, a binary search for the longest span that holds.
+  auto shortcut = [&](int i, int span) {
+    const int j = i + span;
+    std::vector<Control> candidate(controls->begin(), controls->begin() + i);
+    Control merged = (*controls)[j];
+    merged.duration_s = std::max(merged.duration_s, tip_distance(from_q(*controls, i), merged.q_target_rad) / vmax);
+    candidate.push_back(merged);
+    candidate.insert(candidate.end(), controls->begin() + j + 1, controls->end());
+    return candidate;
+  };
   for (int i = 0; stats.checks < max_checks && i + 1 < static_cast<int>(controls->size()) - 1; ++i) {
-    const int last = static_cast<int>(controls->size()) - 2;  // the last non-settle control
-    for (int span = last - i; span >= 1 && stats.checks < max_checks; span /= 2) {
-      const int j = i + span;
-      std::vector<Control> candidate(controls->begin(), controls->begin() + i);
-      Control merged = (*controls)[j];
-      merged.duration_s = std::max(merged.duration_s, tip_distance(from_q(*controls, i), merged.q_target_rad) / vmax);
-      candidate.push_back(merged);
-      candidate.insert(candidate.end(), controls->begin() + j + 1, controls->end());
-      if (attempt(candidate, i)) break;
+    int lo = 0, hi = static_cast<int>(controls->size()) - 2 - i;  // span lo holds (no change); hi is the most
+    while (lo < hi && stats.checks < max_checks) {
+      const int mid = (lo + hi + 1) / 2;
+      if (attempt(shortcut(i, mid), i)) {
+        // The plan changed: the span now ends at its control i; longer spans are tried on the new plan.
+        hi -= mid;
+        lo = 0;
+      } else {
+        hi = mid - 1;
+      }
     }
   }
-  // Faster segments: each at the tip-speed bound (MakeSegment keeps the joint limits).
+  // 3. Each segment on its own at the tip-speed bound.
   for (int k = 0; stats.checks < max_checks && k + 1 < static_cast<int>(controls->size()); ++k) {
-    const double fastest =
-        std::max(s.model().opt.timestep, tip_distance(from_q(*controls, k), (*controls)[k].q_target_rad) / vmax);
-    if (!((*controls)[k].duration_s > fastest * 1.05)) continue;
+    const double d = fastest(*controls, k);
+    if (!((*controls)[k].duration_s > d * 1.05)) continue;
     std::vector<Control> candidate = *controls;
-    candidate[k].duration_s = fastest;
+    candidate[k].duration_s = d;
     attempt(candidate, k);
   }
   stats.duration_after_s = Duration(s, *controls);

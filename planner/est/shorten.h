@@ -25,9 +25,10 @@ struct ShortenStats {
 Reference ControlsReference(const Scenario& s, const std::vector<Control>& controls);
 
 /// Shortens a solved plan (`controls`, the last one the settle hold, which is kept) in place.
-/// Candidates, in order: shortcuts that join the start of control i directly to the target of a
-/// later control j (the farthest j first, then halving the span), for i = 0, 1, ...; then each
-/// segment sped up to the scenario's tip-speed bound (sampler.max_tip_speed_m_per_s). A candidate
+/// Candidates, in order: every segment at once sped up to the scenario's tip-speed bound
+/// (sampler.max_tip_speed_m_per_s); shortcuts that join the start of control i directly to the target
+/// of a later control j, for i = 0, 1, ..., each a binary search for the longest span that holds; then
+/// each segment sped up on its own. A candidate
 /// is executed (with the settle hold, rcap::Assess) for the belief's particles and the check set,
 /// from the state before its first changed segment; it is kept when neither set has more failures
 /// than the current plan, and the pass stops after `max_checks` candidates. Deterministic for any

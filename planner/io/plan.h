@@ -93,6 +93,8 @@ struct PlannerMetrics {
   std::vector<ProgressRecord> progress;
   /// Every validated candidate, in order (empty without validation).
   std::vector<ValidationRecord> validation;
+  /// The validation of the plan returned (index into `validation`; -1: none).
+  int solution_validation = -1;
   std::int64_t particles_added = 0;  ///< counterexamples that joined the belief
   std::int64_t nodes_pruned = 0;     ///< nodes invalid for an added particle (with their subtrees)
   ShortenRecord shorten;

@@ -141,6 +141,7 @@ void WritePlanFile(const std::string& path, const PlanFileHeader& h, const std::
       for (int r = 1; r < static_cast<int>(Rejection::kCount); ++r) g.SetAttr(kRejectionColumns[r], p.metrics.rejected[r]);
       g.SetAttr("duration_s", p.reference.duration_s());
       g.SetAttr("particles_added", p.metrics.particles_added);
+      g.SetAttr("solution_validation", static_cast<std::int64_t>(p.metrics.solution_validation));
       g.SetAttr("nodes_pruned", p.metrics.nodes_pruned);
       g.SetAttr("estimate_successes", static_cast<std::int64_t>(p.estimate.successes));
       g.SetAttr("estimate_trials", static_cast<std::int64_t>(p.estimate.trials));
@@ -316,18 +317,21 @@ PlanFile ReadPlanFile(const std::string& path) {
     for (int r = 1; r < static_cast<int>(Rejection::kCount); ++r) p.metrics.rejected[r] = g.IntAttr(kRejectionColumns[r]);
     if (version >= 2) {
       p.metrics.particles_added = g.IntAttr("particles_added");
+      p.metrics.solution_validation = g.HasAttr("solution_validation") ? static_cast<int>(g.IntAttr("solution_validation")) : -1;
       p.metrics.nodes_pruned = g.IntAttr("nodes_pruned");
       p.estimate.successes = static_cast<int>(g.IntAttr("estimate_successes"));
       p.estimate.trials = static_cast<int>(g.IntAttr("estimate_trials"));
       p.estimate.lower = g.DoubleAttr("estimate_lower");
       p.estimate.upper = g.DoubleAttr("estimate_upper");
       ShortenRecord& sr = p.metrics.shorten;
-      sr.checks = static_cast<int>(g.IntAttr("shorten_checks"));
-      sr.accepted = static_cast<int>(g.IntAttr("shorten_accepted"));
-      sr.duration_before_s = g.DoubleAttr("shorten_duration_before_s");
-      sr.check_trials = static_cast<int>(g.IntAttr("shorten_check_trials"));
-      sr.check_successes_before = static_cast<int>(g.IntAttr("shorten_check_successes_before"));
-      sr.check_successes_after = static_cast<int>(g.IntAttr("shorten_check_successes_after"));
+      if (g.HasAttr("shorten_checks")) {
+        sr.checks = static_cast<int>(g.IntAttr("shorten_checks"));
+        sr.accepted = static_cast<int>(g.IntAttr("shorten_accepted"));
+        sr.duration_before_s = g.DoubleAttr("shorten_duration_before_s");
+        sr.check_trials = static_cast<int>(g.IntAttr("shorten_check_trials"));
+        sr.check_successes_before = static_cast<int>(g.IntAttr("shorten_check_successes_before"));
+        sr.check_successes_after = static_cast<int>(g.IntAttr("shorten_check_successes_after"));
+      }
       const h5::Node vg = g.OpenGroup("validation");
       const std::vector<std::int64_t> it = vg.ReadInts("iteration"), round = vg.ReadInts("round"),
                                       particles = vg.ReadInts("particles"), succ = vg.ReadInts("successes"),

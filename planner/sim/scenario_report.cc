@@ -1,5 +1,7 @@
 #include "planner/sim/scenario_report.h"
 
+#include <cmath>
+
 #include <cstdio>
 #include <sstream>
 
@@ -65,6 +67,27 @@ std::string DescribeScenario(const Scenario& s) {
       << "  " << Range("friction", "", c.friction) << "\n";
   if (c.stiffness_Nm_per_rad) out << "  " << Range("stiffness", " Nm/rad", *c.stiffness_Nm_per_rad) << "\n";
   if (c.damping_Nms_per_rad) out << "  " << Range("damping", " Nms/rad", *c.damping_Nms_per_rad) << "\n";
+  double total = 0.0;
+  for (const MoveConfig& mv : c.sampler.moves) total += mv.weight;
+  out << "  moves      ";
+  for (const MoveConfig& mv : c.sampler.moves) {
+    out << " " << mv.name << " (" << MoveTypeName(mv.type) << ") " << std::round(1000.0 * mv.weight / total) / 10.0 << " %";
+    if (&mv != &c.sampler.moves.back()) out << ",";
+  }
+  out << "\n  belief      design " << DesignName(c.belief.design) << ", scale " << DrawScaleName(c.belief.scale) << "\n";
+  const ValidationConfig& v = c.validation;
+  if (v.particles > 0) {
+    out << "  validation  " << v.particles << " particles, bar " << v.bar << ", " << v.rounds << " rounds adding "
+        << v.add << "\n";
+  } else {
+    out << "  validation  off\n";
+  }
+  out << "  estimate    " << (v.estimate_particles > 0 ? std::to_string(v.estimate_particles) + " held-out executions" : "off")
+      << "\n  shorten     "
+      << (c.shorten.checks > 0 ? std::to_string(c.shorten.checks) + " checks, " + std::to_string(c.shorten.particles) +
+                                     " check particles"
+                               : "off")
+      << "\n";
   return out.str();
 }
 

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 #include "planner/io/outcome_file.h"
 #include "planner/base/cli.h"
 #include "planner/base/atomic_file.h"
+#include "stats/bootstrap.h"
 #include "stats/condition_table.h"
 #include "stats/fisher.h"
 #include "stats/gate.h"
@@ -34,6 +36,9 @@ constexpr const char* kUsage =
     "  rcap-stats gate --baseline B.h5|B.csv... --current C.h5... [--alpha 0.05] [--write-counts NEW.csv]\n"
     "                            regression gate: exit 4 if any (scenario, method) success rate dropped\n"
     "                            significantly (one-sided Fisher) or is missing from the current run\n"
+    "  rcap-stats difference [--bootstrap 2000] [--seed 1] [--format text|csv] A.h5 B.h5\n"
+    "                            pooled success rate of A minus B (outcomes files) with a 95 %% interval\n"
+    "                            from a bootstrap that resamples whole plans\n"
     "  rcap-stats --help         this help\n";
 
 int Usage(const std::string& problem) {
@@ -288,6 +293,52 @@ int Gate(int argc, char** argv) {
   return result.regressed() ? kExitRegression : rcap::cli::kExitOk;
 }
 
+// rcap-stats difference: the pooled rate difference of two outcomes files, plan-bootstrap interval.
+int Difference(int argc, char** argv) {
+  namespace po = boost::program_options;
+  int bootstrap = 0;
+  std::uint64_t seed = 0;
+  std::string format;
+  std::vector<std::string> inputs;
+  po::options_description desc("Usage: rcap-stats difference [options] A.h5 B.h5\nOptions");
+  desc.add_options()("help,h", "show this help")("bootstrap", po::value(&bootstrap)->default_value(2000),
+                                                "resamples of whole plans")(
+      "seed", po::value(&seed)->default_value(1), "seed of the bootstrap stream")(
+      "format", po::value(&format)->default_value("text"), "text | csv")("outcomes", po::value(&inputs)->required(), "");
+  po::variables_map vm;
+  if (!rcap::cli::ParseCommandLine(argc, argv, desc, &vm, "outcomes")) return rcap::cli::kExitOk;
+  if (inputs.size() != 2) throw po::error("difference takes two outcomes files, got " + std::to_string(inputs.size()));
+  if (bootstrap < 1 || bootstrap > 10000000) throw po::error("--bootstrap must be in [1, 1e7]");
+  if (format != "text" && format != "csv") throw po::error("--format must be text or csv");
+  std::vector<std::vector<rcap::PlanCount>> sets;
+  std::vector<std::string> labels;
+  for (const std::string& path : inputs) {
+    const rcap::OutcomeTable t = rcap::ReadOutcomeFile(path);
+    std::map<std::int64_t, rcap::PlanCount> per_plan;
+    for (const rcap::ExecutionOutcome& o : t.rows) {
+      per_plan[o.plan].successes += o.success;
+      per_plan[o.plan].trials += 1;
+    }
+    if (per_plan.empty()) throw std::runtime_error(path + ": no executions");
+    std::vector<rcap::PlanCount> plans;
+    for (const auto& [plan, count] : per_plan) plans.push_back(count);
+    sets.push_back(plans);
+    labels.push_back(LabelOf(t));
+  }
+  const rcap::RateDifference d = rcap::BootstrapRateDifference(sets[0], sets[1], bootstrap, rcap::CounterRng(seed, 0x64696666));
+  if (format == "csv") {
+    std::printf("a,b,plans_a,plans_b,difference,lower,upper,resamples\n%s,%s,%zu,%zu,%.17g,%.17g,%.17g,%d\n",
+                labels[0].c_str(), labels[1].c_str(), sets[0].size(), sets[1].size(), d.difference, d.lower, d.upper,
+                d.resamples);
+  } else {
+    std::printf("%s - %s: %+.2f percentage points, 95 %% plan-bootstrap interval [%+.2f, %+.2f] (%zu vs %zu plans, "
+                "%d resamples)\n",
+                labels[0].c_str(), labels[1].c_str(), 100 * d.difference, 100 * d.lower, 100 * d.upper, sets[0].size(),
+                sets[1].size(), d.resamples);
+  }
+  return rcap::cli::kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -300,6 +351,7 @@ int main(int argc, char** argv) {
     }
     const std::string& command = args[0];
     if (command == "curve") return Curve(argc - 1, argv + 1);
+    if (command == "difference") return Difference(argc - 1, argv + 1);
     if (command == "gate") return Gate(argc - 1, argv + 1);
     if (command == "heatmap") return Heatmap(argc - 1, argv + 1);
     if (command == "table") return Table(argc - 1, argv + 1);

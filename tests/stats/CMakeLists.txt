@@ -2,6 +2,7 @@
 rcap_test_suite(rcap_stats_tests LIBS rcap_stats Boost::headers EXES rcap-stats SOURCES
   apps/rcap_stats_test.cc
   binning_test.cc
+  bootstrap_test.cc
   condition_table_test.cc
   fisher_test.cc
   gate_test.cc

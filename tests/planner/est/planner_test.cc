@@ -123,9 +123,8 @@ class ToyValidator final : public PlanValidator {
  public:
   explicit ToyValidator(double extra, std::vector<int>* rounds) : extra_(extra), rounds_(rounds) {}
   int size() const override { return 10; }
-  Result Validate(const Reference& plan, int round, int max_failures) override {
+  Result Validate(const Reference& plan, int round) override {
     rounds_->push_back(round);
-    EXPECT_EQ(max_failures, 0) << "bar 1.0 of 10 allows no failure";
     Result r;
     r.trials = 10;
     if (plan.points.back().q[0] >= 1.0 + extra_) {
@@ -172,6 +171,7 @@ TEST(PlannerTest, FailedValidationAddsAParticleThatIsInTheGoalAtTheEnd) {
   EXPECT_TRUE(r.metrics.validation.back().passed);
   EXPECT_EQ(r.metrics.validation.back().particles, 3);
   EXPECT_EQ(r.metrics.validation.back().round, 1);
+  EXPECT_EQ(r.metrics.solution_validation, static_cast<int>(r.metrics.validation.size()) - 1);
   EXPECT_EQ(rounds.front(), 0);
   EXPECT_EQ(rounds.back(), 1) << "each round validates on its own set";
   EXPECT_EQ(r.metrics.particles_added, 1) << "validation_add = 1 of the 4 counterexamples";
@@ -212,6 +212,7 @@ TEST(PlannerTest, BudgetAfterFailedValidationsKeepsTheBestCandidate) {
   ASSERT_GE(r.metrics.validation.size(), 1u);
   EXPECT_FALSE(r.metrics.validation.front().passed);
   EXPECT_EQ(r.plan_particles, 2) << "planned for the two particles it reached the goal with";
+  EXPECT_EQ(r.metrics.solution_validation, 0) << "the first candidate's validation";
   EXPECT_GE(planner->tree().front().particles.size(), 3u) << "a counterexample joined the belief";
   EXPECT_GE(r.reference.points.back().q[0], 1.0) << "the kept plan reaches the original goal";
   EXPECT_EQ(r.final_results.size(), 2u);

@@ -89,18 +89,14 @@ TEST_F(RobustnessTest, EstimateAndValidationCountTheExecutionsThatFail) {
   PlanRequest req = ResolveRequest(scenario_, Request(Method::kMbest, 3, 11, 1));
   req.validation_particles = 16;
   HeldOutValidator validator(scenario_, req, 0, 2);
-  const PlanValidator::Result all = validator.Validate(t.result.reference, 0, 16);
+  const PlanValidator::Result all = validator.Validate(t.result.reference, 0);
   EXPECT_EQ(all.trials, 16);
   EXPECT_EQ(all.successes + static_cast<int>(all.counterexamples.size()), 16);
   ASSERT_FALSE(all.counterexamples.empty());
   for (const ModelParams& p : all.counterexamples) EXPECT_NE(Execute(t.result.reference, p), Failure::kNone);
-  // With at most one failure allowed, replays stop after the batch that saw the second.
-  const PlanValidator::Result early = validator.Validate(t.result.reference, 0, 1);
-  if (all.counterexamples.size() >= 2) {
-    EXPECT_GE(early.counterexamples.size(), 2u);
-    EXPECT_LE(early.trials, all.trials);
-    EXPECT_EQ(early.counterexamples.front().offset_x_m, all.counterexamples.front().offset_x_m);
-  }
+  int validated = 0;
+  for (const ModelParams& p : validator.Set(0)) validated += Execute(t.result.reference, p) == Failure::kNone;
+  EXPECT_EQ(validated, all.successes);
 }
 
 // Shortening a plan with a detour removes it; the belief still reaches the goal and the check set

@@ -60,6 +60,7 @@ StoredPlan SamplePlan(std::uint64_t index, int controls, int points) {
   // Two validations: the first failed and added particles 2 and 3, the second passed.
   p.metrics.validation = {ValidationRecord{40, 0, 2, 31, 40, false}, ValidationRecord{95, 1, 4, 39, 40, true}};
   p.metrics.particles_added = 2;
+  p.metrics.solution_validation = 1;
   p.metrics.nodes_pruned = 5 + static_cast<std::int64_t>(index);
   p.estimate = RobustnessEstimate{93, 100, 0.862, 0.9656};
   return p;
@@ -147,6 +148,7 @@ TEST(PlanFileTest, RoundTripsEveryField) {
       EXPECT_EQ(x.passed, y.passed);
     }
     EXPECT_EQ(a.metrics.particles_added, b.metrics.particles_added);
+    EXPECT_EQ(b.metrics.solution_validation, 1);
     EXPECT_EQ(a.metrics.nodes_pruned, b.metrics.nodes_pruned);
     EXPECT_EQ(a.estimate.successes, b.estimate.successes);
     EXPECT_EQ(a.estimate.trials, b.estimate.trials);
