@@ -14,7 +14,7 @@ namespace po = boost::program_options;
 int main(int argc, char** argv) {
   return rcap::cli::Run("rcap-plan", [&] {
     rcap::InstallMujocoHandlers();
-    std::string scenario_name, method, out, config, scale, design;
+    std::string scenario_name, method, out, config, scale, design, validation_scale;
     int particles = 0, trajectories = 0, threads = 0, validation = 0, rounds = 0, estimate = 0, shorten = 0;
     std::uint64_t seed = 0;
     double time_budget = 0;
@@ -32,6 +32,9 @@ int main(int argc, char** argv) {
         "scenario's belief.scale)")(
         "design", po::value(&design), "how particles are placed in the planning box: random | lhs (default: the "
         "scenario's belief.design)")(
+        "validation-scale", po::value(&validation_scale),
+        "how the validation and shortening check sets spread model parameters: uniform | log-uniform (default: the "
+        "scenario's validation.scale, else the draw scale)")(
         "validation", po::value(&validation),
         "validation particles per candidate plan, 0: none (default: the scenario's validation.particles)")(
         "rounds", po::value(&rounds), "augmentation rounds: failing validation particles join the belief "
@@ -82,8 +85,9 @@ int main(int argc, char** argv) {
     try {
       if (vm.count("draw-scale")) req.scale = rcap::ParseDrawScale(scale);
       if (vm.count("design")) req.design = rcap::ParseDesign(design);
+      if (vm.count("validation-scale")) req.validation_scale = rcap::ParseDrawScale(validation_scale);
     } catch (const std::invalid_argument& e) {
-      throw po::error(std::string(vm.count("design") ? "--design/--draw-scale: " : "--draw-scale: ") + e.what());
+      throw po::error(std::string("--design/--draw-scale/--validation-scale: ") + e.what());
     }
     if (vm.count("validation")) {
       if (validation < 0 || validation > 100000) throw po::error("--validation must be in [0, 100000]");
@@ -114,6 +118,7 @@ int main(int argc, char** argv) {
     h.max_iterations = max_iterations;
     h.draw_scale = rcap::DrawScaleName(*req.scale);
     h.design = rcap::DesignName(*req.design);
+    h.validation_scale = rcap::DrawScaleName(*req.validation_scale);
     h.validation_particles = *req.validation_particles;
     h.validation_rounds = *req.validation_rounds;
     h.estimate_particles = *req.estimate_particles;

@@ -42,6 +42,7 @@ PlanRequest ResolveRequest(const Scenario& s, PlanRequest req) {
   if (req.method == Method::kEst) req.particles = 1;
   if (!req.scale) req.scale = c.belief.scale;
   if (!req.design) req.design = c.belief.design;
+  if (!req.validation_scale) req.validation_scale = c.validation.scale.value_or(*req.scale);
   // EST's belief is the one nominal particle: nothing to validate against or add.
   if (req.method == Method::kEst) req.validation_particles = 0;
   if (!req.validation_particles) req.validation_particles = c.validation.particles;
@@ -89,7 +90,7 @@ std::vector<Failure> PlanReplayer::Replay(const Reference& plan, const std::vect
 HeldOutValidator::HeldOutValidator(const Scenario& s, const PlanRequest& resolved, std::uint64_t k, int threads)
     : scenario_(s),
       uncertainty_(MethodUncertainty(resolved.method)),
-      scale_(resolved.scale.value_or(DrawScale::kUniform)),
+      scale_(resolved.validation_scale.value_or(resolved.scale.value_or(DrawScale::kUniform))),
       seed_(resolved.seed),
       k_(k),
       size_(resolved.validation_particles.value_or(0)),
@@ -430,7 +431,7 @@ PlannedTrajectory PlanTrajectory(const Scenario& s, const PlanRequest& request, 
     if (req.method != Method::kEst) {
       const CounterRng rng(req.seed, ShortenStream(k));
       for (int i = 0; i < s.config().shorten.particles; ++i) {
-        check_set.push_back(PlanningParams(s, MethodUncertainty(req.method), *req.scale, rng, i));
+        check_set.push_back(PlanningParams(s, MethodUncertainty(req.method), *req.validation_scale, rng, i));
       }
     }
     const ShortenStats st = ShortenPlan(s, t.particles, check_set, *req.shorten_checks, req.threads, &t.result.controls);

@@ -31,6 +31,7 @@ struct PlanRequest {
   double time_budget_s = 60.0;      ///< 0: none
   std::int64_t max_iterations = 0;  ///< 0: none
   std::optional<DrawScale> scale;   ///< how MB-EST spreads model parameters in their planning intervals
+  std::optional<DrawScale> validation_scale;  ///< the same for the validation and shortening check sets
   std::optional<Design> design;     ///< how the particles are placed in the planning box
   std::optional<int> validation_particles;  ///< validation set size (0: no validation)
   std::optional<int> validation_rounds;     ///< augmentation rounds (0: validate only)

@@ -65,6 +65,7 @@ void WritePlanFile(const std::string& path, const PlanFileHeader& h, const std::
     f.SetAttr("draw_scale", h.draw_scale);
     f.SetAttr("design", h.design);
     f.SetAttr("validation_particles", h.validation_particles);
+    f.SetAttr("validation_scale", h.validation_scale);
     f.SetAttr("validation_rounds", h.validation_rounds);
     f.SetAttr("estimate_particles", h.estimate_particles);
     f.SetAttr("command_line", h.command_line);
@@ -294,6 +295,7 @@ PlanFile ReadPlanFile(const std::string& path) {
   if (version >= 2) {
     h.design = f.StringAttr("design");
     h.validation_particles = f.IntAttr("validation_particles");
+    if (f.HasAttr("validation_scale")) h.validation_scale = f.StringAttr("validation_scale");
     h.validation_rounds = f.IntAttr("validation_rounds");
     h.estimate_particles = f.IntAttr("estimate_particles");
   }

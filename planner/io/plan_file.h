@@ -30,6 +30,7 @@ struct PlanFileHeader {
   std::string draw_scale;
   std::string design;                    ///< particle design ("random", "lhs"; "" before version 2)
   std::int64_t validation_particles = 0;
+  std::string validation_scale;          ///< "" before version 2
   std::int64_t validation_rounds = 0;
   std::int64_t estimate_particles = 0;
   std::string command_line;

@@ -38,7 +38,7 @@ const char* const kKeys[] = {
     "selection.progress_entry_height_m",
     "belief.design", "belief.scale",
     "shorten.checks", "shorten.particles",
-    "validation.particles", "validation.bar", "validation.rounds", "validation.add", "validation.estimate_particles",
+    "validation.particles", "validation.bar", "validation.rounds", "validation.add", "validation.scale", "validation.estimate_particles",
     "grasp_offset.x_min_m", "grasp_offset.x_max_m", "grasp_offset.y_min_m", "grasp_offset.y_max_m",
     "friction.nominal", "friction.plan_min", "friction.plan_max", "friction.eval_min", "friction.eval_max",
     "stiffness.nominal", "stiffness.plan_min", "stiffness.plan_max", "stiffness.eval_min", "stiffness.eval_max",
@@ -470,6 +470,13 @@ ScenarioConfig LoadScenarioConfig(const std::string& ini_path) {
   v.rounds = ini.Integer("validation.rounds", v.rounds, 0, 255);
   v.add = ini.Integer("validation.add", v.add, 1, 1000);
   v.estimate_particles = ini.Integer("validation.estimate_particles", v.estimate_particles, 0, 1000000);
+  if (ini.Has("validation.scale")) {
+    try {
+      v.scale = ParseDrawScale(ini.String("validation.scale"));
+    } catch (const std::invalid_argument& e) {
+      ini.Fail("validation.scale", e.what());
+    }
+  }
   if (v.rounds > 0 && v.particles == 0) ini.Fail("validation.rounds", "augmentation rounds need validation.particles > 0");
 
   c.shorten.checks = ini.Integer("shorten.checks", c.shorten.checks, 0, 100000);

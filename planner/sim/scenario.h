@@ -154,6 +154,10 @@ struct ValidationConfig {
   int rounds = 0;
   /// Failing validation particles added to the belief per round.
   int add = 3;
+  /// How the validation (and shortening check) sets spread model parameters in their planning
+  /// intervals; unset: as the belief ([belief] scale). A belief may start easy to plan for (uniform)
+  /// and validate against the distribution it must cover (log-uniform).
+  std::optional<DrawScale> scale;
   /// The robustness estimate: the final plan replayed on this many held-out draws of the evaluation
   /// distribution (every uncertain parameter log2-uniform over its evaluation interval); 0: none.
   int estimate_particles = 0;

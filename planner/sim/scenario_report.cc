@@ -77,8 +77,8 @@ std::string DescribeScenario(const Scenario& s) {
   out << "\n  belief      design " << DesignName(c.belief.design) << ", scale " << DrawScaleName(c.belief.scale) << "\n";
   const ValidationConfig& v = c.validation;
   if (v.particles > 0) {
-    out << "  validation  " << v.particles << " particles, bar " << v.bar << ", " << v.rounds << " rounds adding "
-        << v.add << "\n";
+    out << "  validation  " << v.particles << " particles (" << DrawScaleName(v.scale.value_or(c.belief.scale))
+        << "), bar " << v.bar << ", " << v.rounds << " rounds adding " << v.add << "\n";
   } else {
     out << "  validation  off\n";
   }

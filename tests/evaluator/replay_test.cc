@@ -88,6 +88,10 @@ StoredPlan PlanMbest(const Scenario& s) {
   req.time_budget_s = 0;
   req.max_iterations = 2500;
   req.scale = DrawScale::kLogUniform;
+  req.design = Design::kRandom;
+  req.validation_particles = 0;  // the search alone: its own particles' outcomes are what is replayed
+  req.estimate_particles = 0;
+  req.shorten_checks = 0;
   const PlannedTrajectory t = PlanTrajectory(s, req, 0);
   EXPECT_EQ(t.result.status, PlannerStatus::kExactSolution);
   return ToStoredPlan(t);

@@ -29,7 +29,8 @@ class EvaluateCliTest : public testing::MujocoTest {
     const std::string path = Temp("plans_" + name + ".h5");
     fs::remove(path);
     const ShellResult r = Shell(std::string(RCAP_PLAN_EXE) + " --method mbest --particles 3 --seed 8 " +
-                                "--draw-scale log-uniform --time-budget 0 --max-iterations 2500 --out " + path);
+                                "--draw-scale log-uniform --validation 0 --estimate 0 --shorten 0 --time-budget 0 "
+                                "--max-iterations 2500 --out " + path);
     EXPECT_EQ(r.code, 0) << r.output;
     return path;
   }

@@ -15,6 +15,7 @@ namespace {
 using testing::EndTip;
 using testing::SitePosition;
 
+// The search alone (no validation, estimate or shortening: robustness_test.cc tests those).
 PlanRequest EstRequest(std::int64_t iterations) {
   PlanRequest r;
   r.method = Method::kEst;
@@ -22,6 +23,10 @@ PlanRequest EstRequest(std::int64_t iterations) {
   r.seed = 1;
   r.time_budget_s = 0;
   r.max_iterations = iterations;
+  r.design = Design::kRandom;
+  r.validation_particles = 0;
+  r.estimate_particles = 0;
+  r.shorten_checks = 0;
   return r;
 }
 

@@ -15,6 +15,8 @@ class PegPlanningTest : public testing::MujocoTest {
  protected:
   Scenario scenario_ = LoadScenario("peg");
 
+  // The search alone: no validation, estimate or shortening (tested in robustness_test.cc), the
+  // paper's uniform draws unless a test asks for others.
   static PlanRequest Request(Method m, int particles, std::uint64_t seed, std::int64_t iterations) {
     PlanRequest r;
     r.method = m;
@@ -22,6 +24,11 @@ class PegPlanningTest : public testing::MujocoTest {
     r.seed = seed;
     r.time_budget_s = 0;
     r.max_iterations = iterations;
+    r.scale = DrawScale::kUniform;
+    r.design = Design::kRandom;
+    r.validation_particles = 0;
+    r.estimate_particles = 0;
+    r.shorten_checks = 0;
     return r;
   }
 
@@ -100,12 +107,34 @@ TEST_F(PegPlanningTest, MbestSolvesAndReplays) {
   ExpectReplayReproducesThePlanner(t);
 }
 
+// The whole pipeline of a trajectory, Latin-hypercube design, validation, augmentation, shortening
+// and the estimate included, gives the same plan for 1 and 2 threads.
 TEST_F(PegPlanningTest, SameSeedSamePlanForOneAndTwoThreads) {
-  PlanRequest req = Request(Method::kMbest, 4, 21, 150);
+  PlanRequest req = Request(Method::kMbest, 4, 21, 600);
+  req.scale = DrawScale::kLogUniform;
+  req.design = Design::kLatinHypercube;
+  req.validation_particles = 6;
+  req.validation_rounds = 2;
+  req.estimate_particles = 10;
+  req.shorten_checks = 6;
   req.threads = 1;
   const PlannedTrajectory one = PlanTrajectory(scenario_, req, 0);
   req.threads = 2;
   const PlannedTrajectory two = PlanTrajectory(scenario_, req, 0);
+  ASSERT_EQ(one.particles.size(), two.particles.size());
+  for (size_t i = 0; i < one.particles.size(); ++i) {
+    EXPECT_EQ(one.particles[i].offset_x_m, two.particles[i].offset_x_m);
+    EXPECT_EQ(one.particles[i].friction, two.particles[i].friction);
+  }
+  ASSERT_EQ(one.result.metrics.validation.size(), two.result.metrics.validation.size());
+  for (size_t i = 0; i < one.result.metrics.validation.size(); ++i) {
+    EXPECT_EQ(one.result.metrics.validation[i].successes, two.result.metrics.validation[i].successes);
+    EXPECT_EQ(one.result.metrics.validation[i].particles, two.result.metrics.validation[i].particles);
+  }
+  EXPECT_EQ(one.result.metrics.particles_added, two.result.metrics.particles_added);
+  EXPECT_EQ(one.result.metrics.shorten.accepted, two.result.metrics.shorten.accepted);
+  EXPECT_EQ(one.estimate.successes, two.estimate.successes);
+  EXPECT_EQ(one.estimate.trials, two.estimate.trials);
   EXPECT_EQ(one.result.status, two.result.status);
   EXPECT_EQ(one.result.metrics.nodes, two.result.metrics.nodes);
   EXPECT_EQ(one.result.metrics.simulated_steps, two.result.metrics.simulated_steps);

@@ -78,6 +78,7 @@ TEST(PlanFileTest, RoundTripsEveryField) {
   h.draw_scale = "uniform";
   h.design = "lhs";
   h.validation_particles = 40;
+  h.validation_scale = "log-uniform";
   h.validation_rounds = 6;
   h.estimate_particles = 100;
   h.command_line = "rcap-plan --method mbest";
@@ -96,6 +97,7 @@ TEST(PlanFileTest, RoundTripsEveryField) {
   EXPECT_EQ(f.header.config_text, "");
   EXPECT_EQ(f.header.design, "lhs");
   EXPECT_EQ(f.header.validation_particles, 40);
+  EXPECT_EQ(f.header.validation_scale, "log-uniform");
   EXPECT_EQ(f.header.validation_rounds, 6);
   EXPECT_EQ(f.header.estimate_particles, 100);
   ASSERT_EQ(f.plans.size(), 2u);

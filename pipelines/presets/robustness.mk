@@ -1,0 +1,15 @@
+# Robustness study (docs/ROBUSTNESS.md): 10 plans per method with N = 10 for the belief planners,
+# 1000 replays per plan over the whole evaluation range, on a seed drawn at random (never used while
+# tuning). Iteration budgets: the same plans on every machine. About an hour per benchmark on 2 cores.
+SCENARIO ?= peg
+TRAJECTORIES := 10
+PARTICLES := 10
+TIME_BUDGET_S := 0
+MAX_ITERATIONS := 6000
+EXECUTIONS := 1000
+VARY := friction
+BINS := 24
+BOOTSTRAP := 1000
+SEED := 273586428
+CONDITIONS := data/conditions/peg_materials.csv
+CONDITION_EXECUTIONS := 10
