@@ -12,7 +12,7 @@ BENCHMARK_OUT ?= out/benchmark
 BASELINE ?= data/baselines/benchmark_peg.csv
 GATE_ALPHA ?= 0.01
 
-.PHONY: help setup build test asan-test demo smoke bench robustness-benchmark clean
+.PHONY: help setup build test asan-test demo smoke bench robustness-benchmark robustness-gate clean
 
 help:
 	@echo "make demo       set-up, build, small PEG study (plan, evaluate, stats, report); prints where it is"
@@ -23,6 +23,7 @@ help:
 	@echo "make robustness-benchmark"
 	@echo "                the scheduled benchmark: preset 'benchmark', report, regression gate against"
 	@echo "                \$$(BASELINE) (exit 4 on a significant drop; BENCHMARK_OUT, GATE_ALPHA)"
+	@echo "make robustness-gate   the gate alone on the outcomes in \$$(BENCHMARK_OUT)"
 
 setup:
 	@scripts/setup.sh
@@ -53,6 +54,11 @@ bench: build
 # The report is made first, so it exists (e.g. as a CI artifact) whatever the gate decides.
 robustness-benchmark: build
 	@$(MAKE) --no-print-directory -f pipelines/study.mk PRESET=benchmark OUT=$(BENCHMARK_OUT) BIN=$(BUILD)
+	@$(MAKE) --no-print-directory robustness-gate
+
+# The gate alone, on the outcomes already in $(BENCHMARK_OUT): its exit status (4 on a regression)
+# fails the make through the pipe to tee.
+robustness-gate:
 	@set -o pipefail; $(BUILD)/stats/rcap-stats gate --alpha $(GATE_ALPHA) --baseline $(BASELINE) \
 	  --current $(BENCHMARK_OUT)/outcomes_*.h5 --write-counts $(BENCHMARK_OUT)/gate_counts.csv \
 	  | tee $(BENCHMARK_OUT)/gate.txt

@@ -44,6 +44,9 @@ bool GateResult::regressed() const {
 GateResult RegressionGate(const std::vector<GateCount>& baseline, const std::vector<GateCount>& current, double alpha) {
   if (!(alpha > 0.0 && alpha < 1.0)) throw std::invalid_argument("gate: alpha must be in (0, 1)");
   const std::vector<GateCount> base = Pool(baseline), now = Pool(current);
+  bool anything = false;
+  for (const GateCount& b : base) anything = anything || b.count.trials > 0;
+  if (!anything) throw std::invalid_argument("gate: the baseline holds no executions: nothing to check against");
   GateResult result;
   for (const GateCount& b : base) {
     GateRow row;
@@ -53,17 +56,15 @@ GateResult RegressionGate(const std::vector<GateCount>& baseline, const std::vec
     for (const GateCount& c : now) {
       if (c.key == b.key) match = &c;
     }
-    if (!match) {
-      row.missing = row.regressed = true;
+    if (!match || (match->count.trials == 0 && b.count.trials > 0)) {
+      row.missing = row.regressed = true;  // absent, or present without a single execution
     } else {
       row.current = match->count;
-      if (row.current.trials > 0 && row.baseline.trials > 0) {
+      if (row.baseline.trials > 0) {  // a baseline key without executions has nothing to compare
         const FisherExactResult f = FisherExactTest(row.current, row.baseline);  // A = current
         row.p_worse = f.p_less;
         row.log10_p_worse = f.log10_p_less;
         row.regressed = f.p_less < alpha;
-      } else {
-        row.regressed = row.baseline.successes > 0;  // nothing to replay now, successes before
       }
     }
     result.rows.push_back(row);
@@ -129,7 +130,7 @@ std::string FormatGate(const GateResult& result, double alpha) {
   for (const GateRow& r : result.rows) {
     if (!r.regressed) continue;
     out << "REGRESSION " << r.key << ": "
-        << (r.missing ? std::string("missing from the current run")
+        << (r.missing ? std::string("missing from the current run (no executions of this key)")
                       : rate(r.baseline) + " -> " + rate(r.current) + " (one-sided Fisher p = " +
                             FormatProbability(r.p_worse, r.log10_p_worse) + " < alpha " + std::to_string(alpha) + ")")
         << "\n";

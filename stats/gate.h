@@ -18,7 +18,7 @@ struct GateCount {
 struct GateRow {
   std::string key;
   SuccessCount baseline, current;
-  bool missing = false;          ///< in the baseline but not in the current run
+  bool missing = false;          ///< in the baseline but not in the current run, or there with 0 executions
   double p_worse = 1.0;          ///< Fisher one-sided: current worse than baseline
   double log10_p_worse = 0.0;
   bool regressed = false;        ///< missing, or p_worse < alpha
@@ -30,8 +30,9 @@ struct GateResult {
 };
 
 /// Compares each baseline key with the current run's (counts of equal keys are summed first).
-/// A key of the current run absent from the baseline is new and not judged. Throws
-/// std::invalid_argument for alpha outside (0, 1).
+/// A key of the current run absent from the baseline is new and not judged; a baseline key the current
+/// run lacks, or holds with zero executions, is missing and fails. Throws std::invalid_argument for
+/// alpha outside (0, 1) and for a baseline without a single execution (nothing would be checked).
 GateResult RegressionGate(const std::vector<GateCount>& baseline, const std::vector<GateCount>& current,
                           double alpha);
 

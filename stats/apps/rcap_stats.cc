@@ -286,8 +286,15 @@ int Gate(int argc, char** argv) {
       "alpha", po::value(&alpha)->default_value(0.05), "significance level of the one-sided Fisher test");
   po::variables_map vm;
   if (!rcap::cli::ParseCommandLine(argc, argv, desc, &vm)) return rcap::cli::kExitOk;
-  const std::vector<rcap::GateCount> now = GateCounts(current);
-  const rcap::GateResult result = rcap::RegressionGate(GateCounts(baseline), now, alpha);
+  const std::vector<rcap::GateCount> base = GateCounts(baseline), now = GateCounts(current);
+  std::int64_t base_trials = 0;
+  for (const rcap::GateCount& c : base) base_trials += c.count.trials;
+  if (base_trials == 0) {
+    std::string names;
+    for (const std::string& b : baseline) names += (names.empty() ? "" : ", ") + b;
+    throw std::runtime_error("gate: baseline " + names + " holds no executions (a header only?): nothing to check against");
+  }
+  const rcap::GateResult result = rcap::RegressionGate(base, now, alpha);
   if (!write_counts.empty()) rcap::WriteFileAtomically(write_counts, rcap::FormatGateCounts(now));
   std::cout << rcap::FormatGate(result, alpha);
   return result.regressed() ? kExitRegression : rcap::cli::kExitOk;

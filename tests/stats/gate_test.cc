@@ -52,6 +52,20 @@ TEST(GateTest, MissingKeysFailNewKeysAreIgnoredAndCountsPool) {
   EXPECT_NE(FormatGate(r, 0.05).find("REGRESSION gear/best_N5: missing from the current run"), std::string::npos);
 }
 
+TEST(GateTest, ZeroExecutionsAreMissingAndAnEmptyBaselineIsRefused) {
+  const GateResult r = RegressionGate({C("peg/mbest_N5", 40, 50)}, {C("peg/mbest_N5", 0, 0)}, 0.05);
+  ASSERT_EQ(r.rows.size(), 1u);
+  EXPECT_TRUE(r.rows[0].missing);
+  EXPECT_TRUE(r.regressed());
+  const std::string text = FormatGate(r, 0.05);
+  EXPECT_NE(text.find("REGRESSION peg/mbest_N5: missing from the current run (no executions of this key)"),
+            std::string::npos) << text;
+  EXPECT_EQ(text.find("< alpha"), std::string::npos) << text;  // no p-value is claimed for zero executions
+  // A baseline without a single execution would check nothing: refused, not "passed".
+  EXPECT_THROW(RegressionGate({}, {C("peg/est_N1", 3, 10)}, 0.05), std::invalid_argument);
+  EXPECT_THROW(RegressionGate({C("peg/est_N1", 0, 0)}, {C("peg/est_N1", 3, 10)}, 0.05), std::invalid_argument);
+}
+
 TEST(GateTest, CountsCsvRoundTripPoolsByKey) {
   const std::string csv = FormatGateCounts({C("peg/est_N1", 3, 10), C("peg/mbest_N3", 7, 8), C("peg/est_N1", 2, 10)});
   EXPECT_EQ(csv, "# rcap-stats gate counts: pooled successes per (scenario, method)\n"

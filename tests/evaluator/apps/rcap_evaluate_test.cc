@@ -123,6 +123,44 @@ TEST_F(EvaluateCliTest, ResumeAfterAnInterruptionEqualsACleanRun) {
   EXPECT_EQ(from_csv.code, 0) << from_csv.output;
   const ShellResult bad = Shell(std::string(RCAP_STATS_EXE) + " gate --baseline " + clean + " --current " + Temp("missing.h5"));
   EXPECT_EQ(bad.code, 1) << bad.output;
+
+  // A real drop: the same outcomes against a baseline where every execution succeeded exit 4.
+  ASSERT_LT(successes, 23) << "the drop below needs a failed execution";
+  const std::string perfect = Temp("perfect.csv"), other = Temp("other_key.csv"), header = Temp("header_only.csv");
+  std::ofstream(perfect) << "key,successes,trials\npeg/mbest_N3,1000,1000\n";
+  const ShellResult drop = Shell(std::string(RCAP_STATS_EXE) + " gate --baseline " + perfect + " --current " + clean);
+  EXPECT_EQ(drop.code, 4) << drop.output;
+  EXPECT_NE(drop.output.find("REGRESSION peg/mbest_N3: 1000/1000 100.0% -> " + std::to_string(successes) + "/23"),
+            std::string::npos) << drop.output;
+  // A key the current run lacks: exit 4, named as missing (the current file exists and is read).
+  std::ofstream(other) << "key,successes,trials\npeg/mbest_N3,1,23\ngear/best_N5,10,20\n";
+  const ShellResult lacks = Shell(std::string(RCAP_STATS_EXE) + " gate --baseline " + other + " --current " + clean);
+  EXPECT_EQ(lacks.code, 4) << lacks.output;
+  EXPECT_NE(lacks.output.find("REGRESSION gear/best_N5: missing from the current run"), std::string::npos) << lacks.output;
+  EXPECT_EQ(lacks.output.find("REGRESSION peg/mbest_N3"), std::string::npos) << lacks.output;
+  // A baseline with a header only checks nothing: an error naming it, not "passed".
+  std::ofstream(header) << "key,successes,trials\n";
+  const ShellResult empty = Shell(std::string(RCAP_STATS_EXE) + " gate --baseline " + header + " --current " + clean);
+  EXPECT_EQ(empty.code, 1) << empty.output;
+  EXPECT_NE(empty.output.find("baseline " + header + " holds no executions"), std::string::npos) << empty.output;
+  EXPECT_EQ(empty.output.find("passed"), std::string::npos) << empty.output;
+
+  // make robustness-gate (the last step of make robustness-benchmark) carries exit 4 through its pipe
+  // to tee: the make fails, gate.txt names the regression; against the counts it wrote, it passes.
+  const fs::path bench = fs::path(Temp("benchmark"));
+  fs::create_directories(bench);
+  fs::copy_file(clean, bench / "outcomes_mbest.h5", fs::copy_options::overwrite_existing);
+  const std::string build = fs::path(RCAP_STATS_EXE).parent_path().parent_path().string();
+  const std::string make = "make --no-print-directory -C " + std::string(RCAP_SOURCE_DIR) + " robustness-gate BUILD=" +
+                           build + " BENCHMARK_OUT=" + bench.string() + " BASELINE=";
+  const ShellResult gate_fails = Shell(make + perfect);
+  EXPECT_NE(gate_fails.code, 0) << gate_fails.output;
+  std::ifstream gate_txt(bench / "gate.txt");
+  const std::string gate_text((std::istreambuf_iterator<char>(gate_txt)), std::istreambuf_iterator<char>());
+  EXPECT_NE(gate_text.find("REGRESSION peg/mbest_N3"), std::string::npos) << gate_text;
+  const ShellResult gate_passes = Shell(make + counts);
+  EXPECT_EQ(gate_passes.code, 0) << gate_passes.output;
+  EXPECT_NE(gate_passes.output.find("gate: passed"), std::string::npos) << gate_passes.output;
 }
 
 TEST_F(EvaluateCliTest, NamedConditionsGiveATableOneI) {

@@ -187,7 +187,7 @@ const BadCase kBadCases[] = {
     {"move_without_weight", "[move.search]\nweight = 0.15", "[move.search]", "move.search.weight", "missing (required)"},
     {"old_sampler_key", "[move.uniform]", "goal_bias = 0.1\n[move.uniform]", "sampler.goal_bias",
      "now the weight of a [move.NAME] section of type plunge"},
-    {"validation_rounds_without_particles", "particles = 30\nbar", "particles = 0\nbar", "validation.rounds",
+    {"validation_rounds_without_particles", "particles = 30\nscale", "particles = 0\nscale", "validation.rounds",
      "augmentation rounds need validation.particles > 0"},
     {"belief_design_unknown", "design = random", "design = sobol", "belief.design", "particle design must be random or lhs"},
     {"validation_bar_range", "bar = 0.95", "bar = 1.5", "validation.bar", "must be in [0, 1], got 1.5"},
