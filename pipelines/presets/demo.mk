@@ -1,7 +1,9 @@
 # Demo scale (make demo): PEG, three methods, a report in about ten minutes on 2 cores. Iteration
 # budgets, not wall time, so the numbers are the same on every machine whatever its load. B-EST and
 # MB-EST plan with the same N and the scenario's validation, augmentation and shortening; MB-EST's
-# particles and validation draws also cover friction (log-uniform, peg.ini's [belief]).
+# particles and validation draws also cover friction, both log-uniform here (peg.ini's belief is
+# uniform, for N = 10; at N = 5 log-uniform particles solved 4/4 demo plans against 2/4, see
+# docs/ROBUSTNESS.md).
 SCENARIO := peg
 TRAJECTORIES := 4
 PARTICLES := 5
@@ -12,6 +14,7 @@ VARY := friction
 BINS := 12
 BOOTSTRAP := 500
 SEED := 1
+MBEST_DRAW_SCALE := log-uniform
 # Fig. 8 ablation: MB-EST with 1 and 3 particles next to the main N = 5 (2 plans each).
 ABLATION_PARTICLES := 1 3
 ABLATION_TRAJECTORIES := 2

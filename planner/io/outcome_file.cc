@@ -169,8 +169,18 @@ OutcomeWriter::OutcomeWriter(const std::string& path, const OutcomeFileHeader& h
     same(old.settle_time_s == h.settle_time_s, "settle_time_s");
     same(old.total == h.total, "total");
     completed_ = file_->IntAttr("completed");
+    if (completed_ < 0 || completed_ > total_) file_->Fail("cannot resume: attribute 'completed' is out of range");
     outcomes_ = std::make_unique<h5::Node>(file_->OpenGroup("outcomes"));
-    // A block that was being written when the run stopped is cut back to the last complete one.
+    // A block that was being written when the run stopped is cut back to the last complete one; a
+    // column with fewer rows than were completed is damaged and cannot be continued.
+    ForEachColumn([&](const auto& c) {
+      const hsize_t rows = outcomes_->Length(c.name);
+      if (rows < static_cast<hsize_t>(completed_)) {
+        outcomes_->Fail("cannot resume: column '" + std::string(c.name) + "' holds " + std::to_string(rows) +
+                        " rows, fewer than the " + std::to_string(completed_) +
+                        " completed executions (a damaged file: remove it and start over)");
+      }
+    });
     ForEachColumn([&](const auto& c) { outcomes_->Truncate(c.name, completed_); });
     return;
   }

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "planner/est/assembly.h"
+#include "planner/sim/mujoco_handle.h"
 #include "tests/support/peg_fixture.h"
 
 namespace rcap {
@@ -111,6 +112,107 @@ TEST_F(ReplayTest, ReplayReproducesThePlannersOwnOutcomes) {
   const Reference settled = ExecutedReference(plan, 0.5);
   EXPECT_EQ(settled.points.size(), plan.reference.points.size() + 100);
   EXPECT_EQ(settled.points.back().q, plan.reference.points.back().q);
+}
+
+// One execution by hand, without the evaluator: a fresh model with the row's parameters applied,
+// the shared initial state, the plan's reference followed by `hold_steps` copies of its last setpoint
+// (at rest), and the impedance loop stepped directly. What the outcome row records is measured here.
+struct HandReplay {
+  double goal_distance_m = NAN, peak_torque_ratio = 0, max_penetration_m = 0, peak_contact_force_N = 0;
+  double first_goal_time_s = NAN;
+  std::int64_t steps = 0;
+  bool stable = true;
+};
+
+HandReplay ReplayByHand(const Scenario& s, const StoredPlan& plan, const ModelParams& params, int hold_steps) {
+  UniqueMjModel model = CopyModel(s.model());
+  s.ApplyParams(params, model.get());
+  const mjModel& m = *model;
+  UniqueMjData data = MakeData(m);
+  mjData* d = data.get();
+  ImpedanceState ctrl;
+  InitialState(s).Restore(m, d, &ctrl);
+  std::vector<ReferencePoint> points = plan.reference.points;
+  ReferencePoint rest;
+  rest.q = points.back().q;  // qd = qdd = 0: the hold
+  points.insert(points.end(), hold_steps, rest);
+  const double threshold = s.config().goal.threshold_m;
+  HandReplay h;
+  for (const ReferencePoint& point : points) {
+    const double t = d->time;
+    mj_step1(&m, d);
+    h.peak_torque_ratio = std::max(h.peak_torque_ratio, s.controller().Apply(m, d, point, &ctrl));
+    mj_step2(&m, d);
+    ++h.steps;
+    for (int i = 0; i < d->ncon; ++i) {
+      if (d->contact[i].efc_address < 0) continue;
+      h.max_penetration_m = std::max(h.max_penetration_m, -d->contact[i].dist);
+      mjtNum f[6];
+      mj_contactForce(&m, d, i, f);
+      h.peak_contact_force_N = std::max(h.peak_contact_force_N, f[0]);
+    }
+    if (std::isnan(h.first_goal_time_s) && s.GoalDistance(*d) < threshold) h.first_goal_time_s = t;
+    for (int w = 0; w < mjNWARNING; ++w) h.stable = h.stable && d->warning[w].number == 0;
+    if (!h.stable) return h;
+  }
+  mj_kinematics(&m, d);
+  h.goal_distance_m = s.GoalDistance(*d);
+  if (std::isnan(h.first_goal_time_s) && h.goal_distance_m < threshold) h.first_goal_time_s = d->time;
+  return h;
+}
+
+// Whether a hand replay gives exactly the row's measurements.
+bool SameAsRow(const HandReplay& h, const ExecutionOutcome& o) {
+  return h.steps == o.steps && h.goal_distance_m == o.goal_distance_m && h.peak_torque_ratio == o.peak_torque_ratio &&
+         h.max_penetration_m == o.max_penetration_m && h.peak_contact_force_N == o.peak_contact_force_N;
+}
+
+// The evaluator's rows equal executions simulated by hand from the row's own parameters with the
+// settle hold: a recorder that simulated nominal parameters, or dropped the hold, fails here (the
+// negative controls below show that both would change the rows).
+TEST_F(ReplayTest, RecordedExecutionsEqualADirectSimulation) {
+  const StoredPlan plan = PlanMbest(scenario_);
+  EvaluationConfig config;
+  config.executions_per_plan = 6;
+  config.seed = 11;
+  config.settle_time_s = 0.5;
+  config.vary = ParseVary("friction", scenario_);
+  const std::vector<ExecutionOutcome> rows = Evaluator(scenario_, {plan}, config, 2).Run(0, 6);
+  const int hold_steps = 100;  // 0.5 s at 5 ms
+  const ValidityConfig& v = scenario_.config().validity;
+  int differs_nominal = 0, differs_unheld = 0, successes = 0;
+  for (const ExecutionOutcome& o : rows) {
+    const ModelParams drawn = DrawEvaluationParams(scenario_, config.vary, config.seed, o.draw);
+    EXPECT_EQ(o.params.friction, drawn.friction) << o.draw;
+    EXPECT_EQ(o.params.offset_x_m, drawn.offset_x_m) << o.draw;
+    EXPECT_EQ(o.params.offset_y_m, drawn.offset_y_m) << o.draw;
+    const HandReplay h = ReplayByHand(scenario_, plan, o.params, hold_steps);
+    ASSERT_TRUE(h.stable) << o.draw;
+    EXPECT_EQ(o.steps, h.steps) << o.draw;
+    EXPECT_EQ(o.steps, static_cast<std::int64_t>(plan.reference.points.size()) + hold_steps);
+    EXPECT_EQ(o.goal_distance_m, h.goal_distance_m) << o.draw;
+    EXPECT_EQ(o.peak_torque_ratio, h.peak_torque_ratio) << o.draw;
+    EXPECT_EQ(o.max_penetration_m, h.max_penetration_m) << o.draw;
+    EXPECT_EQ(o.peak_contact_force_N, h.peak_contact_force_N) << o.draw;
+    if (std::isnan(h.first_goal_time_s)) {
+      EXPECT_TRUE(std::isnan(o.first_goal_time_s)) << o.draw;
+    } else {
+      EXPECT_EQ(o.first_goal_time_s, h.first_goal_time_s) << o.draw;
+    }
+    const bool ok = h.peak_torque_ratio <= v.torque_ratio_max && h.max_penetration_m <= v.penetration_max_m &&
+                    h.peak_contact_force_N <= v.contact_force_max_N &&
+                    h.goal_distance_m < scenario_.config().goal.threshold_m;
+    EXPECT_EQ(o.success, ok) << o.draw;
+    EXPECT_EQ(o.failure == Failure::kNone, ok) << o.draw;
+    successes += ok;
+    ModelParams nominal = o.params;
+    nominal.friction = scenario_.config().friction.nominal;
+    differs_nominal += !SameAsRow(ReplayByHand(scenario_, plan, nominal, hold_steps), o);
+    differs_unheld += !SameAsRow(ReplayByHand(scenario_, plan, o.params, 0), o);
+  }
+  EXPECT_EQ(differs_nominal, 6) << "the friction draws must matter for this check to mean anything";
+  EXPECT_EQ(differs_unheld, 6) << "the settle hold must matter for this check to mean anything";
+  EXPECT_GT(successes, 0);
 }
 
 TEST_F(ReplayTest, OutcomesDoNotDependOnThreadsOrBlocks) {

@@ -163,6 +163,81 @@ TEST_F(EvaluateCliTest, ResumeAfterAnInterruptionEqualsACleanRun) {
   EXPECT_NE(gate_passes.output.find("gate: passed"), std::string::npos) << gate_passes.output;
 }
 
+// Runs `python_body` with h5py on an interrupted run's .tmp (f: the file, g: its outcomes group), to
+// fake what a kill in the middle of a block, or damage, leaves behind.
+ShellResult EditTmp(const std::string& tmp, const std::string& python_body) {
+  const std::string script = Temp("edit_tmp.py");
+  std::ofstream(script) << "import sys, h5py\nf = h5py.File(sys.argv[1], 'r+')\ng = f['outcomes']\n"
+                        << python_body << "\nf.close()\n";
+  return Shell("/usr/bin/python3 " + script + " " + tmp);
+}
+
+TEST_F(EvaluateCliTest, ResumeSimulatesOnlyTheRemainingExecutionsAndCutsAHalfWrittenBlock) {
+  const std::string plans = Plans("resume_blocks");
+  const std::string clean = Temp("rb_clean.h5");
+  fs::remove(clean);
+  const std::string common = "--plans " + plans + " --vary friction --executions 23 --seed 5 --block 5 ";
+  ShellResult r = Shell(Evaluate(common + "--out " + clean));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const OutcomeTable a = ReadOutcomeFile(clean);
+  auto expect_equal_to_clean = [&](const std::string& path) {
+    const OutcomeTable b = ReadOutcomeFile(path);
+    ASSERT_EQ(b.rows.size(), a.rows.size()) << path;
+    for (size_t i = 0; i < a.rows.size(); ++i) {
+      EXPECT_EQ(a.rows[i].draw, b.rows[i].draw) << path << " row " << i;
+      EXPECT_EQ(a.rows[i].goal_distance_m, b.rows[i].goal_distance_m) << path << " row " << i;
+      EXPECT_EQ(a.rows[i].params.friction, b.rows[i].params.friction) << path << " row " << i;
+      EXPECT_EQ(a.rows[i].steps, b.rows[i].steps) << path << " row " << i;
+      EXPECT_EQ(a.rows[i].failure, b.rows[i].failure) << path << " row " << i;
+    }
+  };
+  EXPECT_NE(r.output.find("rcap-evaluate: 23 executions,"), std::string::npos) << r.output;
+
+  // A plain resume simulates the 11 executions after the 12 that were kept, not all 23.
+  const std::string plain = Temp("rb_plain.h5");
+  fs::remove(plain);
+  fs::remove(plain + ".tmp");
+  ASSERT_EQ(Shell(Evaluate(common + "--stop-after 12 --out " + plain)).code, 0);
+  r = Shell(Evaluate(common + "--resume --out " + plain));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("rcap-evaluate: 11 executions,"), std::string::npos) << r.output;
+  expect_equal_to_clean(plain);
+
+  // Killed while a block was being written: the columns hold rows past 'completed' (some columns
+  // longer than others). The resume cuts them back and continues from the last complete block.
+  const std::string half = Temp("rb_half.h5");
+  fs::remove(half);
+  fs::remove(half + ".tmp");
+  ASSERT_EQ(Shell(Evaluate(common + "--stop-after 10 --out " + half)).code, 0);
+  const ShellResult grow = EditTmp(half + ".tmp",
+                                   "names = list(g.keys())\n"
+                                   "for i, n in enumerate(names):\n"
+                                   "    extra = 3 if i < len(names) // 2 else 1\n"
+                                   "    g[n].resize((g[n].shape[0] + extra,))\n"
+                                   "    g[n][-extra:] = 7\n"
+                                   "print(f.attrs['completed'], g['success'].shape[0])");
+  ASSERT_EQ(grow.code, 0) << grow.output;
+  EXPECT_EQ(grow.output.substr(0, 3), "10 ") << grow.output;  // 10 completed, more rows on disk
+  r = Shell(Evaluate(common + "--resume --out " + half));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("rcap-evaluate: 13 executions,"), std::string::npos) << r.output;
+  expect_equal_to_clean(half);
+
+  // A column shorter than the completed executions is damage, not an interruption: refused, naming
+  // the column, and the .tmp is left as it was.
+  const std::string damaged = Temp("rb_damaged.h5");
+  fs::remove(damaged);
+  fs::remove(damaged + ".tmp");
+  ASSERT_EQ(Shell(Evaluate(common + "--stop-after 10 --out " + damaged)).code, 0);
+  ASSERT_EQ(EditTmp(damaged + ".tmp", "g['goal_distance_m'].resize((7,))").code, 0);
+  r = Shell(Evaluate(common + "--resume --out " + damaged));
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("cannot resume: column 'goal_distance_m' holds 7 rows, fewer than the 10 completed"),
+            std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(damaged + ".tmp"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(damaged));
+}
+
 TEST_F(EvaluateCliTest, NamedConditionsGiveATableOneI) {
   const std::string plans = Plans("conditions");
   const std::string out = Temp("conditions.h5"), table = Temp("table.md"), csv = Temp("table.csv");
