@@ -52,8 +52,9 @@ rcap_test_suite(rcap_planner_tests LIBS rcap_planner SOURCES
   planner/est/robustness_test.cc
 )
 
-rcap_test_suite(rcap_evaluator_tests LIBS rcap_evaluator rcap_planner EXES rcap-plan rcap-evaluate rcap-stats SOURCES
+rcap_test_suite(rcap_evaluator_tests LIBS rcap_evaluator rcap_planner rcap_stats EXES rcap-plan rcap-evaluate rcap-stats SOURCES
   evaluator/replay_test.cc
+  evaluator/robust_planning_test.cc
   evaluator/apps/rcap_evaluate_test.cc
 )
 
