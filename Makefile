@@ -12,7 +12,7 @@ BENCHMARK_OUT ?= out/benchmark
 BASELINE ?= data/baselines/benchmark_peg.csv
 GATE_ALPHA ?= 0.01
 
-.PHONY: help setup build test asan-test demo smoke bench robustness-benchmark robustness-gate clean
+.PHONY: help setup build test asan-test demo smoke bench mutants robustness-benchmark robustness-gate clean
 
 help:
 	@echo "make demo       set-up, build, small PEG study (plan, evaluate, stats, report); prints where it is"
@@ -24,6 +24,7 @@ help:
 	@echo "                the scheduled benchmark: preset 'benchmark', report, regression gate against"
 	@echo "                \$$(BASELINE) (exit 4 on a significant drop; BENCHMARK_OUT, GATE_ALPHA)"
 	@echo "make robustness-gate   the gate alone on the outcomes in \$$(BENCHMARK_OUT)"
+	@echo "make mutants    mutation check: deliberately broken builds that the tests must catch"
 
 setup:
 	@scripts/setup.sh
@@ -50,6 +51,10 @@ smoke: build
 
 bench: build
 	@scripts/bench.sh
+
+# Mutation check (docs/TESTING.md): broken variants built in a scratch copy; every one must be killed.
+mutants: setup
+	@scripts/mutants.sh
 
 # The report is made first, so it exists (e.g. as a CI artifact) whatever the gate decides.
 robustness-benchmark: build

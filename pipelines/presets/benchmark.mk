@@ -12,5 +12,7 @@ VARY := friction
 BINS := 16
 BOOTSTRAP := 500
 SEED := 1
+# N = 5 belief planners: log-uniform MB-EST draws, as in the demo (pipelines/presets/demo.mk).
+MBEST_DRAW_SCALE := log-uniform
 CONDITIONS := data/conditions/peg_materials.csv
 CONDITION_EXECUTIONS := 10

@@ -1,0 +1,133 @@
+#!/usr/bin/env python3
+"""Mutation check (make mutants, docs/TESTING.md): builds deliberately broken variants of rcap in a
+scratch copy of the committed tree, runs the tests meant to catch each, and reports which mutants
+survived. Every mutant must be killed; add one with each feature whose tests claim to guard it.
+
+  scripts/mutants.sh [--work DIR] [--keep] [--only NAME...]
+
+Exit 0: every mutant killed; 3: a mutant survived; 2: a mutant did not apply or did not build
+(the list is out of date with the source); 1: set-up failed.
+"""
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+# name, file, exact text, replacement, build targets, ctest -R regex, what it breaks
+MUTANTS = [
+    ("evaluator-simulates-nominal", "evaluator/replay.cc",
+     "    const PropagationResult r = workers_[thread]->Simulate(Particle{b0, params}, references_[plan]);",
+     "    ModelParams nominal = params;\n    nominal.friction = scenario_.config().friction.nominal;\n"
+     "    const PropagationResult r = workers_[thread]->Simulate(Particle{b0, nominal}, references_[plan]);",
+     ["rcap_evaluator_tests"], r"ReplayTest\.",
+     "records the drawn friction but simulates the nominal one"),
+    ("settle-hold-dropped", "evaluator/replay.cc",
+     "references_.push_back(ExecutedReference(p, config.settle_time_s));",
+     "references_.push_back(ExecutedReference(p, 0.0));",
+     ["rcap_evaluator_tests"], r"ReplayTest\.",
+     "replays without the settle hold"),
+    ("gate-never-fails", "stats/gate.cc",
+     "row.regressed = f.p_less < alpha;", "row.regressed = false;",
+     ["rcap_stats_tests"], r"GateTest\.",
+     "the regression gate passes every drop"),
+    ("fisher-sides-swapped", "stats/fisher.cc",
+     "  r.p_less = std::exp(ln_p(log_less));\n  r.p_greater = std::exp(ln_p(log_greater));",
+     "  r.p_less = std::exp(ln_p(log_greater));\n  r.p_greater = std::exp(ln_p(log_less));",
+     ["rcap_stats_tests"], r"FisherTest\.",
+     "one-sided Fisher answers the other alternative"),
+    ("belief-of-one-particle", "planner/est/assembly.cc",
+     "  return DesignPlanningParams(s, req.particles, req.seed, MethodUncertainty(req.method),\n"
+     "                              req.scale.value_or(DrawScale::kUniform), 2 * k, req.design.value_or(Design::kRandom));",
+     "  return std::vector<ModelParams>(static_cast<std::size_t>(req.particles),\n"
+     "      DesignPlanningParams(s, req.particles, req.seed, MethodUncertainty(req.method),\n"
+     "                           req.scale.value_or(DrawScale::kUniform), 2 * k, req.design.value_or(Design::kRandom))[0]);",
+     ["rcap_evaluator_tests", "rcap_planner_tests"], r"RobustPlanningTest\.|RobustnessTest\.",
+     "belief planners plan for copies of their first particle"),
+    ("grasp-offset-ignored", "planner/sim/scenario.cc",
+     "part_body_pos_[0] + theta.offset_x_m;", "part_body_pos_[0];",
+     ["rcap_sim_tests"], r"PegPhysicsTest\.|ParticlesTest\.|BeliefTest\.",
+     "the grasp offset is never applied to the part"),
+]
+
+
+def run(cmd, cwd, log, env=None):
+    with open(log, "a") as out:
+        out.write("$ " + " ".join(cmd) + "\n")
+        out.flush()
+        return subprocess.call(cmd, cwd=cwd, stdout=out, stderr=subprocess.STDOUT, env=env)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--work", help="scratch directory (default: a new temporary one)")
+    ap.add_argument("--keep", action="store_true", help="keep the scratch directory")
+    ap.add_argument("--only", nargs="+", help="run only these mutants")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
+    args = ap.parse_args()
+    source = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    names = [m[0] for m in MUTANTS]
+    for n in args.only or []:
+        if n not in names:
+            sys.exit(f"mutants: unknown mutant '{n}' (known: {', '.join(names)})")
+    work = args.work or tempfile.mkdtemp(prefix="rcap-mutants-")
+    tree = os.path.join(work, "tree")
+    log = os.path.join(work, "mutants.log")
+    if os.path.exists(tree):
+        shutil.rmtree(tree)
+    # The committed tree (HEAD), so the mutants apply to what the tests were written against.
+    archive = subprocess.run(["git", "-C", source, "archive", "HEAD"], check=True, capture_output=True).stdout
+    os.makedirs(tree)
+    subprocess.run(["tar", "-x", "-C", tree], input=archive, check=True)
+    build = os.path.join(tree, "build", "release")
+    env = dict(os.environ, RCAP_DATA_DIR=os.path.join(tree, "data"), OMP_NUM_THREADS="2")
+    print(f"mutants: scratch tree {tree}, log {log}", file=sys.stderr)
+    if run(["cmake", "--preset", "release"], tree, log) != 0:
+        sys.exit(f"mutants: configure failed (see {log})")
+    targets = sorted({t for m in MUTANTS for t in m[4]})
+    t0 = time.time()
+    if run(["cmake", "--build", build, "-j", str(args.jobs), "--target"] + targets, tree, log) != 0:
+        sys.exit(f"mutants: the unmutated build failed (see {log})")
+    # The unmutated tree must pass every selected test, or a kill means nothing.
+    for m in MUTANTS:
+        if args.only and m[0] not in args.only:
+            continue
+        if run(["ctest", "-R", m[5], "-j", str(args.jobs)], build, log, env) != 0:
+            sys.exit(f"mutants: the unmutated tree fails '{m[5]}' (see {log})")
+    print(f"mutants: baseline built and passing in {time.time() - t0:.0f} s", file=sys.stderr)
+    results = []
+    for name, path, old, new, tgts, regex, what in MUTANTS:
+        if args.only and name not in args.only:
+            continue
+        file = os.path.join(tree, path)
+        original = open(file).read()
+        if original.count(old) != 1:
+            results.append((name, "NOT APPLIED", what))
+            continue
+        open(file, "w").write(original.replace(old, new))
+        t = time.time()
+        if run(["cmake", "--build", build, "-j", str(args.jobs), "--target"] + tgts, tree, log) != 0:
+            verdict = "DID NOT BUILD"
+        else:
+            verdict = "killed" if run(["ctest", "-R", regex, "-j", str(args.jobs)], build, log, env) != 0 else "SURVIVED"
+        open(file, "w").write(original)
+        results.append((name, verdict, what))
+        print(f"mutants: {name}: {verdict} ({time.time() - t:.0f} s)", file=sys.stderr)
+    # Rebuild the restored tree so a kept scratch tree is usable.
+    run(["cmake", "--build", build, "-j", str(args.jobs), "--target"] + targets, tree, log)
+    width = max(len(r[0]) for r in results)
+    for name, verdict, what in results:
+        print(f"{name:<{width}}  {verdict:<13}  {what}")
+    killed = sum(r[1] == "killed" for r in results)
+    print(f"{killed}/{len(results)} mutants killed")
+    if not args.keep and not args.work:
+        shutil.rmtree(work)
+    if any(r[1] in ("NOT APPLIED", "DID NOT BUILD") for r in results):
+        return 2
+    return 0 if killed == len(results) else 3
+
+
+if __name__ == "__main__":
+    sys.exit(main())
