@@ -252,16 +252,29 @@ TEST(PlannerTest, AddedParticlesPruneTheNodesTheyMakeInvalid) {
 
 TEST(PlannerTest, SameStreamSameTreeAndBudgetStops) {
   ToyWorld a, b;
-  const PlannerResult ra = ToyPlanner(&a, 0.0)->Solve(ToyRoot(), RandomStream(7, 3), [](std::int64_t it) { return it >= 50; });
+  auto planner_a = ToyPlanner(&a, 0.0);
+  const PlannerResult ra = planner_a->Solve(ToyRoot(), RandomStream(7, 3), [](std::int64_t it) { return it >= 50; });
   const PlannerResult rb = ToyPlanner(&b, 0.0)->Solve(ToyRoot(), RandomStream(7, 3), [](std::int64_t it) { return it >= 50; });
   EXPECT_EQ(ra.metrics.iterations, rb.metrics.iterations);
   EXPECT_EQ(ra.metrics.nodes, rb.metrics.nodes);
   ASSERT_EQ(ra.controls.size(), rb.controls.size());
   for (size_t i = 0; i < ra.controls.size(); ++i) EXPECT_EQ(ra.controls[i].q_target_rad, rb.controls[i].q_target_rad);
-  if (ra.status == PlannerStatus::kTimeout) {
+  ASSERT_EQ(ra.status, PlannerStatus::kTimeout) << "50 iterations must not reach the toy goal from this stream";
+  {
     EXPECT_EQ(ra.metrics.iterations, 50);
-    // On timeout the plan leads to the best node found.
-    EXPECT_LE(ra.metrics.goal_fraction, 1.0);
+    // On timeout the plan leads to the best node found: the largest goal fraction of the tree, at
+    // the depth of the plan.
+    double best_fraction = -1.0;
+    for (const BeliefNode& n : planner_a->tree()) {
+      if (n.alive) best_fraction = std::max(best_fraction, n.goal_fraction);
+    }
+    EXPECT_EQ(ra.metrics.goal_fraction, best_fraction);
+    bool at_depth = false;
+    for (const BeliefNode& n : planner_a->tree()) {
+      at_depth = at_depth || (n.alive && n.goal_fraction == best_fraction &&
+                              n.depth == static_cast<int>(ra.controls.size()));
+    }
+    EXPECT_TRUE(at_depth) << "no best node at the plan's depth " << ra.controls.size();
   }
 }
 
