@@ -48,8 +48,21 @@ def main(root, build):
         fail(f"baseline file missing: {baseline.group(1) if baseline else '(none)'}")
     with open(os.path.join(root, baseline.group(1))) as f:
         keys = [line.split(",")[0] for line in f if line.strip() and not line.startswith(("#", "key,"))]
-    if sorted(keys) != ["peg/best_N3", "peg/est_N1", "peg/mbest_N3"]:
-        fail(f"baseline keys {keys} do not match the benchmark preset's methods")
+    # The keys the preset's run writes: scenario/method_NX for EST (N = 1) and the belief planners.
+    preset = {}
+    with open(os.path.join(root, "pipelines", "presets", "benchmark.mk")) as f:
+        for line in f:
+            m = re.match(r"^([A-Z_]+)\s*\??:?=\s*(.*?)\s*$", line)
+            if m:
+                preset[m.group(1)] = m.group(2)
+    scenario, particles = preset.get("SCENARIO", "peg"), preset.get("PARTICLES")
+    if not particles:
+        fail("pipelines/presets/benchmark.mk sets no PARTICLES")
+    expected = sorted(f"{scenario}/{m}_N{1 if m == 'est' else particles}"
+                      for m in preset.get("METHODS", "est best mbest").split())
+    if sorted(keys) != expected:
+        fail(f"baseline keys {sorted(keys)} do not match the benchmark preset's {expected}: "
+             "replace the baseline with a run's gate_counts.csv")
     study = subprocess.run(["make", "-n", "-C", root, "-f", "pipelines/study.mk", "PRESET=benchmark",
                             "OUT=/nonexistent/benchmark", f"BIN={build}"], capture_output=True, text=True)
     if study.returncode != 0 or "rcap-stats table" not in study.stdout or "report.py" not in study.stdout:
