@@ -1,6 +1,6 @@
 # Robustness study (docs/ROBUSTNESS.md): 10 plans per method with N = 10 for the belief planners,
 # 1000 replays per plan over the whole evaluation range, on a seed drawn at random (never used while
-# tuning). Iteration budgets: the same plans on every machine. About an hour per benchmark on 2 cores.
+# tuning). Iteration budgets: the same plans on every machine. About 1–2 hours per benchmark on 2 cores (PEG: 1 h 56 min on a shared VM, 2026-12-16).
 SCENARIO ?= peg
 TRAJECTORIES := 10
 PARTICLES := 10
