@@ -6,6 +6,7 @@
 #include "evaluator/replay.h"
 #include "planner/base/intervals.h"
 #include "planner/est/assembly.h"
+#include "planner/sim/belief.h"
 #include "stats/fisher.h"
 #include "tests/support/mujoco_guard.h"
 
@@ -86,6 +87,19 @@ TEST_F(RobustPlanningTest, MbestPlansBeatEstOnHeldOutDrawsAndTheirEstimatesAgree
   };
   agrees(est, est_counts);
   agrees(mbest, mbest_counts);
+  // The MB-EST beliefs behind these plans are the design's three distinct particles (a planner that
+  // kept copies of one particle would still beat EST here: make mutants' belief-of-one-particle).
+  for (std::uint64_t k = 0; k < mbest.size(); ++k) {
+    const std::vector<ModelParams> design = DesignPlanningParams(scenario_, 3, 8, Uncertainty::kOffsetAndModel,
+                                                                 DrawScale::kLogUniform, 2 * k, Design::kRandom);
+    ASSERT_EQ(mbest[k].particles.size(), 3u);
+    for (std::size_t i = 0; i < 3; ++i) {
+      EXPECT_EQ(mbest[k].particles[i].friction, design[i].friction) << "plan " << k << " particle " << i;
+      EXPECT_EQ(mbest[k].particles[i].offset_x_m, design[i].offset_x_m) << "plan " << k << " particle " << i;
+    }
+    EXPECT_NE(mbest[k].particles[0].friction, mbest[k].particles[1].friction);
+    EXPECT_NE(mbest[k].particles[1].friction, mbest[k].particles[2].friction);
+  }
 }
 
 }  // namespace
