@@ -57,13 +57,13 @@ add_executable(rcap-simulate apps/rcap_simulate.cc)
 target_link_libraries(rcap-simulate PRIVATE rcap_sim rcap_version Boost::program_options)
 
 add_executable(rcap-bench-propagate bench/bench_propagate.cc)
-target_link_libraries(rcap-bench-propagate PRIVATE rcap_sim Boost::program_options)
+target_link_libraries(rcap-bench-propagate PRIVATE rcap_sim rcap_version Boost::program_options)
 
 add_executable(rcap-plan apps/rcap_plan.cc)
 target_link_libraries(rcap-plan PRIVATE rcap_planner rcap_version Boost::program_options)
 
 add_executable(rcap-export apps/rcap_export.cc)
-target_link_libraries(rcap-export PRIVATE rcap_formats Boost::program_options)
+target_link_libraries(rcap-export PRIVATE rcap_formats rcap_version Boost::program_options)
 
 add_executable(rcap-probe tools/probe.cc)
-target_link_libraries(rcap-probe PRIVATE rcap_sim)
+target_link_libraries(rcap-probe PRIVATE rcap_sim rcap_version Boost::headers)

@@ -15,4 +15,4 @@ target_link_libraries(rcap_stats PUBLIC rcap_base PRIVATE OpenMP::OpenMP_CXX Boo
 
 add_executable(rcap-stats apps/rcap_stats.cc)
 # The command reads outcomes files (formats); it needs neither MuJoCo nor the planner.
-target_link_libraries(rcap-stats PRIVATE rcap_stats rcap_formats Boost::program_options)
+target_link_libraries(rcap-stats PRIVATE rcap_stats rcap_formats rcap_version Boost::program_options)

@@ -1,5 +1,6 @@
 #include "stats/report.h"
 
+#include <algorithm>
 #include <cfloat>
 #include <cmath>
 #include <cstdio>
@@ -62,11 +63,16 @@ std::string FormatFisherReport(const SuccessCount& method_a, const SuccessCount&
   out << "Fisher's exact test, A = " << method_a.successes << "/" << method_a.trials
       << " (first argument), B = " << method_b.successes << "/" << method_b.trials
       << " (second argument)\n\n";
-  out << "     successes  failures    trials      rate  Wilson " << level << " interval\n";
+  // Columns as wide as the largest count (plus two spaces), so counts of 10^9 and more stay apart.
+  std::size_t width = 8;
+  for (const SuccessCount* s : {&method_a, &method_b}) width = std::max(width, std::to_string(s->trials).size());
+  width += 2;
+  out << "   " << Pad("successes", width + 1) << Pad("failures", width) << Pad("trials", width)
+      << "      rate  Wilson " << level << " interval\n";
   const auto row = [&](const char* name, const SuccessCount& s) {
     const RateInterval w = WilsonInterval(s.successes, s.trials, confidence);
-    out << "  " << name << Pad(std::to_string(s.successes), 12)
-        << Pad(std::to_string(s.failures()), 10) << Pad(std::to_string(s.trials), 10)
+    out << "  " << name << Pad(std::to_string(s.successes), width + 2)
+        << Pad(std::to_string(s.failures()), width) << Pad(std::to_string(s.trials), width)
         << Pad(Format("%.6f", static_cast<double>(s.successes) / static_cast<double>(s.trials)),
                10)
         << "  " << FormatInterval(w) << "\n";

@@ -11,6 +11,7 @@ function(rcap_test_suite name)
   foreach(exe ${ARG_EXES})
     string(REGEX REPLACE "^rcap-" "" short ${exe})
     string(TOUPPER ${short} upper)
+    string(REPLACE "-" "_" upper ${upper})
     target_compile_definitions(${name} PRIVATE RCAP_${upper}_EXE="$<TARGET_FILE:${exe}>")
     add_dependencies(${name} ${exe})
   endforeach()
@@ -23,6 +24,7 @@ rcap_test_suite(rcap_base_tests LIBS rcap_base Boost::headers SOURCES
   planner/base/intervals_test.cc
   planner/base/random_test.cc
   planner/base/reference_test.cc
+  planner/base/utf8_test.cc
 )
 
 rcap_test_suite(rcap_sim_tests LIBS rcap_sim EXES rcap-scenario SOURCES
@@ -57,6 +59,11 @@ rcap_test_suite(rcap_evaluator_tests LIBS rcap_evaluator rcap_planner rcap_stats
   evaluator/robust_planning_test.cc
   evaluator/apps/rcap_evaluate_test.cc
 )
+
+# Bad input, faults and signals across every executable (docs/RELIABILITY.md).
+rcap_test_suite(rcap_reliability_tests LIBS rcap_formats
+  EXES rcap-plan rcap-evaluate rcap-stats rcap-export rcap-scenario rcap-simulate rcap-bench-propagate rcap-probe
+  SOURCES reliability/bad_input_test.cc reliability/faults_test.cc)
 
 add_subdirectory(stats)
 

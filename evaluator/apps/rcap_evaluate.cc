@@ -7,17 +7,18 @@
 #include "planner/base/hash.h"
 #include "planner/base/cli.h"
 #include "planner/base/progress.h"
+#include "planner/base/utf8.h"
 
 namespace po = boost::program_options;
 
 int main(int argc, char** argv) {
-  return rcap::cli::Run("rcap-evaluate", [&] {
+  return rcap::cli::Run("rcap-evaluate", argc, argv, [&] {
     rcap::InstallMujocoHandlers();
     std::string plans_path, scenario_name, vary, out, conditions_path;
     std::int64_t executions = 0, block = 0, stop_after = 0;
     std::uint64_t seed = 0;
     int threads = 0;
-    double settle = -1;
+    double settle = 0;
     bool resume = false, include_unsolved = false;
     po::options_description desc("Usage: rcap-evaluate --plans PLANS.h5 --out OUTCOMES.h5 [options]\nOptions");
     desc.add_options()("help,h", "show this help")("plans", po::value(&plans_path)->required(), "plans file (rcap-plan)")(
@@ -38,8 +39,12 @@ int main(int argc, char** argv) {
         "out", po::value(&out)->required(), "outcomes file (written to OUT.tmp, renamed when complete)");
     po::variables_map vm;
     if (!rcap::cli::ParseCommandLine(argc, argv, desc, &vm)) return rcap::cli::kExitOk;
-    if (executions < 1) throw po::error("--executions must be >= 1");
-    if (block < 1) throw po::error("--block must be >= 1");
+    if (executions < 1 || executions > 1000000000) throw po::error("--executions must be in [1, 1e9]");
+    if (block < 1 || block > 10000000) throw po::error("--block must be in [1, 1e7]");
+    if (stop_after < 0) throw po::error("--stop-after must be >= 0");
+    if (vm.count("settle-time")) rcap::cli::RequireInRange("--settle-time", settle, 0, 3600);
+    rcap::cli::RequireThreads(threads);
+    rcap::cli::CheckOutputPath("--out", out, {{"--plans", plans_path}, {"--conditions", conditions_path}});
 
     const rcap::PlanFile file = rcap::ReadPlanFile(plans_path);
     const bool explicit_scenario = vm.count("scenario") > 0;
@@ -70,7 +75,7 @@ int main(int argc, char** argv) {
         throw po::error("--conditions fixes the friction of each execution: pass --vary none (or stiffness,damping)");
       }
     }
-    config.settle_time_s = settle >= 0 ? settle : s.config().goal.settle_time_s;
+    config.settle_time_s = vm.count("settle-time") ? settle : s.config().goal.settle_time_s;
     rcap::Evaluator evaluator(s, plans, config, threads);
 
     rcap::OutcomeFileHeader h;
@@ -89,12 +94,16 @@ int main(int argc, char** argv) {
     }
     h.settle_time_s = config.settle_time_s;
     h.total = evaluator.total();
-    for (int i = 0; i < argc; ++i) h.command_line += (i ? " " : "") + std::string(argv[i]);
+    for (int i = 0; i < argc; ++i) h.command_line += (i ? " " : "") + rcap::SanitizeUtf8(argv[i]);
     h.rcap_version = std::string(RCAP_VERSION) + " (" + RCAP_GIT_DESCRIBE + ")";
     h.mujoco_version = mj_versionString();
     h.intervals = rcap::EvaluationIntervals(s);
 
     rcap::OutcomeWriter writer(out, h, resume);
+    if (!writer.damaged_tmp().empty()) {
+      std::fprintf(stderr, "rcap-evaluate: warning: %s (interrupted while it was written); starting over, which "
+                           "gives the same outcomes\n", writer.damaged_tmp().c_str());
+    }
     rcap::cli::ProgressLine progress("rcap-evaluate");
     const auto t0 = std::chrono::steady_clock::now();
     const std::int64_t start = writer.completed();
@@ -104,21 +113,28 @@ int main(int argc, char** argv) {
       std::int64_t end = std::min(evaluator.total(), begin + block);
       if (stop_after > 0) end = std::min(end, start + stop_after);
       if (end <= begin) break;
-      const std::vector<rcap::ExecutionOutcome> rows = evaluator.Run(begin, end);
-      for (const rcap::ExecutionOutcome& o : rows) {
-        successes += o.success;
-        steps += o.steps;
+      // A block is simulated in batches of a few executions per thread, so the progress line moves every
+      // few seconds even when one execution takes seconds (long MB-EST plans); the rows and the file are
+      // the same for any batch size (draws are keyed by execution index).
+      std::vector<rcap::ExecutionOutcome> rows;
+      const std::int64_t batch = 4 * std::max(1, evaluator.threads());
+      for (std::int64_t b = begin; b < end; b += batch) {
+        const std::vector<rcap::ExecutionOutcome> part = evaluator.Run(b, std::min(end, b + batch));
+        for (const rcap::ExecutionOutcome& o : part) {
+          successes += o.success;
+          steps += o.steps;
+        }
+        rows.insert(rows.end(), part.begin(), part.end());
+        const std::int64_t done = begin + static_cast<std::int64_t>(rows.size());
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double rate = (done - start) / std::max(elapsed, 1e-9);
+        progress.Print(rcap::cli::Format(
+            "%s %s: %lld/%lld executions (%.1f/s), %.1f %% successful this run, ETA %s", s.name().c_str(),
+            h.method.c_str(), static_cast<long long>(done), static_cast<long long>(evaluator.total()), rate,
+            100.0 * successes / std::max<std::int64_t>(1, done - start),
+            rcap::cli::ProgressLine::Eta((evaluator.total() - done) / rate).c_str()));
       }
       writer.Append(rows);
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const double rate = (writer.completed() - start) / std::max(elapsed, 1e-9);
-      char line[256];
-      std::snprintf(line, sizeof(line), "%s %s: %lld/%lld executions (%.0f/s), %.1f %% successful this run, ETA %s",
-                    s.name().c_str(), h.method.c_str(), static_cast<long long>(writer.completed()),
-                    static_cast<long long>(evaluator.total()), rate,
-                    100.0 * successes / std::max<std::int64_t>(1, writer.completed() - start),
-                    rcap::cli::ProgressLine::Eta((evaluator.total() - writer.completed()) / rate).c_str());
-      progress.Print(line);
       if (stop_after > 0 && writer.completed() - start >= stop_after) break;
     }
     progress.Done();
@@ -139,5 +155,5 @@ int main(int argc, char** argv) {
                    evaluator.threads());
     }
     return rcap::cli::kExitOk;
-  });
+  }, mj_versionString());
 }

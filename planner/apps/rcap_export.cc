@@ -8,7 +8,7 @@
 namespace po = boost::program_options;
 
 int main(int argc, char** argv) {
-  return rcap::cli::Run("rcap-export", [&] {
+  return rcap::cli::Run("rcap-export", argc, argv, [&] {
     std::string plans, out;
     std::uint64_t trajectory = 0;
     bool allow_unsolved = false;
@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
         "allow-unsolved", po::bool_switch(&allow_unsolved), "export a trajectory that did not reach the goal");
     po::variables_map vm;
     if (!rcap::cli::ParseCommandLine(argc, argv, desc, &vm)) return rcap::cli::kExitOk;
+    rcap::cli::CheckOutputPath("--out", out, {{"--plans", plans}});
     const rcap::PlanFile file = rcap::ReadPlanFile(plans);
     for (const rcap::StoredPlan& p : file.plans) {
       if (p.index != trajectory) continue;

@@ -7,12 +7,13 @@
 
 #include "planner/base/cli.h"
 #include "planner/base/progress.h"
+#include "planner/base/utf8.h"
 #include "planner/est/assembly.h"
 
 namespace po = boost::program_options;
 
 int main(int argc, char** argv) {
-  return rcap::cli::Run("rcap-plan", [&] {
+  return rcap::cli::Run("rcap-plan", argc, argv, [&] {
     rcap::InstallMujocoHandlers();
     std::string scenario_name, method, out, config, scale, design, validation_scale;
     int particles = 0, trajectories = 0, threads = 0, validation = 0, rounds = 0, estimate = 0, shorten = 0;
@@ -62,6 +63,7 @@ int main(int argc, char** argv) {
       std::stringstream buf;
       buf << in.rdbuf();
       config_text = buf.str();
+      rcap::RequireUtf8(config_text, path);
       try {
         std::istringstream text(config_text);
         po::store(po::parse_config_file(text, opts, false), vm);
@@ -72,7 +74,10 @@ int main(int argc, char** argv) {
     po::notify(vm);
     if (particles < 1 || particles > 10000) throw po::error("--particles must be in [1, 10000]");
     if (trajectories < 1 || trajectories > 100000) throw po::error("--trajectories must be in [1, 100000]");
-    if (time_budget < 0 || max_iterations < 0) throw po::error("budgets must be >= 0");
+    rcap::cli::RequireInRange("--time-budget", time_budget, 0, 1e7);
+    if (max_iterations < 0) throw po::error("--max-iterations must be >= 0");
+    rcap::cli::RequireThreads(threads);
+    rcap::cli::CheckOutputPath("--out", out, {{"--config", config}});
     if (time_budget == 0 && max_iterations == 0) throw po::error("set --time-budget, --max-iterations or both");
 
     rcap::PlanRequest req;
@@ -122,7 +127,7 @@ int main(int argc, char** argv) {
     h.validation_particles = *req.validation_particles;
     h.validation_rounds = *req.validation_rounds;
     h.estimate_particles = *req.estimate_particles;
-    for (int i = 0; i < argc; ++i) h.command_line += (i ? " " : "") + std::string(argv[i]);
+    for (int i = 0; i < argc; ++i) h.command_line += (i ? " " : "") + rcap::SanitizeUtf8(argv[i]);
     h.config_text = config_text;
     h.rcap_version = std::string(RCAP_VERSION) + " (" + RCAP_GIT_DESCRIBE + ")";
     h.mujoco_version = mj_versionString();
@@ -175,5 +180,5 @@ int main(int argc, char** argv) {
     rcap::WritePlanFile(out, h, plans);
     std::printf("%d/%d trajectories solved; wrote %s\n", solved, trajectories, out.c_str());
     return rcap::cli::kExitOk;
-  });
+  }, mj_versionString());
 }

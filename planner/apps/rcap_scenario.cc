@@ -11,7 +11,7 @@
 namespace po = boost::program_options;
 
 int main(int argc, char** argv) {
-  return rcap::cli::Run("rcap-scenario", [&] {
+  return rcap::cli::Run("rcap-scenario", argc, argv, [&] {
     rcap::InstallMujocoHandlers();
     po::options_description desc(
         "Usage: rcap-scenario --list | --check SCENARIO\n"
@@ -39,5 +39,5 @@ int main(int argc, char** argv) {
     if (view.empty()) throw std::runtime_error("no scenarios under " + rcap::DataDir() + "/scenarios");
     std::cout << rcap::FormatScenarioTable(view);
     return rcap::cli::kExitOk;
-  });
+  }, mj_versionString());
 }

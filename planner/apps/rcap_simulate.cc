@@ -13,7 +13,7 @@
 namespace po = boost::program_options;
 
 int main(int argc, char** argv) {
-  return rcap::cli::Run("rcap-simulate", [&] {
+  return rcap::cli::Run("rcap-simulate", argc, argv, [&] {
     rcap::InstallMujocoHandlers();
     std::string scenario_name, uncertainty, out;
     int particles = 0, threads = 0;
@@ -33,6 +33,10 @@ int main(int argc, char** argv) {
     po::variables_map vm;
     if (!rcap::cli::ParseCommandLine(argc, argv, desc, &vm)) return rcap::cli::kExitOk;
     if (particles < 1 || particles > 100000) throw po::error("--particles must be in [1, 100000]");
+    rcap::cli::RequireThreads(threads);
+    rcap::cli::RequireInRange("--entry-height", entry_height_m, 0, 1);
+    if (out.empty()) throw po::error("--out: the output directory is empty");
+    rcap::cli::CheckOutputPath("--out", out + "/outcomes.csv");
     rcap::Uncertainty u;
     if (uncertainty == "nominal") u = rcap::Uncertainty::kNominal;
     else if (uncertainty == "offset") u = rcap::Uncertainty::kGraspOffset;
@@ -64,5 +68,5 @@ int main(int argc, char** argv) {
     rcap::WriteFileAtomically(out + "/summary.txt", summary.str());
     std::cout << summary.str() << "wrote " << out << "/outcomes.csv and " << out << "/summary.txt\n";
     return rcap::cli::kExitOk;
-  });
+  }, mj_versionString());
 }

@@ -64,7 +64,14 @@ double CsvTable::Number(std::size_t row, int column) const {
 CsvTable ParseCsv(const std::string& text, const std::string& path) {
   CsvTable t;
   t.path = path;
-  std::istringstream in(text);
+  // A UTF-8 byte-order mark (spreadsheet exports) is not part of the first column's name. Other
+  // encodings' marks are named as the cause instead of surfacing as "missing column".
+  const bool utf8_bom = text.rfind("\xEF\xBB\xBF", 0) == 0;
+  if (text.rfind("\xFF\xFE", 0) == 0 || text.rfind("\xFE\xFF", 0) == 0) {
+    throw std::runtime_error(path + ":1: the file is UTF-16 (it starts with a UTF-16 byte-order mark); save it as "
+                             "UTF-8 or ASCII");
+  }
+  std::istringstream in(utf8_bom ? text.substr(3) : text);
   std::string line;
   int number = 0;
   while (std::getline(in, line)) {

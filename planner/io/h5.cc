@@ -37,6 +37,18 @@ void Handle::Reset() {
 
 void Node::Fail(const std::string& what) const { throw std::runtime_error(file_ + ": " + path_ + ": " + what); }
 
+void Node::Flush() const {
+  if (H5Fflush(id(), H5F_SCOPE_LOCAL) < 0) Fail("cannot write to the file (is the disk full?)");
+}
+
+void Node::CloseFile() {
+  if (H5Fget_obj_count(id(), H5F_OBJ_ALL | H5F_OBJ_LOCAL) != 1) {
+    throw std::logic_error(file_ + ": CloseFile with groups or datasets still open");
+  }
+  Flush();
+  if (H5Fclose(h_.Release()) < 0) throw std::runtime_error(file_ + ": cannot close the file (is the disk full?)");
+}
+
 Node Node::CreateGroup(const std::string& name) const {
   const hid_t g = H5Gcreate2(id(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   if (g < 0) Fail("cannot create group '" + name + "'");

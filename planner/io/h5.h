@@ -22,6 +22,12 @@ class Handle {
   Handle& operator=(const Handle&) = delete;
   ~Handle() { Reset(); }
   void Reset();
+  /// Gives up ownership without closing.
+  hid_t Release() {
+    const hid_t id = id_;
+    id_ = -1;
+    return id;
+  }
   hid_t get() const { return id_; }
   bool valid() const { return id_ >= 0; }
 
@@ -70,6 +76,12 @@ class Node {
   std::int64_t IntAttr(const std::string& name) const;
 
   [[noreturn]] void Fail(const std::string& what) const;
+
+  /// Flushes everything to disk (throws when a write fails, e.g. on a full disk).
+  void Flush() const;
+  /// Flushes and closes a file node, checking both: a file is complete only when this returned.
+  /// Every group or dataset opened from it must be closed before.
+  void CloseFile();
 
  private:
   template <typename T>

@@ -155,7 +155,16 @@ const EvalInterval& OutcomeFileHeader::Interval(const std::string& parameter, co
 OutcomeWriter::OutcomeWriter(const std::string& path, const OutcomeFileHeader& h, bool resume)
     : path_(path), tmp_(path + ".tmp"), total_(h.total) {
   if (resume && std::filesystem::exists(tmp_)) {
-    file_ = std::make_unique<h5::Node>(h5::OpenFile(tmp_, /*writable=*/true));
+    // A .tmp that HDF5 cannot open was cut off while being created or flushed (a kill at that moment):
+    // it is started over, which gives the same outcomes (draws are keyed by execution index).
+    try {
+      file_ = std::make_unique<h5::Node>(h5::OpenFile(tmp_, /*writable=*/true));
+    } catch (const std::runtime_error& e) {
+      damaged_ = e.what();
+      std::filesystem::remove(tmp_);
+    }
+  }
+  if (file_) {
     const OutcomeFileHeader old = ReadHeader(*file_);
     auto same = [&](bool equal, const char* what) {
       if (!equal) file_->Fail(std::string("cannot resume: '") + what + "' differs from this run's");
@@ -195,20 +204,47 @@ OutcomeWriter::OutcomeWriter(const std::string& path, const OutcomeFileHeader& h
 
 void OutcomeWriter::Append(const std::vector<ExecutionOutcome>& block) {
   if (completed_ + static_cast<std::int64_t>(block.size()) > total_) throw std::logic_error("more outcomes than executions");
+  try {
+    AppendUnchecked(block);
+  } catch (const std::runtime_error& e) {
+    Abandon(e);
+  }
+}
+
+void OutcomeWriter::Abandon(const std::runtime_error& e) {
+  // A failed write (a full disk) leaves an HDF5 file whose end lies beyond its last byte: HDF5 cannot
+  // open it again (measured: every such .tmp), so it cannot be resumed. Remove it rather than leave a
+  // damaged file behind on a full disk.
+  outcomes_.reset();
+  file_.reset();
+  std::remove(tmp_.c_str());
+  throw std::runtime_error(std::string(e.what()) + "; " + tmp_ +
+                           " cannot be continued and was removed: free space and run again");
+}
+
+void OutcomeWriter::AppendUnchecked(const std::vector<ExecutionOutcome>& block) {
   ForEachColumn([&](const auto& c) {
     std::vector<decltype(c.missing)> v;
     v.reserve(block.size());
     for (const ExecutionOutcome& o : block) v.push_back(c.get(o));
     outcomes_->Append(c.name, v);
   });
+  // The rows reach the disk before the count that declares them complete, so a failed write (a full
+  // disk) leaves a .tmp whose 'completed' never runs ahead of its columns: --resume can continue it.
+  file_->Flush();
   completed_ += static_cast<std::int64_t>(block.size());
   file_->SetAttr("completed", completed_);
-  H5Fflush(file_->id(), H5F_SCOPE_GLOBAL);
+  file_->Flush();
 }
 
 void OutcomeWriter::Finish() {
   if (completed_ != total_) throw std::logic_error("OutcomeWriter::Finish before every execution was written");
   outcomes_.reset();
+  try {
+    file_->CloseFile();
+  } catch (const std::runtime_error& e) {
+    Abandon(e);
+  }
   file_.reset();
   if (std::rename(tmp_.c_str(), path_.c_str()) != 0) throw std::runtime_error(path_ + ": cannot rename " + tmp_);
 }

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -74,19 +75,27 @@ struct OutcomeFileHeader {
 class OutcomeWriter {
  public:
   /// Creates PATH.tmp; with `resume` reopens an existing PATH.tmp instead, after checking that it
-  /// was made with the same inputs (else throws naming the attribute that differs).
+  /// was made with the same inputs (else throws naming the attribute that differs). A PATH.tmp that
+  /// HDF5 cannot open (a kill while it was created or flushed) is removed and started over.
   OutcomeWriter(const std::string& path, const OutcomeFileHeader& header, bool resume);
   std::int64_t completed() const { return completed_; }
-  /// Appends a block of outcomes (the next ones in execution order) and flushes the file.
+  /// With `resume`: why an existing PATH.tmp could not be opened and was started over (empty if not).
+  const std::string& damaged_tmp() const { return damaged_; }
+  /// Appends a block of outcomes (the next ones in execution order) and flushes the file. A failed
+  /// write (a full disk) removes PATH.tmp, which HDF5 could not reopen, and throws saying so.
   void Append(const std::vector<ExecutionOutcome>& block);
   /// Closes and renames PATH.tmp to PATH; requires every execution to be written.
   void Finish();
 
  private:
+  void AppendUnchecked(const std::vector<ExecutionOutcome>& block);
+  [[noreturn]] void Abandon(const std::runtime_error& e);
+
   std::string path_;
   std::string tmp_;
   std::int64_t total_;
   std::int64_t completed_ = 0;
+  std::string damaged_;
   std::unique_ptr<h5::Node> file_;
   std::unique_ptr<h5::Node> outcomes_;
 };

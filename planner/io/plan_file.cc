@@ -1,6 +1,7 @@
 #include "planner/io/plan_file.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -46,6 +47,17 @@ Rows ReadVector(const h5::Node& g, const std::string& name, std::size_t n) {
   return v;
 }
 
+// A plan's numbers are replayed as they are: a NaN or infinity in them is a damaged file, named here
+// rather than replayed as thousands of "unstable" executions.
+void RequireFinite(const h5::Node& g, const std::string& name, const Rows& v, std::size_t cols) {
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (!std::isfinite(v[i])) {
+      g.Fail("dataset '" + name + "' holds a non-finite value at row " + std::to_string(i / cols) +
+             (cols > 1 ? ", column " + std::to_string(i % cols) : std::string()));
+    }
+  }
+}
+
 }  // namespace
 
 void WritePlanFile(const std::string& path, const PlanFileHeader& h, const std::vector<StoredPlan>& plans) {
@@ -53,6 +65,7 @@ void WritePlanFile(const std::string& path, const PlanFileHeader& h, const std::
   if (std::filesystem::path(path).has_parent_path()) std::filesystem::create_directories(std::filesystem::path(path).parent_path());
   try {
     h5::Node f = h5::CreateFile(tmp);
+    {  // every group and dataset is closed before the file is
     f.SetAttr("format", std::string(kPlansFormat));
     f.SetAttr("format_version", kPlansFormatVersion);
     f.SetAttr("scenario", h.scenario);
@@ -249,6 +262,8 @@ void WritePlanFile(const std::string& path, const PlanFileHeader& h, const std::
       for (int r : p.AddedInRound()) round_added.push_back(r);
       parts.Write("added_in_round", round_added, {np});
     }
+    }
+    f.CloseFile();
   } catch (...) {
     std::remove(tmp.c_str());
     throw;
@@ -390,6 +405,10 @@ PlanFile ReadPlanFile(const std::string& path) {
     if (dims.size() != 2 || dims[1] != static_cast<hsize_t>(kArmDof)) ref.Fail("dataset 'q_rad' must be T x 7");
     const std::size_t nt = dims[0];
     const Rows rqd = ReadMatrix(ref, "qd_rad_per_s", nt, kArmDof), rqdd = ReadMatrix(ref, "qdd_rad_per_s2", nt, kArmDof);
+    if (!(p.reference.dt_s > 0 && p.reference.dt_s < 1)) ref.Fail("attribute 'dt_s' must be in (0, 1) s");
+    RequireFinite(ref, "q_rad", rq, kArmDof);
+    RequireFinite(ref, "qd_rad_per_s", rqd, kArmDof);
+    RequireFinite(ref, "qdd_rad_per_s2", rqdd, kArmDof);
     p.reference.points.resize(nt);
     for (std::size_t t = 0; t < nt; ++t) {
       p.reference.points[t].q = Eigen::Map<const Vector7>(&rq[kArmDof * t]);
@@ -402,6 +421,10 @@ PlanFile ReadPlanFile(const std::string& path) {
     const std::size_t np = ox.size();
     const Rows oy = ReadVector(parts, "offset_y_m", np), mu = ReadVector(parts, "friction", np);
     const Rows k = ReadVector(parts, "stiffness_Nm_per_rad", np), d = ReadVector(parts, "damping_Nms_per_rad", np);
+    for (const auto& [column, v] : {std::pair<const char*, const Rows*>{"offset_x_m", &ox}, {"offset_y_m", &oy},
+                                  {"friction", &mu}, {"stiffness_Nm_per_rad", &k}, {"damping_Nms_per_rad", &d}}) {
+      RequireFinite(parts, column, *v, 1);
+    }
     for (std::size_t i = 0; i < np; ++i) p.particles.push_back(ModelParams{ox[i], oy[i], mu[i], k[i], d[i]});
     p.final_goal_distance_m = parts.ReadDoubles("final_goal_distance_m");
     out.plans.push_back(std::move(p));

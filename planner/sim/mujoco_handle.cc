@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <mutex>
+#include <set>
+#include <string>
 #include <stdexcept>
 
 namespace rcap {
@@ -28,7 +32,27 @@ UniqueMjModel LoadWithVfs(const std::string& path, const mjVFS* vfs, const std::
   return UniqueMjModel(m);
 }
 
-void IgnoreWarning(const char*) {}
+// MuJoCo's own handlers print to stdout, append to MUJOCO_LOG.TXT in the working directory and, on an
+// error, wait for Enter. rcap's: one line on stderr per distinct warning (the simulation also counts
+// warnings in mjData, which the planner and evaluator check), and an error ends the run with exit
+// code 1 (MuJoCo cannot continue after one; outputs are written to .tmp files, so none is partial).
+void WarningToStderr(const char* msg) {
+  static std::mutex mutex;
+  static std::set<std::string> seen;
+  const std::lock_guard<std::mutex> lock(mutex);
+  // One line per kind: messages differ in their time stamps ("... Time = 1.2350."), so the kind is the
+  // message's first 40 characters.
+  if (seen.size() < 32 && seen.insert(std::string(msg).substr(0, 40)).second) {
+    std::fprintf(stderr, "rcap: MuJoCo warning (shown once per kind; outcomes record it): %s\n", msg);
+  }
+}
+
+[[noreturn]] void ErrorToExit(const char* msg) {
+  std::fprintf(stderr, "rcap: error: MuJoCo: %s\n", msg);
+  std::fflush(stdout);
+  std::fflush(stderr);
+  std::_Exit(1);
+}
 }  // namespace
 
 UniqueMjModel LoadMjcfFile(const std::string& path) {
@@ -72,7 +96,8 @@ UniqueMjData MakeData(const mjModel& m) {
 }
 
 void InstallMujocoHandlers() {
-  mju_user_warning = IgnoreWarning;
+  mju_user_warning = WarningToStderr;
+  mju_user_error = ErrorToExit;
 }
 
 int RequireId(const mjModel& m, mjtObj type, const std::string& name, const std::string& what) {

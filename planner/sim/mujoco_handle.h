@@ -34,9 +34,11 @@ UniqueMjModel CopyModel(const mjModel& m);
 
 UniqueMjData MakeData(const mjModel& m);
 
-/// Silences MuJoCo's warning printout: rcap reads the per-mjData warning counters instead, and one
-/// unstable particle among thousands of replays must not flood stderr. Called by the executables;
-/// tests install their own handler that fails the test (tests/support/mujoco_guard.h).
+/// Replaces MuJoCo's handlers (stdout, MUJOCO_LOG.TXT, "Press Enter to exit"): a warning becomes one
+/// line on stderr per kind (rcap reads the per-mjData warning counters for its verdicts, and one
+/// unstable particle among thousands of replays must not flood stderr); an error ends the process with
+/// an rcap message on stderr and exit code 1. Called by the executables; tests install their own
+/// warning handler that fails the test (tests/support/mujoco_guard.h).
 void InstallMujocoHandlers();
 
 /// Id of a named object, or throws std::runtime_error("<what> '<name>' not found").

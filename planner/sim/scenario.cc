@@ -11,6 +11,8 @@
 
 #include <boost/program_options.hpp>
 
+#include "planner/base/utf8.h"
+
 #ifndef RCAP_DATA_DIR
 #define RCAP_DATA_DIR "data"
 #endif
@@ -140,6 +142,16 @@ ParameterRange ReadRange(const Ini& ini, const std::string& section) {
   r.eval_max = ini.Number(section + ".eval_max", r.nominal * 8.0);
   ini.Positive(section + ".plan_min", r.plan_min);
   ini.Positive(section + ".eval_min", r.eval_min);
+  // Physically meaningful bounds, so derived intervals (nominal x 8) stay finite: a friction
+  // coefficient above 100, or a joint stiffness or damping above 1e6 (SI), is a typo.
+  const double limit = section == "friction" ? 100.0 : 1e6;
+  for (const auto& [key, v] : {std::pair<const char*, double>{".nominal", r.nominal}, {".plan_max", r.plan_max},
+                               {".eval_max", r.eval_max}}) {
+    if (v > limit) {
+      ini.Fail(section + key, Ini::Format(v) + " is above " + Ini::Format(limit) +
+                                  (ini.Has(section + key) ? "" : " (derived as 8 x nominal)"));
+    }
+  }
   if (r.plan_min > r.plan_max) {
     ini.Fail(section + ".plan_min", "min " + Ini::Format(r.plan_min) + " > max " + Ini::Format(r.plan_max));
   }
@@ -342,6 +354,11 @@ ScenarioConfig LoadScenarioConfig(const std::string& ini_path) {
   // [move.NAME] sections: NAME -> (key -> value), in order of first appearance.
   std::vector<std::pair<std::string, std::map<std::string, std::string>>> moves;
   try {
+    try {
+      RequireUtf8(buffer.str(), ini_path);  // the INI text is stored as a UTF-8 attribute of every file
+    } catch (const std::runtime_error& e) {
+      throw ScenarioError(e.what());
+    }
     std::istringstream in(buffer.str());
     const po::parsed_options parsed = po::parse_config_file(in, desc, /*allow_unregistered=*/true);
     for (const po::option& o : parsed.options) {

@@ -19,6 +19,14 @@
 
 namespace {
 
+// Positional outcomes files as (name, path) pairs for rcap::cli::CheckOutputPath.
+std::vector<std::pair<std::string, std::string>> Inputs(const std::vector<std::string>& paths) {
+  std::vector<std::pair<std::string, std::string>> named;
+  for (const std::string& p : paths) named.emplace_back("input", p);
+  return named;
+}
+
+
 constexpr const char* kUsage =
     "Usage:\n"
     "  rcap-stats fisher A B     Fisher's exact test of A against B, e.g. rcap-stats fisher 23/30 29/30\n"
@@ -78,6 +86,9 @@ int Curve(int argc, char** argv) {
   po::variables_map vm;
   if (!rcap::cli::ParseCommandLine(argc, argv, desc, &vm, "outcomes")) return rcap::cli::kExitOk;
   CheckParam("--param", param);
+  if (bins < 1 || bins > 100000) throw po::error("--bins must be in [1, 100000]");
+  if (bootstrap < 0 || bootstrap > 1000000) throw po::error("--bootstrap must be in [0, 1e6]");
+  rcap::cli::CheckOutputPath("--out", out, Inputs(inputs));
   std::string csv = rcap::SuccessCurveCsvHeader(param);
   for (const std::string& path : inputs) {
     const rcap::OutcomeTable t = rcap::ReadOutcomeFile(path);
@@ -120,7 +131,10 @@ int Heatmap(int argc, char** argv) {
   CheckParam("--x", px);
   CheckParam("--y", py);
   if (px == py) throw po::error("--x and --y must differ");
-  if (bins < 1 || ybins < 0) throw po::error("--bins must be >= 1 and --y-bins >= 0");
+  if (bins < 1 || bins > 10000 || ybins < 0 || ybins > 10000) {
+    throw po::error("--bins must be in [1, 10000] and --y-bins in [0, 10000]");
+  }
+  rcap::cli::CheckOutputPath("--out", out, Inputs(inputs));
   std::string csv = "# success per cell of a log2 grid; x = " + px + ", y = " + py +
                     " (friction dimensionless, stiffness N m/rad, damping N m s/rad); rate empty where count = 0\n"
                     "label,x_left,x_right,y_left,y_right,count,successes,rate\n";
@@ -222,6 +236,10 @@ int Table(int argc, char** argv) {
   po::variables_map vm;
   if (!rcap::cli::ParseCommandLine(argc, argv, desc, &vm, "outcomes")) return rcap::cli::kExitOk;
   if (trials_path.empty() == inputs.empty()) throw po::error("give either --trials LOG.csv or outcomes files");
+  std::vector<std::pair<std::string, std::string>> table_inputs = Inputs(inputs);
+  table_inputs.emplace_back("--trials", trials_path);
+  if (vm.count("out")) rcap::cli::CheckOutputPath("--out", out, table_inputs);
+  if (vm.count("csv")) rcap::cli::CheckOutputPath("--csv", csv_out, table_inputs);
   rcap::ConditionTable order;
   const std::vector<rcap::Trial> trials = trials_path.empty() ? ConditionTrials(inputs, &order) : rcap::ReadTrialLog(trials_path);
   if (trials.empty()) throw std::runtime_error("no executions in the outcomes files (no solved plans?)");
@@ -286,6 +304,12 @@ int Gate(int argc, char** argv) {
       "alpha", po::value(&alpha)->default_value(0.05), "significance level of the one-sided Fisher test");
   po::variables_map vm;
   if (!rcap::cli::ParseCommandLine(argc, argv, desc, &vm)) return rcap::cli::kExitOk;
+  rcap::cli::RequireInRange("--alpha", alpha, 1e-300, 0.5);
+  if (vm.count("write-counts")) {
+    std::vector<std::pair<std::string, std::string>> gate_inputs = Inputs(current);
+    for (const std::string& b : baseline) gate_inputs.emplace_back("--baseline", b);
+    rcap::cli::CheckOutputPath("--write-counts", write_counts, gate_inputs);
+  }
   const std::vector<rcap::GateCount> base = GateCounts(baseline), now = GateCounts(current);
   std::int64_t base_trials = 0;
   for (const rcap::GateCount& c : base) base_trials += c.count.trials;
@@ -349,7 +373,7 @@ int Difference(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return rcap::cli::Run("rcap-stats", [&] {
+  return rcap::cli::Run("rcap-stats", argc, argv, [&] {
     const std::vector<std::string> args(argv + 1, argv + argc);
     if (args.empty()) return Usage("missing subcommand");
     if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {

@@ -141,6 +141,24 @@ TEST(FisherTest, LargeCountsAreFiniteInLog10) {
   EXPECT_LT(r.log10_p_greater / log10_normal_tail, 1.25);
 }
 
+// Counts of 10^9 run in constant memory (the sums walk from the mode and stop where the terms are
+// negligible). Reference: the earlier implementation that summed all 10^9 tables (15 GB, 6.7 min).
+TEST(FisherTest, BillionsOfTrialsNeedNoMemoryForTheTables) {
+  const FisherExactResult r = FisherExactTest({1000000000, 2000000000}, {999999000, 2000000000});
+  ExpectRelNear(r.p_two_sided, 0.974798, 1e-5, "two-sided");
+  ExpectRelNear(r.p_less, 0.512626, 1e-5, "less");
+  ExpectRelNear(r.p_greater, 0.487399, 1e-5, "greater");
+  // Far in the tail (z ~ 44 by the normal approximation, log10 p ~ -424): finite, and within the
+  // normal approximation's range of exponents.
+  const FisherExactResult t = FisherExactTest({1000000000, 2000000000}, {998600000, 2000000000});
+  ASSERT_TRUE(std::isfinite(t.log10_p_greater));
+  const double z = 0.0007 / std::sqrt(0.25 * 2.0 / 2e9);
+  const double log10_normal = (-z * z / 2 - std::log(z * std::sqrt(2 * M_PI))) / std::log(10.0);
+  EXPECT_GT(t.log10_p_greater / log10_normal, 0.95) << t.log10_p_greater << " vs " << log10_normal;
+  EXPECT_LT(t.log10_p_greater / log10_normal, 1.05) << t.log10_p_greater << " vs " << log10_normal;
+  EXPECT_NEAR(t.log10_p_two_sided, t.log10_p_greater + std::log10(2.0), 1e-3);
+}
+
 TEST(FisherTest, UnderflowedPValueKeepsItsLog10) {
   // 9900/10000 vs 7000/10000: p ~ 5e-852 is below the smallest double.
   const FisherExactResult r = FisherExactTest({9900, 10000}, {7000, 10000});

@@ -37,6 +37,16 @@ TEST(StatsReportTest, FisherReportNamesTheSidedness) {
   EXPECT_TRUE(Contains(r, "p = 0.0261574  (log10 p = -1.582405)")) << r;
 }
 
+// Counts of 10^9 and more keep their columns apart (the table widens with the largest count).
+TEST(StatsReportTest, FisherReportColumnsStayApartForHugeCounts) {
+  const std::string r = FormatFisherReport({1000000000, 2000000000}, {999999000, 2000000000});
+  EXPECT_TRUE(Contains(r, "  A    1000000000  1000000000  2000000000  0.500000")) << r;
+  EXPECT_TRUE(Contains(r, "  B     999999000  1000001000  2000000000  0.499999")) << r;
+  const std::string small = FormatFisherReport({23, 30}, {29, 30});
+  EXPECT_TRUE(Contains(small, "     successes  failures    trials      rate")) << small;
+  EXPECT_TRUE(Contains(small, "  A          23         7        30  0.766667")) << small;
+}
+
 TEST(StatsReportTest, RateReportHasBothIntervals) {
   const std::string r = FormatRateReport({0, 30});
   EXPECT_TRUE(Contains(r, "Wilson 95% interval:          [0.000000, 0.113513]")) << r;

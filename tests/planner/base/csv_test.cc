@@ -24,6 +24,20 @@ TEST(CsvTest, CommentsBlanksAndTrimming) {
   EXPECT_EQ(u.Where(1, 1), "f.csv:4: column 'b': ");
 }
 
+// Spreadsheet exports start with a UTF-8 byte-order mark: it is not part of the first column's name.
+TEST(CsvTest, AUtf8ByteOrderMarkIsSkippedAndUtf16IsNamed) {
+  const CsvTable t = ParseCsv("\xEF\xBB\xBF" "condition,friction\nplastic,0.3\n", "bom.csv");
+  EXPECT_EQ(t.header, (std::vector<std::string>{"condition", "friction"}));
+  EXPECT_TRUE(t.HasColumn("condition"));
+  EXPECT_EQ(t.Number(0, 1), 0.3);
+  try {
+    ParseCsv(std::string("\xFF\xFE" "c\0", 5), "utf16.csv");
+    ADD_FAILURE() << "UTF-16 accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("utf16.csv:1: the file is UTF-16"), std::string::npos) << e.what();
+  }
+}
+
 TEST(CsvTest, ErrorsNameFileAndLine) {
   auto message = [](const std::string& text) {
     try {

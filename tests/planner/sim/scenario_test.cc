@@ -158,6 +158,9 @@ const BadCase kBadCases[] = {
     {"unknown_key", "[goal]", "[goal]\nthreshhold_m = 0.002", "goal.threshhold_m", "unknown key"},
     {"min_gt_max", "nominal = 0.5", "nominal = 0.5\nplan_min = 2\nplan_max = 1", "friction.plan_min", "min 2 > max 1"},
     {"nan", "nominal = 0.5", "nominal = nan", "friction.nominal", "must be finite"},
+    {"infinite", "nominal = 0.5", "nominal = inf", "friction.nominal", "must be finite"},
+    {"huge_nominal", "nominal = 0.5", "nominal = 1e308", "friction.nominal", "1e+308 is above 100"},
+    {"huge_derived_max", "nominal = 0.5", "nominal = 20", "friction.plan_max", "160 is above 100 (derived as 8 x nominal)"},
     {"not_a_number", "timestep_s = 0.005", "timestep_s = fast", "model.timestep_s", "is not a number"},
     {"unknown_body", "body = peg", "body = pegg", "part.body", "no body 'pegg'"},
     {"unknown_site", "site = hole_goal", "site = hole_gaol", "goal.site", "no site 'hole_gaol'"},
@@ -210,6 +213,21 @@ TEST_F(ScenarioTest, BadFilesNameFileAndField) {
     EXPECT_EQ(cli.code, 1) << c.name << ": " << cli.output;
     EXPECT_NE(cli.output.find(c.field), std::string::npos) << c.name << ": " << cli.output;
   }
+}
+
+// The INI text is stored as a UTF-8 attribute of every plans and outcomes file: a Latin-1 byte is
+// refused at load, naming the file and line.
+TEST_F(ScenarioTest, ANonUtf8IniIsRefusedNamingTheLine) {
+  const std::string path =
+      WriteVariant("latin1", "description = 20 mm square peg", "description = 20 mm square peg, \xe9paisseur 3 mm,");
+  try {
+    LoadScenario(path);
+    ADD_FAILURE() << "a Latin-1 INI loaded";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ":4: not valid UTF-8"), std::string::npos) << e.what();
+  }
+  const std::string utf8 = WriteVariant("utf8", "description = 20 mm square peg", "description = 20 mm \xc3\xa9paisseur");
+  EXPECT_NO_THROW(LoadScenario(utf8));
 }
 
 TEST_F(ScenarioTest, MissingFileAndBadMjcf) {
