@@ -3,11 +3,16 @@
 // OUT.tmp). Faults (a full disk, signals, MuJoCo errors) are in faults_test.cc.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <string>
 #include <vector>
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -188,15 +193,33 @@ TEST(BadInputTest, ABadScenarioFieldIsNamedByTheScenarioTool) {
   }
 }
 
-// Big requests: Fisher's test on billions of trials runs within a 1 GiB address space (it needed 15 GB
-// when it held every table) and prints log10 p.
+// Big requests: Fisher's test on billions of trials stays far below 1 GiB resident (it needed 15.6 GB
+// when it held every table) and prints log10 p. The peak is the child's own (wait4), so the test also
+// holds under AddressSanitizer, whose address-space reservation rules out an ulimit -v.
 TEST(BadInputTest, FisherOnBillionsOfTrialsFitsInOneGibibyte) {
-  const ShellResult r = Shell("sh -c 'ulimit -v 1048576; exec " + kStats +
-                              " fisher 1000000000/2000000000 998600000/2000000000'");
+  const std::vector<std::string> args = {kStats, "fisher", "1000000000/2000000000", "998600000/2000000000"};
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    std::vector<char*> argv;
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    if (std::freopen("/dev/null", "w", stdout) == nullptr) _exit(126);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  struct rusage usage {};
+  ASSERT_EQ(wait4(pid, &status, 0, &usage), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_LT(usage.ru_maxrss, 1024L * 1024L) << "peak resident set " << usage.ru_maxrss << " KiB";
+
+  const ShellResult r = Shell(kStats + " fisher 1000000000/2000000000 998600000/2000000000");
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("  A    1000000000  1000000000  2000000000"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("one-sided greater (A better than B):      p = 2.2199e-428  (log10 p = -427.6"), std::string::npos)
-      << r.output;
+  EXPECT_NE(r.output.find("one-sided greater (A better than B):      p = 2.2199e-428  (log10 p = -427.6"),
+            std::string::npos) << r.output;
 }
 
 // Every executable, tools and benchmarks included, goes through the same command-line error path and
