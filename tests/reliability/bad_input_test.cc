@@ -27,18 +27,9 @@ namespace fs = std::filesystem;
 using testing::Shell;
 using testing::ShellResult;
 
-std::string Dir(const std::string& test) {
-  const std::string d = testing::TempPath("bad_input_test", test);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using testing::DirEntries;
 
-std::set<std::string> Entries(const std::string& dir) {
-  std::set<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
-  return names;
-}
+std::string Dir(const std::string& test) { return testing::FreshTempDir("bad_input_test", test); }
 
 // One solved EST plan (a fraction of a second), made once per test process.
 const std::string& PlansFile() {
@@ -68,7 +59,7 @@ void ExpectRefused(const std::string& test, const std::vector<Case>& cases) {
     EXPECT_NE(r.output.find(cases[i].message), std::string::npos)
         << cases[i].command << "\nexpected: " << cases[i].message << "\ngot: " << r.output;
     EXPECT_EQ(r.output.find("terminate called"), std::string::npos) << r.output;
-    EXPECT_TRUE(Entries(dir).empty()) << cases[i].command << " left files behind";
+    EXPECT_TRUE(DirEntries(dir).empty()) << cases[i].command << " left files behind";
   }
 }
 
@@ -123,7 +114,7 @@ TEST(BadInputTest, OutputsAreCheckedBeforeAnyWork) {
       {std::string(RCAP_EXPORT_EXE) + plans + " --out ''", 2, "--out: the output path is empty"},
       {std::string(RCAP_SIMULATE_EXE) + " --out ''", 2, "--out: the output directory is empty"},
   });
-  EXPECT_TRUE(Entries(sub).empty());
+  EXPECT_TRUE(DirEntries(sub).empty());
 }
 
 TEST(BadInputTest, AnOutputThatIsAnInputIsRefusedAndTheInputKept) {
@@ -147,7 +138,7 @@ TEST(BadInputTest, AnOutputThatIsAnInputIsRefusedAndTheInputKept) {
   r = Shell(std::string(RCAP_EXPORT_EXE) + " --plans " + dir + "/link.h5 --out " + plans);
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_EQ(FileHash(plans), before);
-  EXPECT_EQ(Entries(dir), (std::set<std::string>{"plans.h5", "link.h5"}));
+  EXPECT_EQ(DirEntries(dir), (std::set<std::string>{"plans.h5", "link.h5"}));
 }
 
 // A plans file whose reference holds a NaN is damaged: it is named, not replayed as "unstable".
@@ -242,7 +233,7 @@ TEST(BadInputTest, EveryExecutableRefusesUnknownOptionsAndPrintsItsVersion) {
     EXPECT_EQ(r.output.rfind(tool + " (rcap ", 0), 0u) << r.output;
     EXPECT_NE(r.output.find(", commit "), std::string::npos) << r.output;
     EXPECT_NE(r.output.find(mujoco ? "MuJoCo 2.2." : "MuJoCo: not used by this tool"), std::string::npos) << r.output;
-    EXPECT_TRUE(Entries(dir).empty()) << tool;
+    EXPECT_TRUE(DirEntries(dir).empty()) << tool;
   }
   const ShellResult r = Shell(std::string(RCAP_PROBE_EXE) + " --version");
   EXPECT_EQ(r.code, 0) << r.output;

@@ -20,18 +20,9 @@ namespace fs = std::filesystem;
 using testing::Shell;
 using testing::ShellResult;
 
-std::string Dir(const std::string& test) {
-  const std::string d = testing::TempPath("faults_test", test);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using testing::DirEntries;
 
-std::set<std::string> Entries(const std::string& dir) {
-  std::set<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
-  return names;
-}
+std::string Dir(const std::string& test) { return testing::FreshTempDir("faults_test", test); }
 
 const std::string kPlan = std::string(RCAP_PLAN_EXE) + " --method est --seed 3 --time-budget 0 --max-iterations 300 "
                           "--estimate 0 --shorten 0 --validation 0";
@@ -47,11 +38,11 @@ TEST(FaultsTest, APlanWriteOnAFullDiskFailsCleanlyAndLeavesNothing) {
   EXPECT_EQ(r.code, 1) << r.output;  // an error exit, not SIGSEGV at exit inside HDF5
   EXPECT_NE(r.output.find("rcap-plan: error: " + dir + "/plans.h5.tmp: /: cannot write to the file (is the disk "
                           "full?)"), std::string::npos) << r.output;
-  EXPECT_TRUE(Entries(dir).empty());
+  EXPECT_TRUE(DirEntries(dir).empty());
   // With space, the same command writes the file.
   const ShellResult ok = Shell(kPlan + " --out " + dir + "/plans.h5");
   EXPECT_EQ(ok.code, 0) << ok.output;
-  EXPECT_EQ(Entries(dir), std::set<std::string>{"plans.h5"});
+  EXPECT_EQ(DirEntries(dir), std::set<std::string>{"plans.h5"});
 }
 
 TEST(FaultsTest, AnEvaluationOnAFullDiskFailsCleanlyAndCanBeRunAgain) {
@@ -65,7 +56,7 @@ TEST(FaultsTest, AnEvaluationOnAFullDiskFailsCleanlyAndCanBeRunAgain) {
     EXPECT_NE(r.output.find("cannot write to the file (is the disk full?); " + dir +
                             "/outcomes.h5.tmp cannot be continued and was removed: free space and run again"),
               std::string::npos) << r.output;
-    EXPECT_EQ(Entries(dir), std::set<std::string>{"plans.h5"}) << kib;
+    EXPECT_EQ(DirEntries(dir), std::set<std::string>{"plans.h5"}) << kib;
   }
   const ShellResult ok = Shell(evaluate);
   EXPECT_EQ(ok.code, 0) << ok.output;
@@ -86,7 +77,7 @@ TEST(FaultsTest, ResumingFromADamagedTmpStartsOverWithAWarning) {
   ASSERT_EQ(a.rows.size(), 7u);
   ASSERT_EQ(b.rows.size(), 7u);
   for (std::size_t i = 0; i < 7; ++i) EXPECT_EQ(a.rows[i].goal_distance_m, b.rows[i].goal_distance_m) << i;
-  EXPECT_EQ(Entries(dir), (std::set<std::string>{"plans.h5", "clean.h5", "outcomes.h5"}));
+  EXPECT_EQ(DirEntries(dir), (std::set<std::string>{"plans.h5", "clean.h5", "outcomes.h5"}));
 }
 
 // Runs `command` in the background of a shell with SIGINT at its default (a non-interactive shell starts
@@ -141,7 +132,7 @@ TEST(FaultsTest, AKilledPlanningRunKeepsThePreviousFile) {
                                          out, "sleep 1", signal));
     EXPECT_EQ(r.output.find("exit=0"), std::string::npos) << signal << "\n" << r.output;
     EXPECT_EQ(FileHash(out), before) << signal;
-    EXPECT_EQ(Entries(dir), std::set<std::string>{"plans.h5"}) << signal;
+    EXPECT_EQ(DirEntries(dir), std::set<std::string>{"plans.h5"}) << signal;
   }
 }
 
@@ -163,7 +154,7 @@ TEST(FaultsTest, AMujocoErrorBecomesAnRcapErrorWithoutALogFile) {
   EXPECT_EQ(r.code, 1) << r.output;
   EXPECT_NE(r.output.find("rcap: error: MuJoCo: Stack overflow"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("Press Enter"), std::string::npos) << r.output;
-  EXPECT_TRUE(Entries(dir + "/work").empty());  // no MUJOCO_LOG.TXT, no sim/
+  EXPECT_TRUE(DirEntries(dir + "/work").empty());  // no MUJOCO_LOG.TXT, no sim/
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <set>
 #include <string>
 
 namespace rcap::testing {
@@ -49,6 +50,21 @@ inline std::string TempPath(const std::string& suite, const std::string& name) {
   const std::filesystem::path dir = ProcessTempDir() / suite;
   std::filesystem::create_directories(dir);
   return (dir / name).string();
+}
+
+/// An empty directory `name` under TempPath(suite, ...): removed first if an earlier run left it.
+inline std::string FreshTempDir(const std::string& suite, const std::string& name) {
+  const std::string dir = TempPath(suite, name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+/// The names of the entries of `dir` (tests that assert nothing but the expected files is left).
+inline std::set<std::string> DirEntries(const std::string& dir) {
+  std::set<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) names.insert(e.path().filename().string());
+  return names;
 }
 
 }  // namespace rcap::testing
