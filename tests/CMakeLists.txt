@@ -27,7 +27,8 @@ rcap_test_suite(rcap_base_tests LIBS rcap_base Boost::headers SOURCES
   planner/base/utf8_test.cc
 )
 
-rcap_test_suite(rcap_sim_tests LIBS rcap_sim EXES rcap-scenario SOURCES
+rcap_test_suite(rcap_sim_tests LIBS rcap_sim EXES rcap-scenario rcap-simulate SOURCES
+  planner/apps/rcap_simulate_test.cc
   planner/sim/assess_test.cc
   planner/sim/belief_test.cc
   planner/sim/controller_test.cc

@@ -252,6 +252,8 @@ MoveProposal CartesianControlSampler::Propose(const BeliefNode& from, std::size_
       break;
     }
   }
+  // Last, so that the other draws of a move keep their slots whether it presses or not.
+  if (m.press_force_max_N > 0.0) p.press_force_N = d.Uniform(m.press_force_min_N, m.press_force_max_N);
   return p;
 }
 
@@ -270,6 +272,10 @@ bool CartesianControlSampler::Solve(const BeliefNode& from, const MoveProposal& 
   const IkResult ik = ik_.Solve(target, from.q_reference_rad);
   if (!ik.converged) return false;
   u->q_target_rad = ik.q;
+  if (p.press_force_N > 0.0) {
+    u->q_target_rad = PressTarget(ik_, ik.q, -p.press_force_N * goal_rotation_.col(2),
+                                  scenario_.config().controller.stiffness_Nm_per_rad);
+  }
   const double distance = (ik_.Forward(from.q_reference_rad).position_m - target.position_m).norm();
   u->duration_s = std::max(p.duration_s, distance / c.max_tip_speed_m_per_s);
   return true;

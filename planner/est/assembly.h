@@ -108,6 +108,8 @@ struct MoveProposal {
   Eigen::Vector3d rotation_vector = Eigen::Vector3d::Zero();
   double duration_s = 0.0;
   bool goal_biased = false;
+  /// > 0: the target is a contact pose, pressed with this force along the goal frame's -z.
+  double press_force_N = 0.0;
 };
 
 /// sampleControl: one of the scenario's move primitives (sampler.moves, [move.NAME] sections: uniform

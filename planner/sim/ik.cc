@@ -44,8 +44,6 @@ Pose IkSolver::Forward(const Vector7& q) {
 IkResult IkSolver::Solve(const Pose& target, const Vector7& seed) {
   IkResult r;
   r.q = seed.cwiseMax(lower_).cwiseMin(upper_);
-  std::vector<double> jacp(3 * m_.nv), jacr(3 * m_.nv);
-  Eigen::Matrix<double, 6, kArmDof> J;
   for (r.iterations = 0; r.iterations <= config_.max_iterations; ++r.iterations) {
     const Pose now = Forward(r.q);
     Eigen::Matrix<double, 6, 1> e;
@@ -59,13 +57,7 @@ IkResult IkSolver::Solve(const Pose& target, const Vector7& seed) {
       return r;
     }
     if (r.iterations == config_.max_iterations) break;
-    mj_jacSite(&m_, d_.get(), jacp.data(), jacr.data(), site_);
-    for (int row = 0; row < 3; ++row) {
-      for (int c = 0; c < kArmDof; ++c) {
-        J(row, c) = jacp[row * m_.nv + c];
-        J(row + 3, c) = jacr[row * m_.nv + c];
-      }
-    }
+    const Eigen::Matrix<double, 6, kArmDof> J = CurrentJacobian();  // Forward(r.q) set the configuration
     const double lambda2 = config_.damping * config_.damping;
     const Eigen::Matrix<double, 6, 6> A = J * J.transpose() + lambda2 * Eigen::Matrix<double, 6, 6>::Identity();
     Vector7 dq = J.transpose() * A.ldlt().solve(e);
@@ -74,6 +66,32 @@ IkResult IkSolver::Solve(const Pose& target, const Vector7& seed) {
     r.q = (r.q + dq).cwiseMax(lower_).cwiseMin(upper_);
   }
   return r;
+}
+
+Eigen::Matrix<double, 6, kArmDof> IkSolver::Jacobian(const Vector7& q) {
+  SetConfiguration(q);
+  return CurrentJacobian();
+}
+
+Eigen::Matrix<double, 6, kArmDof> IkSolver::CurrentJacobian() {
+  std::vector<double> jacp(3 * m_.nv), jacr(3 * m_.nv);
+  mj_jacSite(&m_, d_.get(), jacp.data(), jacr.data(), site_);
+  Eigen::Matrix<double, 6, kArmDof> J;
+  for (int row = 0; row < 3; ++row) {
+    for (int c = 0; c < kArmDof; ++c) {
+      J(row, c) = jacp[row * m_.nv + c];
+      J(row + 3, c) = jacr[row * m_.nv + c];
+    }
+  }
+  return J;
+}
+
+Vector7 PressTarget(IkSolver& ik, const Vector7& q_contact, const Eigen::Vector3d& force_N,
+                    const Vector7& stiffness_Nm_per_rad) {
+  Eigen::Matrix<double, 6, 1> wrench = Eigen::Matrix<double, 6, 1>::Zero();
+  wrench.head<3>() = force_N;
+  const Vector7 tau = ik.Jacobian(q_contact).transpose() * wrench;
+  return q_contact + tau.cwiseQuotient(stiffness_Nm_per_rad);
 }
 
 }  // namespace rcap

@@ -50,8 +50,12 @@ class IkSolver {
   /// Solves for the site at `target`, starting from `seed`; joints clamped to their ranges.
   IkResult Solve(const Pose& target, const Vector7& seed);
 
+  /// The site's 6x7 Jacobian at q (world frame; rows: translation, then rotation).
+  Eigen::Matrix<double, 6, kArmDof> Jacobian(const Vector7& q);
+
  private:
   void SetConfiguration(const Vector7& q);
+  Eigen::Matrix<double, 6, kArmDof> CurrentJacobian();  ///< at the last SetConfiguration
 
   const mjModel& m_;
   int site_;
@@ -59,5 +63,15 @@ class IkSolver {
   UniqueMjData d_;
   Vector7 lower_, upper_;
 };
+
+/// Joint reference that presses with a pure force: the joint impedance K (q_d - q) balances the wrench
+/// (force_N at the site, no moment) exactly when the robot is at q_contact, so q_d = q_contact +
+/// K^-1 J^T [force; 0]. A Cartesian target below a surface instead (the flange pulled straight down)
+/// makes a joint impedance push sideways too, because K_cartesian = (J K^-1 J^T)^-1 couples its axes;
+/// on a slippery surface the part then slides until that sideways force vanishes (about 0.47 mm per mm
+/// of pressing depth on PEG), on a sticky one it does not: a friction-dependent result. Pressed this way,
+/// the equilibrium on the surface is the same for every friction value. docs/PLANNING.md.
+Vector7 PressTarget(IkSolver& ik, const Vector7& q_contact, const Eigen::Vector3d& force_N,
+                    const Vector7& stiffness_Nm_per_rad);
 
 }  // namespace rcap

@@ -247,10 +247,10 @@ std::vector<MoveConfig> ReadMoves(const std::string& file,
     std::set<std::string> allowed = {"type", "weight", "duration_min_s", "duration_max_s"};
     switch (m.type) {
       case Type::kUniform: break;
-      case Type::kPlunge: allowed.insert("depth_m"); break;
+      case Type::kPlunge: allowed.insert({"depth_m", "press_force_N"}); break;
       case Type::kLocal: allowed.insert({"step_m", "rotation_rad"}); break;
-      case Type::kSearch: allowed.insert({"height_m", "boxes_m", "tilt_rad"}); break;
-      case Type::kAlign: allowed.insert({"height_m", "tilt_rad", "max_outside", "jitter_m"}); break;
+      case Type::kSearch: allowed.insert({"height_m", "boxes_m", "tilt_rad", "press_force_N"}); break;
+      case Type::kAlign: allowed.insert({"height_m", "tilt_rad", "max_outside", "jitter_m", "press_force_N"}); break;
     }
     for (const auto& [field, value] : fields) {
       if (!allowed.count(field)) fail(field, "unknown key for a move of type " + std::string(MoveTypeName(m.type)));
@@ -273,6 +273,18 @@ std::vector<MoveConfig> ReadMoves(const std::string& file,
     if (fields.count("height_m")) m.height_m = number("height_m", -0.5, 0.5);
     if (fields.count("tilt_rad")) m.tilt_rad = number("tilt_rad", 0.0, 0.5);
     if (fields.count("jitter_m")) m.jitter_m = number("jitter_m", 0.0, 0.1);
+    if (fields.count("press_force_N")) {
+      const std::vector<double> v = numbers("press_force_N");
+      if (v.size() != 1 && v.size() != 2) {
+        fail("press_force_N", "expected one force or 'min max' (N), got " + std::to_string(v.size()) + " numbers");
+      }
+      m.press_force_min_N = v.front();
+      m.press_force_max_N = v.back();
+      for (double f : v) {
+        if (!(f >= 0.0 && f <= 1000.0)) fail("press_force_N", "must be in [0, 1000], got " + Ini::Format(f));
+      }
+      if (m.press_force_min_N > m.press_force_max_N) fail("press_force_N", "min > max");
+    }
     if (fields.count("max_outside")) {
       const double v = number("max_outside", 1.0, 1e6);
       if (v != std::floor(v)) fail("max_outside", "must be an integer");

@@ -83,6 +83,12 @@ struct MoveConfig {
   double tilt_rad = 0.0;
   int max_outside = 1;       ///< align: at nodes with 1..max_outside particles outside the goal
   double jitter_m = 0.0005;  ///< align: lateral jitter per axis
+  /// plunge, search, align: press with a pure force along the goal frame's -z instead of pulling the
+  /// flange to the target: the target is then where the tip touches, and the joint reference is set
+  /// so that the impedance balances this force, with no sideways force or moment, at that pose
+  /// (rcap::PressTarget). Uniform in [min, max] N; 0 (the default) moves to the target itself.
+  double press_force_min_N = 0.0;
+  double press_force_max_N = 0.0;
   /// Durations uniform in [min, max] (NaN: the sampler's), at least distance / max tip speed.
   double duration_min_s = std::numeric_limits<double>::quiet_NaN();
   double duration_max_s = std::numeric_limits<double>::quiet_NaN();

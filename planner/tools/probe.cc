@@ -5,7 +5,8 @@
 //   usage: rcap-probe [SCENARIO] [-v] < script     (TRACE="i j ..." prints those particles per waypoint;
 //   PARTICLES="ox oy mu, ..." (mm, mm, friction) replaces the grid)
 // Script lines: x y z (mm, goal-site frame) rx ry rz (rad, rotation vector applied to the start
-// orientation) duration (s); each is one rest-to-rest segment from the previous target.
+// orientation) duration (s) [press force (N): the target is a contact pose pressed with a pure force,
+// rcap::PressTarget]; each is one rest-to-rest segment from the previous target.
 #include <Eigen/Geometry>
 #include <cstdio>
 #include <cstdlib>
@@ -72,6 +73,8 @@ int main(int argc, char** argv) {
           std::istringstream in(line);
           double x, y, z, rx, ry, rz, dur;
           if (!(in >> x >> y >> z >> rx >> ry >> rz >> dur)) continue;
+          double press_N = 0;  // optional 8th field: press with this force (N) along -z at the target
+          in >> press_N;
           Eigen::Vector3d rv(rx, ry, rz);
           Pose t;
           t.position_m = goal.position_m + goal.rotation * Eigen::Vector3d(x, y, z) * 1e-3;
@@ -82,8 +85,11 @@ int main(int argc, char** argv) {
             std::printf("IK failed at waypoint %d\n", wp);
             return 1;
           }
-          Reference ref = MakeSegment(q, r.q, dur, s.config().joint_limits, s.model().opt.timestep);
-          q = r.q;
+          Vector7 qd = r.q;
+          if (press_N > 0)
+            qd = PressTarget(ik, r.q, -press_N * goal.rotation.col(2), s.config().controller.stiffness_Nm_per_rad);
+          Reference ref = MakeSegment(q, qd, dur, s.config().joint_limits, s.model().opt.timestep);
+          q = qd;
           res = prop.Propagate(parts, ref);
           int in_goal = 0, invalid = 0, below = 0;
           for (size_t i = 0; i < parts.size(); ++i) {

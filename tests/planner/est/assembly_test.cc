@@ -282,6 +282,53 @@ TEST_F(AssemblySamplerTest, MovesDrawIndependentlyOfEachOthersWeights) {
   for (int k = 0; k < 2000; ++k) EXPECT_NE(b.Pick(keys.Bits()), unused);
 }
 
+// A pressing move proposes the same target, orientation and duration as without the press (the force
+// is its last draw), a force within its interval, and a joint reference that balances that force at
+// the target: K (q_d - q_ik) = J^T [f; 0], f along the goal frame's -z.
+TEST_F(AssemblySamplerTest, PressingMovesKeepTheirDrawsAndBalanceTheirForceAtTheTarget) {
+  const Scenario plain = LoadScenario("peg");
+  const Scenario pressing = LoadScenario(Variant("peg", {{"[move.search]\nweight = 0.15", "[move.search]\nweight = 0.15\npress_force_N = 2 8"},
+                                                         {"depth_m = 0.008", "depth_m = 0.008\npress_force_N = 5"}}));
+  const BeliefNode root = MakeRootNode(plain, {ModelParams{}});
+  CartesianControlSampler a(plain), b(pressing);
+  IkSolver ik(plain.model(), plain.tip_site());
+  const Pose goal = SitePoseAt(plain.model(), plain.goal_site(), plain.config().initial_q_rad);
+  const Vector7 K = plain.config().controller.stiffness_Nm_per_rad;
+  double lowest = 1e9, highest = -1e9;
+  for (const std::string name : {"search", "plunge"}) {
+    const std::size_t i = MoveIndex(plain, name);
+    for (std::uint64_t key = 1; key <= 40; ++key) {
+      const MoveProposal pa = a.Propose(root, i, key * 0x9e3779b97f4a7c15ULL);
+      const MoveProposal pb = b.Propose(root, i, key * 0x9e3779b97f4a7c15ULL);
+      ASSERT_EQ(pa.local_m, pb.local_m) << name;
+      ASSERT_EQ(pa.rotation_vector, pb.rotation_vector) << name;
+      ASSERT_EQ(pa.duration_s, pb.duration_s) << name;
+      EXPECT_EQ(pa.press_force_N, 0.0);
+      if (name == "plunge") {
+        EXPECT_EQ(pb.press_force_N, 5.0);
+      } else {
+        EXPECT_GE(pb.press_force_N, 2.0);
+        EXPECT_LE(pb.press_force_N, 8.0);
+        lowest = std::min(lowest, pb.press_force_N);
+        highest = std::max(highest, pb.press_force_N);
+      }
+      Control ua, ub;
+      ASSERT_TRUE(a.Solve(root, pa, &ua));
+      ASSERT_TRUE(b.Solve(root, pb, &ub));
+      EXPECT_EQ(ua.target_position_m, ub.target_position_m);
+      // ua's joint target puts the tip at the target; ub's is displaced so its spring pushes with f.
+      const Vector7 tau = K.cwiseProduct(ub.q_target_rad - ua.q_target_rad);
+      Eigen::Matrix<double, 6, 1> wrench = Eigen::Matrix<double, 6, 1>::Zero();
+      wrench.head<3>() = -pb.press_force_N * goal.rotation.col(2);
+      const Vector7 expected = ik.Jacobian(ua.q_target_rad).transpose() * wrench;
+      EXPECT_LT((tau - expected).norm(), 1e-9 * (1 + expected.norm())) << name << " key " << key;
+      EXPECT_GT(tau.norm(), 0.1 * pb.press_force_N) << "the press must move the joint reference";
+    }
+  }
+  EXPECT_LT(lowest, 3.5);
+  EXPECT_GT(highest, 6.5);
+}
+
 TEST_F(AssemblySamplerTest, EntryPlaneOfThePuzzleIsAboveTheChannelAndBelowTheTopSurface) {
   const Scenario s = LoadScenario("puzzle");
   const BeliefNode root = MakeRootNode(s, {ModelParams{}, ModelParams{}});

@@ -110,5 +110,61 @@ TEST_F(PegPhysicsTest, FrictionChangesASlideAlongTheSurface) {
               1e3 * ends[1].y());
 }
 
+TEST_F(PegPhysicsTest, PressedWithAPureForceThePegStaysPutOnTheSurfaceAtEveryFriction) {
+  // The peg, 4 mm off in x (so it lands on a wall), is brought over the hole and pressed onto the
+  // surface. Pulling the flange 10 mm below the surface makes the joint impedance push sideways too:
+  // at mu = 1/16 the peg slides millimetres, at mu = 4 it sticks. rcap::PressTarget's reference
+  // presses with a pure 8 N: the peg stays where it touched down, whatever the friction.
+  const Vector7 q0 = scenario_.config().initial_q_rad;
+  const Vector7 q_above = TipAt(scenario_, top_ + Eigen::Vector3d(0, 0, 0.003));
+  const Vector7 q_surface = TipAt(scenario_, top_);
+  const Vector7 q_below = TipAt(scenario_, top_ - Eigen::Vector3d(0, 0, 0.010));
+  IkSolver ik(scenario_.model(), scenario_.tip_site());
+  const Vector7 q_press =
+      PressTarget(ik, q_surface, Eigen::Vector3d(0, 0, -8.0), scenario_.config().controller.stiffness_Nm_per_rad);
+  auto press = [&](const Vector7& q_target, double friction, double* normal) {
+    Reference ref = MakeSegment(q0, q_above, 1.2, limits_, dt_);
+    ref.Append(MakeSegment(q_above, q_target, 1.3, limits_, dt_));
+    ref.Append(MakeHold(q_target, 1.5, dt_));
+    ModelParams p = scenario_.NominalParams();
+    p.offset_x_m = 0.004;
+    p.friction = friction;
+    ParticleSimulator sim(scenario_);
+    const PropagationResult r = sim.Simulate(Particle{InitialState(scenario_), p}, ref);
+    EXPECT_TRUE(r.stable());
+    *normal = testing::TotalNormalForce(scenario_.model(), sim.data());
+    return EndTip(scenario_, r, p);
+  };
+  double n_slip = 0, n_stick = 0, n_pulled = 0, n_pulled_stick = 0;
+  const Eigen::Vector3d slippery = press(q_press, 0.0625, &n_slip);
+  const Eigen::Vector3d sticky = press(q_press, 4.0, &n_stick);
+  const Eigen::Vector3d pulled = press(q_below, 0.0625, &n_pulled);
+  const Eigen::Vector3d pulled_sticky = press(q_below, 4.0, &n_pulled_stick);
+  // Where the peg touches down: 4 mm off the axis in world -x (the grasp frame's x is world -x).
+  const Eigen::Vector2d touch(top_.x() - 0.004, top_.y());
+  EXPECT_NEAR(slippery.z(), top_.z(), 2e-4);
+  EXPECT_NEAR(sticky.z(), top_.z(), 2e-4);
+  // Within about a millimetre of where it touched down (the segment to the pressed reference is not a
+  // straight Cartesian line, so a sticky peg keeps some of the approach's sideways motion).
+  EXPECT_LT((slippery.head<2>() - touch).norm(), 1e-3) << "a pure press must not push the peg sideways";
+  EXPECT_LT((sticky.head<2>() - touch).norm(), 1.5e-3);
+  const double pressed_spread = (slippery.head<2>() - sticky.head<2>()).norm();
+  const double pulled_spread = (pulled.head<2>() - pulled_sticky.head<2>()).norm();
+  EXPECT_LT(pressed_spread, 1e-3) << "about the same result at mu = 1/16 and mu = 4";
+  EXPECT_LT(pressed_spread, pulled_spread / 3) << "friction should matter far less when pressed";
+  // The force is what was asked for, plus the peg's weight (about 1 N), minus what the orientation
+  // spring takes as the flange tilts a little; pulling the flange below presses about as hard.
+  EXPECT_NEAR(n_slip, 8.0 + 0.1 * 9.81, 2.0);
+  EXPECT_NEAR(n_stick, 8.0 + 0.1 * 9.81, 2.0);
+  // The negative control: pulled below the surface, the slippery peg slides away, the sticky one not.
+  EXPECT_GT((pulled.head<2>() - touch).norm(), 3e-3) << "the pulled press should slide at mu = 1/16";
+  EXPECT_LT((pulled_sticky.head<2>() - touch).norm(), 1.5e-3);
+  std::printf("pressed: slide %.2f mm (mu 1/16), %.2f mm (mu 4), normal %.1f / %.1f N; pulled: slide %.2f / %.2f mm, "
+              "normal %.1f / %.1f N\n",
+              1e3 * (slippery.head<2>() - touch).norm(), 1e3 * (sticky.head<2>() - touch).norm(), n_slip, n_stick,
+              1e3 * (pulled.head<2>() - touch).norm(), 1e3 * (pulled_sticky.head<2>() - touch).norm(), n_pulled,
+              n_pulled_stick);
+}
+
 }  // namespace
 }  // namespace rcap

@@ -128,13 +128,30 @@ TEST_F(ScenarioTest, GoalDistanceIsRemainingInsertionDepth) {
 }
 
 TEST_F(ScenarioTest, ListAndTableCoverEveryScenario) {
+  // The four benchmarks, sorted; each loads and has its row. ELASTIC's wire of 8 cylinders with
+  // 2-DoF joints adds 16 DoF: the paper's 46-D state (2 x (7 + 16)); the rigid parts have 14.
   const std::vector<std::string> names = ListScenarioNames();
-  ASSERT_FALSE(names.empty());
-  EXPECT_NE(std::find(names.begin(), names.end(), "peg"), names.end());
-  const Scenario s = LoadScenario("peg");
-  const std::string table = FormatScenarioTable({&s});
+  EXPECT_EQ(names, (std::vector<std::string>{"elastic", "gear", "peg", "puzzle"}));
+  std::vector<Scenario> loaded;
+  loaded.reserve(names.size());
+  for (const std::string& name : names) loaded.push_back(LoadScenario(name));
+  std::vector<const Scenario*> all;
+  for (const Scenario& s : loaded) all.push_back(&s);
+  const std::string table = FormatScenarioTable(all);
+  EXPECT_NE(table.find("elastic            7         16          7        46"), std::string::npos) << table;
+  EXPECT_NE(table.find("gear               7          0          7        14"), std::string::npos) << table;
   EXPECT_NE(table.find("peg                7          0          7        14"), std::string::npos) << table;
-  EXPECT_NE(table.find("friction 0.5 [plan 0.0625..4, eval 0.0625..4]"), std::string::npos) << table;
+  EXPECT_NE(table.find("puzzle             7          0          7        14"), std::string::npos) << table;
+  // Every scenario's friction row; only ELASTIC has stiffness and damping.
+  std::size_t rows = 0;
+  for (std::size_t at = table.find("friction 0.5 [plan 0.0625..4, eval 0.0625..4]"); at != std::string::npos;
+       at = table.find("friction 0.5 [plan 0.0625..4, eval 0.0625..4]", at + 1)) {
+    ++rows;
+  }
+  EXPECT_EQ(rows, 4u) << table;
+  EXPECT_NE(table.find("stiffness 1 [plan 0.125..8, eval 0.125..8] Nm/rad"), std::string::npos) << table;
+  EXPECT_NE(table.find("damping 0.25 [plan 0.03125..2, eval 0.03125..2] Nms/rad"), std::string::npos) << table;
+  EXPECT_EQ(table.find("stiffness"), table.rfind("stiffness")) << "stiffness belongs to ELASTIC only";
 }
 
 TEST_F(ScenarioTest, ResolvesNamesDirectoriesAndFiles) {
@@ -186,6 +203,14 @@ const BadCase kBadCases[] = {
     {"align_outside_integer", "max_outside = 1", "max_outside = 1.5", "move.align.max_outside", "must be an integer"},
     {"move_key_of_another_type", "depth_m = 0.008", "depth_m = 0.008\ntilt_rad = 0.1", "move.plunge.tilt_rad",
      "unknown key for a move of type plunge"},
+    {"press_count", "depth_m = 0.008", "depth_m = 0.008\npress_force_N = 1 2 3", "move.plunge.press_force_N",
+     "expected one force or 'min max' (N), got 3 numbers"},
+    {"press_negative", "depth_m = 0.008", "depth_m = 0.008\npress_force_N = -1", "move.plunge.press_force_N",
+     "must be in [0, 1000], got -1"},
+    {"press_min_gt_max", "depth_m = 0.008", "depth_m = 0.008\npress_force_N = 5 2", "move.plunge.press_force_N",
+     "min > max"},
+    {"press_on_uniform", "[move.uniform]\nweight = 0.6", "[move.uniform]\nweight = 0.6\npress_force_N = 2",
+     "move.uniform.press_force_N", "unknown key for a move of type uniform"},
     {"move_unknown_type", "[move.search]", "[move.search]\ntype = spiral", "move.search.type", "unknown move type 'spiral'"},
     {"move_without_weight", "[move.search]\nweight = 0.15", "[move.search]", "move.search.weight", "missing (required)"},
     {"old_sampler_key", "[move.uniform]", "goal_bias = 0.1\n[move.uniform]", "sampler.goal_bias",
