@@ -1,6 +1,6 @@
 # rcap replay evaluator: plans executed open loop under drawn parameters, outcomes in HDF5.
 # Reads plans through the file formats; does not link the search engine.
-add_library(rcap_evaluator replay.cc)
+add_library(rcap_evaluator model_check.cc replay.cc)
 add_library(rcap::evaluator ALIAS rcap_evaluator)
 target_link_libraries(rcap_evaluator PUBLIC rcap_sim rcap_formats)
 

@@ -4,9 +4,9 @@
 #   make -f pipelines/study.mk PRESET=smoke OUT=/tmp/s
 #
 # Every output is written by its tool to NAME.tmp and renamed when complete; .DELETE_ON_ERROR removes
-# a target whose recipe failed. Presets (pipelines/presets/*.mk), the scenario file and the conditions
-# file are prerequisites, so changing them re-runs what depends on them. pipelines/README.md lists
-# the variables.
+# a target whose recipe failed. Presets (pipelines/presets/*.mk), the scenario's INI and MJCF files,
+# the robots' MJCF files, the conditions file and the binaries are prerequisites, so changing them
+# re-runs what depends on them. pipelines/README.md lists the variables.
 .DELETE_ON_ERROR:
 .SUFFIXES:
 SHELL := /bin/bash
@@ -22,7 +22,9 @@ endif
 
 BIN ?= build/release
 OUT ?= out/$(PRESET)
-SCENARIO_INI := data/scenarios/$(SCENARIO)/$(SCENARIO).ini
+# The data directory the tools read the scenario from (rcap::DataDir(): $RCAP_DATA_DIR, else data/).
+DATA_DIR := $(if $(RCAP_DATA_DIR),$(RCAP_DATA_DIR),data)
+SCENARIO_INI := $(DATA_DIR)/scenarios/$(SCENARIO)/$(SCENARIO).ini
 METHODS ?= est best mbest
 # Particle-count ablation (the paper's Fig. 8): extra MB-EST plan sets with these N (empty: none),
 # planned without augmentation (validation rounds 0), so N stays what it says.
@@ -53,11 +55,14 @@ OUTCOMES := $(foreach m,$(METHODS),$(OUT)/outcomes_$(m).h5)
 ABLATION_PLANS := $(foreach n,$(ABLATION_PARTICLES),$(OUT)/ablation/plans_mbest_N$(n).h5)
 ABLATION_OUTCOMES := $(foreach n,$(ABLATION_PARTICLES),$(OUT)/ablation/outcomes_mbest_N$(n).h5)
 CONDITION_OUTCOMES := $(if $(CONDITIONS),$(foreach m,$(METHODS),$(OUT)/conditions_$(m).h5))
-# What a plan depends on: the scenario (INI and every MJCF file of it and the robot), the preset, the
-# pipeline and the planner binary; replays and statistics depend on their binaries too.
-SCENARIO_MJCF := $(wildcard data/scenarios/$(SCENARIO)/*.xml data/robots/iiwa7/*.xml)
+# What a plan depends on: the scenario (its INI, every MJCF file in its directory and every robot's
+# MJCF under robots/, which the scenario includes), the preset, the pipeline and the planner binary;
+# replays depend on the plans and rcap-evaluate, statistics on the outcomes and rcap-stats. The
+# binaries are found with $(wildcard), so a missing build is made by the caller (make demo), not here.
+SCENARIO_MJCF := $(wildcard $(DATA_DIR)/scenarios/$(SCENARIO)/*.xml $(DATA_DIR)/robots/*/*.xml)
 CONFIG := $(SCENARIO_INI) $(SCENARIO_MJCF) $(PRESET_FILE) $(SCENARIO_SETTINGS) pipelines/study.mk \
   $(wildcard $(BIN)/planner/rcap-plan)
+STATS_BIN := $(wildcard $(BIN)/stats/rcap-stats)
 HEATMAP_X := $(word 1,$(HEATMAP))
 HEATMAP_Y := $(word 2,$(HEATMAP))
 HEATMAP_CSV := $(if $(HEATMAP),$(OUT)/heatmap_$(HEATMAP_X)_$(HEATMAP_Y).csv)
@@ -90,21 +95,23 @@ $(OUT)/ablation/outcomes_%.h5: $(OUT)/ablation/plans_%.h5 $(EVALUATE_BIN)
 $(OUT)/conditions_%.h5: $(OUT)/plans_%.h5 $(CONDITIONS) $(EVALUATE_BIN)
 	$(EVALUATE) --plans $< --conditions $(CONDITIONS) --executions $(CONDITION_EXECUTIONS) --out $@
 
-$(CURVE_CSV): $(OUTCOMES)
-	$(STATS) curve --param $(CURVE_PARAM) --bins $(BINS) --bootstrap $(BOOTSTRAP) --seed $(SEED) --out $@ $^
+$(CURVE_CSV): $(OUTCOMES) $(STATS_BIN)
+	$(STATS) curve --param $(CURVE_PARAM) --bins $(BINS) --bootstrap $(BOOTSTRAP) --seed $(SEED) --out $@ \
+	  $(filter %.h5,$^)
 
 # The ablation compares MB-EST plan sets of different N: the main one and the extra ones.
-$(ABLATION_CSV): $(filter %/outcomes_mbest.h5,$(OUTCOMES)) $(ABLATION_OUTCOMES)
-	$(STATS) curve --param $(CURVE_PARAM) --bins $(BINS) --bootstrap $(BOOTSTRAP) --seed $(SEED) --out $@ $^
+$(ABLATION_CSV): $(filter %/outcomes_mbest.h5,$(OUTCOMES)) $(ABLATION_OUTCOMES) $(STATS_BIN)
+	$(STATS) curve --param $(CURVE_PARAM) --bins $(BINS) --bootstrap $(BOOTSTRAP) --seed $(SEED) --out $@ \
+	  $(filter %.h5,$^)
 
-$(OUT)/table_conditions.md: $(CONDITION_OUTCOMES)
-	$(STATS) table --out $@ --csv $(OUT)/table_conditions.csv $^
+$(OUT)/table_conditions.md: $(CONDITION_OUTCOMES) $(STATS_BIN)
+	$(STATS) table --out $@ --csv $(OUT)/table_conditions.csv $(filter %.h5,$^)
 
-$(HEATMAP_CSV): $(OUTCOMES)
-	$(STATS) heatmap --x $(HEATMAP_X) --y $(HEATMAP_Y) --bins $(HEATMAP_BINS) --out $@ $^
+$(HEATMAP_CSV): $(OUTCOMES) $(STATS_BIN)
+	$(STATS) heatmap --x $(HEATMAP_X) --y $(HEATMAP_Y) --bins $(HEATMAP_BINS) --out $@ $(filter %.h5,$^)
 
 REPORT_INPUTS := $(CURVE_CSV) $(ABLATION_CSV) $(TABLE_MD) $(HEATMAP_CSV) $(PLANS) $(OUTCOMES) \
-  $(ABLATION_PLANS) reports/report.py reports/plan_summary.py
+  $(ABLATION_PLANS) reports/report.py reports/plan_summary.py $(STATS_BIN)
 
 $(OUT)/report.md: $(REPORT_INPUTS)
 	/usr/bin/python3 reports/report.py --out $@ --curve $(CURVE_CSV) --parameter $(CURVE_PARAM) --rcap-stats $(STATS) \

@@ -11,7 +11,8 @@ import h5py
 import numpy as np
 
 SKIP = {"wall_time_s", "elapsed_s", "command_line", "rcap_version", "plans_file", "plans_hash_fnv1a64",
-        "format_version", "mujoco_version"}
+        "format_version", "mujoco_version",
+        "main"}  # /mjcf@main: the main MJCF file's path as loaded (the texts and fingerprint are compared)
 
 
 def same_value(a, b):

@@ -62,6 +62,18 @@ MUTANTS = [
      "part_body_pos_[0] + theta.offset_x_m;", "part_body_pos_[0];",
      ["rcap_sim_tests"], r"PegPhysicsTest\.|ParticlesTest\.|BeliefTest\.",
      "the grasp offset is never applied to the part"),
+    ("model-mismatch-accepted", "evaluator/model_check.cc",
+     "  if (made.fingerprint == current.fingerprint) return out;\n", "  return out;\n",
+     ["rcap_evaluator_tests"], r"EvaluateCliTest\.PlansMadeOnAnotherModel",
+     "plans made on another model are replayed without a word"),
+    ("fingerprint-of-sizes-only", "planner/sim/model_source.cc",
+     "HexDigest(Fnv1a64(buffer.data(), buffer.size()))", "HexDigest(Fnv1a64(buffer.data(), 64))",
+     ["rcap_sim_tests"], r"ModelSourceTest\.",
+     "the model fingerprint hashes the model's sizes, not its numbers"),
+    ("stats-rebuild-ignored", "pipelines/study.mk",
+     "STATS_BIN := $(wildcard $(BIN)/stats/rcap-stats)", "STATS_BIN :=",
+     ["rcap-stats"], r"pipeline\.dependencies",
+     "a rebuilt rcap-stats leaves the study's statistics and report as they were"),
 ]
 
 

@@ -35,6 +35,7 @@ rcap_test_suite(rcap_sim_tests LIBS rcap_sim EXES rcap-scenario SOURCES
   planner/sim/gear_physics_test.cc
   planner/sim/puzzle_physics_test.cc
   planner/sim/ik_test.cc
+  planner/sim/model_source_test.cc
   planner/sim/particles_test.cc
   planner/sim/peg_physics_test.cc
   planner/sim/scenario_test.cc
@@ -44,6 +45,7 @@ rcap_test_suite(rcap_sim_tests LIBS rcap_sim EXES rcap-scenario SOURCES
 rcap_test_suite(rcap_formats_tests LIBS rcap_planner EXES rcap-plan rcap-export SOURCES
   planner/io/outcome_file_test.cc
   planner/io/plan_file_test.cc
+  planner/io/provenance_test.cc
 )
 
 rcap_test_suite(rcap_planner_tests LIBS rcap_planner SOURCES
@@ -80,6 +82,12 @@ set_tests_properties(pipeline.suite_smoke_elastic PROPERTIES
   ENVIRONMENT "RCAP_DATA_DIR=${RCAP_DATA_DIR};OMP_NUM_THREADS=2" TIMEOUT 900)
 set_tests_properties(pipeline.smoke_report PROPERTIES
   ENVIRONMENT "RCAP_DATA_DIR=${RCAP_DATA_DIR};OMP_NUM_THREADS=2" TIMEOUT 900)
+
+# The study pipeline's prerequisites: an edited MJCF file (scenario or robot) or a rebuilt binary re-runs
+# what depends on it (make -q / -W on touched targets; nothing is planned).
+add_test(NAME pipeline.dependencies
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/pipelines/dependencies_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(pipeline.dependencies PROPERTIES ENVIRONMENT "RCAP_DATA_DIR=${RCAP_DATA_DIR}")
 
 # The layers depend one way (docs/ARCHITECTURE.md).
 add_test(NAME ci.layers COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/ci/check_layers.py ${PROJECT_SOURCE_DIR})

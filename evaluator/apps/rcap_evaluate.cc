@@ -3,11 +3,13 @@
 #include <cstdio>
 #include <iostream>
 
+#include "evaluator/model_check.h"
 #include "evaluator/replay.h"
 #include "planner/base/hash.h"
 #include "planner/base/cli.h"
 #include "planner/base/progress.h"
 #include "planner/base/utf8.h"
+#include "planner/sim/model_source.h"
 
 namespace po = boost::program_options;
 
@@ -19,7 +21,7 @@ int main(int argc, char** argv) {
     std::uint64_t seed = 0;
     int threads = 0;
     double settle = 0;
-    bool resume = false, include_unsolved = false;
+    bool resume = false, include_unsolved = false, allow_model_mismatch = false;
     po::options_description desc("Usage: rcap-evaluate --plans PLANS.h5 --out OUTCOMES.h5 [options]\nOptions");
     desc.add_options()("help,h", "show this help")("plans", po::value(&plans_path)->required(), "plans file (rcap-plan)")(
         "scenario", po::value(&scenario_name), "scenario (default: the one the plans were made for)")(
@@ -32,6 +34,9 @@ int main(int argc, char** argv) {
         "seed", po::value(&seed)->default_value(1), "seed of the draw stream (same seed: same worlds for every plan)")(
         "settle-time", po::value(&settle), "hold after the plan before success is judged, s (default: goal.settle_time_s)")(
         "include-unsolved", po::bool_switch(&include_unsolved), "also replay plans that did not reach the goal")(
+        "allow-model-mismatch", po::bool_switch(&allow_model_mismatch),
+        "replay plans made on a different model (their file's model fingerprint differs from the scenario's); "
+        "the outcomes record both fingerprints")(
         "threads", po::value(&threads)->default_value(0), "OpenMP threads (0: default)")(
         "block", po::value(&block)->default_value(1000), "executions per written (and resumable) block")(
         "resume", po::bool_switch(&resume), "continue an interrupted run from OUT.tmp")(
@@ -47,11 +52,26 @@ int main(int argc, char** argv) {
     rcap::cli::CheckOutputPath("--out", out, {{"--plans", plans_path}, {"--conditions", conditions_path}});
 
     const rcap::PlanFile file = rcap::ReadPlanFile(plans_path);
+    const rcap::Provenance& made = file.header.provenance;
     const bool explicit_scenario = vm.count("scenario") > 0;
-    const rcap::Scenario s = rcap::LoadScenario(explicit_scenario ? scenario_name : file.header.scenario);
-    if (!explicit_scenario && s.config().ini_text != file.header.scenario_ini) {
+    const rcap::Scenario s = rcap::LoadScenario(explicit_scenario ? scenario_name : made.scenario);
+    if (!explicit_scenario && s.config().ini_text != made.scenario_ini) {
       throw std::runtime_error(plans_path + ": the plans were made with a different version of scenario '" +
-                               file.header.scenario + "' (its INI text differs); pass --scenario to evaluate anyway");
+                               made.scenario + "' (its INI text differs); pass --scenario to evaluate anyway");
+    }
+    // Plans replayed on another model than they were made on would be judged on geometry they never
+    // saw: refused before anything is written, unless asked for.
+    const rcap::ModelSource model = rcap::ScenarioModelSource(s);
+    const rcap::ModelCheck check = rcap::CheckPlansModel(plans_path, file.header, model);
+    if (check.result == rcap::ModelCheck::Result::kDifferent) {
+      if (!allow_model_mismatch) {
+        throw std::runtime_error(check.message + "; re-run rcap-plan on this model, or pass --allow-model-mismatch to "
+                                                 "replay the plans on it anyway");
+      }
+      std::fprintf(stderr, "rcap-evaluate: warning: %s; replaying them anyway (--allow-model-mismatch)\n",
+                   check.message.c_str());
+    } else if (check.result == rcap::ModelCheck::Result::kUnrecorded) {
+      std::fprintf(stderr, "rcap-evaluate: warning: %s\n", check.message.c_str());
     }
     std::vector<rcap::StoredPlan> plans;
     for (const rcap::StoredPlan& p : file.plans) {
@@ -79,10 +99,12 @@ int main(int argc, char** argv) {
     rcap::Evaluator evaluator(s, plans, config, threads);
 
     rcap::OutcomeFileHeader h;
-    h.scenario = s.name();
-    h.scenario_ini = s.config().ini_text;
+    h.provenance.scenario = s.name();
+    h.provenance.scenario_ini = s.config().ini_text;
+    h.provenance.model = model;
     h.plans_file = plans_path;
     h.plans_hash = rcap::FileHash(plans_path);
+    h.plans_model_fingerprint = made.model.fingerprint;
     h.method = file.header.method;
     h.particles = file.header.particles;
     h.seed = seed;
@@ -94,9 +116,9 @@ int main(int argc, char** argv) {
     }
     h.settle_time_s = config.settle_time_s;
     h.total = evaluator.total();
-    for (int i = 0; i < argc; ++i) h.command_line += (i ? " " : "") + rcap::SanitizeUtf8(argv[i]);
-    h.rcap_version = std::string(RCAP_VERSION) + " (" + RCAP_GIT_DESCRIBE + ")";
-    h.mujoco_version = mj_versionString();
+    for (int i = 0; i < argc; ++i) h.provenance.command_line += (i ? " " : "") + rcap::SanitizeUtf8(argv[i]);
+    h.provenance.rcap_version = std::string(RCAP_VERSION) + " (" + RCAP_GIT_DESCRIBE + ")";
+    h.provenance.mujoco_version = mj_versionString();
     h.intervals = rcap::EvaluationIntervals(s);
 
     rcap::OutcomeWriter writer(out, h, resume);

@@ -28,7 +28,10 @@ int main(int argc, char** argv) {
                                  rcap::StatusName(p.status) + "); pass --allow-unsolved to export it anyway");
       }
       rcap::WriteFileAtomically(out, rcap::ReferenceCsv(p));
-      std::cout << "wrote " << out << " (" << p.reference.points.size() << " points at " << p.reference.dt_s << " s)\n";
+      const rcap::Provenance& made = file.header.provenance;
+      std::cout << "wrote " << out << " (" << p.reference.points.size() << " points at " << p.reference.dt_s
+                << " s; planned for scenario " << made.scenario << ", model fingerprint "
+                << (made.model.recorded() ? made.model.fingerprint : "not recorded") << ")\n";
       return rcap::cli::kExitOk;
     }
     throw std::runtime_error(plans + ": no trajectory " + std::to_string(trajectory));

@@ -9,6 +9,7 @@
 #include "planner/base/progress.h"
 #include "planner/base/utf8.h"
 #include "planner/est/assembly.h"
+#include "planner/sim/model_source.h"
 
 namespace po = boost::program_options;
 
@@ -114,8 +115,9 @@ int main(int argc, char** argv) {
     const rcap::Scenario s = rcap::LoadScenario(scenario_name);
     req = rcap::ResolveRequest(s, req);
     rcap::PlanFileHeader h;
-    h.scenario = s.name();
-    h.scenario_ini = s.config().ini_text;
+    h.provenance.scenario = s.name();
+    h.provenance.scenario_ini = s.config().ini_text;
+    h.provenance.model = rcap::ScenarioModelSource(s);
     h.method = rcap::MethodName(req.method);
     h.particles = req.particles;
     h.seed = seed;
@@ -127,10 +129,10 @@ int main(int argc, char** argv) {
     h.validation_particles = *req.validation_particles;
     h.validation_rounds = *req.validation_rounds;
     h.estimate_particles = *req.estimate_particles;
-    for (int i = 0; i < argc; ++i) h.command_line += (i ? " " : "") + rcap::SanitizeUtf8(argv[i]);
+    for (int i = 0; i < argc; ++i) h.provenance.command_line += (i ? " " : "") + rcap::SanitizeUtf8(argv[i]);
     h.config_text = config_text;
-    h.rcap_version = std::string(RCAP_VERSION) + " (" + RCAP_GIT_DESCRIBE + ")";
-    h.mujoco_version = mj_versionString();
+    h.provenance.rcap_version = std::string(RCAP_VERSION) + " (" + RCAP_GIT_DESCRIBE + ")";
+    h.provenance.mujoco_version = mj_versionString();
 
     rcap::cli::ProgressLine progress("rcap-plan");
     std::vector<rcap::StoredPlan> plans;

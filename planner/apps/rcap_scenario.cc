@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "planner/base/cli.h"
+#include "planner/sim/model_source.h"
 #include "planner/sim/scenario.h"
 #include "planner/sim/scenario_report.h"
 
@@ -28,6 +29,12 @@ int main(int argc, char** argv) {
     if (vm.count("check")) {
       const rcap::Scenario s = rcap::LoadScenario(vm["check"].as<std::string>());
       std::cout << rcap::DescribeScenario(s);
+      // The fingerprint rcap-plan records and rcap-evaluate checks (docs/FORMATS.md).
+      const rcap::ModelSource model = rcap::ScenarioModelSource(s);
+      std::cout << "  fingerprint " << model.fingerprint << " (model, FNV-1a 64 of the compiled MJCF: "
+                << model.files.front().path;
+      for (std::size_t i = 1; i < model.files.size(); ++i) std::cout << ", " << model.files[i].path;
+      std::cout << ")\n";
       return rcap::cli::kExitOk;
     }
     std::vector<std::unique_ptr<rcap::Scenario>> loaded;

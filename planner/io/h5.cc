@@ -130,6 +130,35 @@ std::vector<std::int64_t> Node::ReadInts(const std::string& name, std::vector<hs
   return ReadTyped<std::int64_t>(name, dims, H5T_NATIVE_INT64);
 }
 
+void Node::WriteString(const std::string& name, const std::string& text) const {
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(type.get(), std::max<size_t>(1, text.size()));
+  H5Tset_cset(type.get(), H5T_CSET_UTF8);
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+  Handle set(H5Dcreate2(id(), name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+  if (!set.valid()) Fail("cannot create dataset '" + name + "'");
+  const std::string padded = text.empty() ? std::string(1, '\0') : text;
+  if (H5Dwrite(set.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, padded.data()) < 0) {
+    Fail("cannot write dataset '" + name + "'");
+  }
+}
+
+std::string Node::ReadString(const std::string& name) const {
+  if (!Has(name)) Fail("missing dataset '" + name + "'");
+  Handle set(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!set.valid()) Fail("'" + name + "' is not a dataset");
+  Handle type(H5Dget_type(set.get()), H5Tclose);
+  Handle space(H5Dget_space(set.get()), H5Sclose);
+  if (H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) > 0 ||
+      H5Sget_simple_extent_type(space.get()) != H5S_SCALAR) {
+    Fail("dataset '" + name + "' is not a scalar fixed-length string");
+  }
+  std::string s(H5Tget_size(type.get()), '\0');
+  if (H5Dread(set.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, s.data()) < 0) Fail("cannot read dataset '" + name + "'");
+  while (!s.empty() && s.back() == '\0') s.pop_back();
+  return s;
+}
+
 void Node::CreateExtendable(const std::string& name, hid_t type, hsize_t chunk) const {
   const hsize_t zero = 0, unlimited = H5S_UNLIMITED;
   Handle space(H5Screate_simple(1, &zero, &unlimited), H5Sclose);

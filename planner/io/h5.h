@@ -57,6 +57,9 @@ class Node {
   /// Reads a dataset (converting to the requested type); `dims` receives its shape.
   std::vector<double> ReadDoubles(const std::string& name, std::vector<hsize_t>* dims = nullptr) const;
   std::vector<std::int64_t> ReadInts(const std::string& name, std::vector<hsize_t>* dims = nullptr) const;
+  /// A scalar fixed-length UTF-8 string dataset, for texts too long for an attribute (64 KiB).
+  void WriteString(const std::string& name, const std::string& text) const;
+  std::string ReadString(const std::string& name) const;
 
   /// 1-D datasets that grow: created empty (chunked, compressed), appended to, cut back.
   void CreateExtendable(const std::string& name, hid_t type, hsize_t chunk = 4096) const;

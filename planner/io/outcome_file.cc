@@ -20,6 +20,7 @@ struct Column {
   T missing;
 };
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
+const char* const kPlansModelFingerprintAttr = "plans_model_fingerprint_fnv1a64";
 #define RCAP_DOUBLE(name, field, since) \
   Column<double> { #name, [](const ExecutionOutcome& o) { return o.field; }, [](ExecutionOutcome& o, double v) { o.field = v; }, since, kNaN }
 const Column<double> kDoubles[] = {
@@ -74,10 +75,10 @@ std::vector<std::uint8_t> ReadColumn(const h5::Node& g, const Column<std::uint8_
 void WriteHeader(const h5::Node& f, const OutcomeFileHeader& h) {
   f.SetAttr("format", std::string(kOutcomesFormat));
   f.SetAttr("format_version", kOutcomesFormatVersion);
-  f.SetAttr("scenario", h.scenario);
-  f.SetAttr("scenario_ini", h.scenario_ini);
+  WriteProvenance(f, h.provenance);
   f.SetAttr("plans_file", h.plans_file);
   f.SetAttr("plans_hash_fnv1a64", h.plans_hash);
+  f.SetAttr(kPlansModelFingerprintAttr, h.plans_model_fingerprint);
   f.SetAttr("method", h.method);
   f.SetAttr("particles", h.particles);
   f.SetAttr("seed", static_cast<std::int64_t>(h.seed));
@@ -87,9 +88,6 @@ void WriteHeader(const h5::Node& f, const OutcomeFileHeader& h) {
   f.SetAttr("executions_per_condition", h.executions_per_condition);
   f.SetAttr("settle_time_s", h.settle_time_s);
   f.SetAttr("total", h.total);
-  f.SetAttr("command_line", h.command_line);
-  f.SetAttr("rcap_version", h.rcap_version);
-  f.SetAttr("mujoco_version", h.mujoco_version);
   std::string names;
   for (const EvalInterval& i : h.intervals) {
     names += (names.empty() ? "" : ",") + i.parameter;
@@ -112,10 +110,16 @@ OutcomeFileHeader ReadHeader(const h5::Node& f) {
   }
   OutcomeFileHeader h;
   h.format_version = version;
-  h.scenario = f.StringAttr("scenario");
-  h.scenario_ini = f.StringAttr("scenario_ini");
+  h.provenance = ReadProvenance(f, /*with_model=*/version >= 4);
   h.plans_file = f.StringAttr("plans_file");
   h.plans_hash = f.StringAttr("plans_hash_fnv1a64");
+  if (version >= 4) {
+    h.plans_model_fingerprint = f.StringAttr(kPlansModelFingerprintAttr);
+    if (!h.plans_model_fingerprint.empty() && !IsModelFingerprint(h.plans_model_fingerprint)) {
+      f.Fail(std::string("attribute '") + kPlansModelFingerprintAttr + "' must be empty or 16 hex digits, got '" +
+             h.plans_model_fingerprint + "'");
+    }
+  }
   h.method = f.StringAttr("method");
   h.particles = f.IntAttr("particles");
   h.seed = static_cast<std::uint64_t>(f.IntAttr("seed"));
@@ -125,9 +129,6 @@ OutcomeFileHeader ReadHeader(const h5::Node& f) {
   h.executions_per_condition = f.IntAttr("executions_per_condition");
   h.settle_time_s = f.DoubleAttr("settle_time_s");
   h.total = f.IntAttr("total");
-  h.command_line = f.StringAttr("command_line");
-  h.rcap_version = f.StringAttr("rcap_version");
-  h.mujoco_version = f.StringAttr("mujoco_version");
   if (version >= 3) {
     std::istringstream names(f.StringAttr("parameters"));
     std::string name;
@@ -149,7 +150,7 @@ const EvalInterval& OutcomeFileHeader::Interval(const std::string& parameter, co
     throw std::runtime_error(file + ": outcomes format version " + std::to_string(format_version) +
                              " does not record evaluation intervals; re-run rcap-evaluate to get them");
   }
-  throw std::runtime_error(file + ": scenario '" + scenario + "' has no parameter '" + parameter + "'");
+  throw std::runtime_error(file + ": scenario '" + provenance.scenario + "' has no parameter '" + parameter + "'");
 }
 
 OutcomeWriter::OutcomeWriter(const std::string& path, const OutcomeFileHeader& h, bool resume)
@@ -169,7 +170,8 @@ OutcomeWriter::OutcomeWriter(const std::string& path, const OutcomeFileHeader& h
     auto same = [&](bool equal, const char* what) {
       if (!equal) file_->Fail(std::string("cannot resume: '") + what + "' differs from this run's");
     };
-    same(old.scenario_ini == h.scenario_ini, "scenario_ini");
+    same(old.provenance.scenario_ini == h.provenance.scenario_ini, "scenario_ini");
+    same(old.provenance.model.fingerprint == h.provenance.model.fingerprint, kModelFingerprintAttr);
     same(old.plans_hash == h.plans_hash, "plans_hash_fnv1a64");
     same(old.seed == h.seed, "seed");
     same(old.vary == h.vary, "vary");

@@ -11,15 +11,17 @@
 #include "planner/base/model_params.h"
 #include "planner/base/verdict.h"
 #include "planner/io/h5.h"
+#include "planner/io/provenance.h"
 
 namespace rcap {
 
 inline constexpr const char* kOutcomesFormat = "rcap-outcomes";
 /// Version 2 added the `condition` column and the `conditions` / `executions_per_condition`
 /// attributes; version 3 the evaluation intervals of the scenario's parameters (`parameters`,
-/// `nominal_P`, `eval_min_P`, `eval_max_P`) and the `peak_contact_force_N` column. Version 2 files
-/// are still read (without intervals; contact forces NaN).
-inline constexpr std::int64_t kOutcomesFormatVersion = 3;
+/// `nominal_P`, `eval_min_P`, `eval_max_P`) and the `peak_contact_force_N` column; version 4 the
+/// scenario's model (Provenance::model) and the plans file's model fingerprint. Version 2 and 3 files
+/// are still read (without intervals before 3, contact forces NaN; without the model before 4).
+inline constexpr std::int64_t kOutcomesFormatVersion = 4;
 inline constexpr std::int64_t kOutcomesOldestReadableVersion = 2;
 
 /// The evaluation interval of one uncertain model parameter, as the study used it.
@@ -47,10 +49,13 @@ struct ExecutionOutcome {
 };
 
 struct OutcomeFileHeader {
-  std::string scenario;
-  std::string scenario_ini;
+  /// The scenario replayed on (its INI and model), the command line and versions.
+  Provenance provenance;
   std::string plans_file;
   std::string plans_hash;  ///< FNV-1a 64 of the plans file
+  /// The model fingerprint the plans file recorded (equal to provenance.model's unless rcap-evaluate
+  /// ran with --allow-model-mismatch; empty when the plans file recorded none, or before version 4).
+  std::string plans_model_fingerprint;
   std::string method;
   std::int64_t particles = 0;
   std::uint64_t seed = 0;
@@ -60,9 +65,6 @@ struct OutcomeFileHeader {
   std::int64_t executions_per_condition = 0;  ///< per plan and condition, 0 without conditions
   double settle_time_s = 0.0;
   std::int64_t total = 0;  ///< executions in the finished file
-  std::string command_line;
-  std::string rcap_version;
-  std::string mujoco_version;
   /// Every uncertain model parameter of the scenario with its evaluation interval (empty in files
   /// of format version 2).
   std::vector<EvalInterval> intervals;

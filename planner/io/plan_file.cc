@@ -68,8 +68,7 @@ void WritePlanFile(const std::string& path, const PlanFileHeader& h, const std::
     {  // every group and dataset is closed before the file is
     f.SetAttr("format", std::string(kPlansFormat));
     f.SetAttr("format_version", kPlansFormatVersion);
-    f.SetAttr("scenario", h.scenario);
-    f.SetAttr("scenario_ini", h.scenario_ini);
+    WriteProvenance(f, h.provenance);
     f.SetAttr("method", h.method);
     f.SetAttr("particles", h.particles);
     f.SetAttr("seed", static_cast<std::int64_t>(h.seed));
@@ -81,10 +80,7 @@ void WritePlanFile(const std::string& path, const PlanFileHeader& h, const std::
     f.SetAttr("validation_scale", h.validation_scale);
     f.SetAttr("validation_rounds", h.validation_rounds);
     f.SetAttr("estimate_particles", h.estimate_particles);
-    f.SetAttr("command_line", h.command_line);
     f.SetAttr("config", h.config_text);
-    f.SetAttr("rcap_version", h.rcap_version);
-    f.SetAttr("mujoco_version", h.mujoco_version);
     f.SetAttr("trajectories", static_cast<std::int64_t>(plans.size()));
 
     // A flat table, one row per trajectory (pandas: pd.DataFrame({k: f["summary"][k][:] ...})).
@@ -299,8 +295,8 @@ PlanFile ReadPlanFile(const std::string& path) {
   }
   PlanFile out;
   PlanFileHeader& h = out.header;
-  h.scenario = f.StringAttr("scenario");
-  h.scenario_ini = f.StringAttr("scenario_ini");
+  h.format_version = version;
+  h.provenance = ReadProvenance(f, /*with_model=*/version >= 3);
   h.method = f.StringAttr("method");
   h.particles = f.IntAttr("particles");
   h.seed = static_cast<std::uint64_t>(f.IntAttr("seed"));
@@ -314,10 +310,7 @@ PlanFile ReadPlanFile(const std::string& path) {
     h.validation_rounds = f.IntAttr("validation_rounds");
     h.estimate_particles = f.IntAttr("estimate_particles");
   }
-  h.command_line = f.StringAttr("command_line");
   h.config_text = f.StringAttr("config");
-  h.rcap_version = f.StringAttr("rcap_version");
-  h.mujoco_version = f.StringAttr("mujoco_version");
 
   const h5::Node all = f.OpenGroup("trajectories");
   for (const std::string& name : all.Children()) {

@@ -8,20 +8,20 @@
 #include "planner/base/model_params.h"
 #include "planner/base/reference.h"
 #include "planner/io/plan.h"
+#include "planner/io/provenance.h"
 
 namespace rcap {
 
 inline constexpr const char* kPlansFormat = "rcap-plans";
 /// Version 2 added the particle design and validation settings, each trajectory's validation
-/// records and robustness estimate, and the summary columns for them. Version 1 files are read
-/// (without those).
-inline constexpr std::int64_t kPlansFormatVersion = 2;
+/// records and robustness estimate, and the summary columns for them; version 3 the scenario's model
+/// (fingerprint and MJCF texts, Provenance::model). Version 1 and 2 files are read (without those).
+inline constexpr std::int64_t kPlansFormatVersion = 3;
 inline constexpr std::int64_t kPlansOldestReadableVersion = 1;
 
-/// Provenance and request, stored as root attributes.
+/// Provenance and request, stored as root attributes (and the provenance's /mjcf group).
 struct PlanFileHeader {
-  std::string scenario;
-  std::string scenario_ini;  ///< the scenario file's text
+  Provenance provenance;  ///< the scenario, its INI and model, the command line and versions
   std::string method;
   std::int64_t particles = 0;
   std::uint64_t seed = 0;
@@ -33,10 +33,8 @@ struct PlanFileHeader {
   std::string validation_scale;          ///< "" before version 2
   std::int64_t validation_rounds = 0;
   std::int64_t estimate_particles = 0;
-  std::string command_line;
   std::string config_text;  ///< rcap-plan's config file text, if any
-  std::string rcap_version;
-  std::string mujoco_version;
+  std::int64_t format_version = kPlansFormatVersion;  ///< of the file read
 };
 
 /// One stored trajectory.

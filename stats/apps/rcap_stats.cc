@@ -279,7 +279,7 @@ std::vector<rcap::GateCount> GateCounts(const std::vector<std::string>& paths) {
     }
     const rcap::OutcomeTable t = rcap::ReadOutcomeFile(path);
     rcap::GateCount c;
-    c.key = t.header.scenario + "/" + LabelOf(t);
+    c.key = t.header.provenance.scenario + "/" + LabelOf(t);
     for (const rcap::ExecutionOutcome& o : t.rows) c.count.successes += o.success;
     c.count.trials = static_cast<std::int64_t>(t.rows.size());
     counts.push_back(c);

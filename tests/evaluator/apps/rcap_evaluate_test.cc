@@ -9,6 +9,7 @@
 
 #include "planner/base/hash.h"
 #include "planner/io/outcome_file.h"
+#include "planner/sim/model_source.h"
 #include "tests/support/peg_fixture.h"
 #include "tests/support/shell.h"
 
@@ -282,6 +283,85 @@ TEST_F(EvaluateCliTest, NamedConditionsGiveATableOneI) {
   r = Shell(Evaluate("--plans " + plans + " --conditions " + materials + " --vary friction --out " + Temp("x.h5")));
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("--conditions fixes the friction"), std::string::npos) << r.output;
+}
+
+// Replaying plans on geometry they were not made for is refused, naming both fingerprints and the
+// file, and nothing is written; --allow-model-mismatch replays them anyway (recording both). A plans
+// file from before the fingerprint is replayed with a warning.
+TEST_F(EvaluateCliTest, PlansMadeOnAnotherModelAreRefused) {
+  const std::string dir = testing::FreshTempDir("rcap_evaluate_test", "model_mismatch");
+  fs::create_directories(dir + "/scenarios");
+  fs::copy(std::string(RCAP_TEST_DATA_DIR) + "/scenarios/peg", dir + "/scenarios/peg", fs::copy_options::recursive);
+  fs::copy(std::string(RCAP_TEST_DATA_DIR) + "/robots", dir + "/robots", fs::copy_options::recursive);
+  const std::string scenario = dir + "/scenarios/peg", plans = dir + "/plans.h5";
+  ShellResult r = Shell(std::string(RCAP_PLAN_EXE) + " --scenario " + scenario + " --method est --seed 3 " +
+                        "--time-budget 0 --max-iterations 2000 --out " + plans);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string made = ScenarioModelSource(LoadScenario(scenario)).fingerprint;
+  const std::string args = "--plans " + plans + " --scenario " + scenario + " --executions 2 --out ";
+
+  // The same model: replayed, and the outcomes record its fingerprint (and the plans file's).
+  const std::string same = dir + "/same.h5";
+  r = Shell(Evaluate(args + same));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(r.output.find("warning"), std::string::npos) << r.output;
+  const OutcomeTable t = ReadOutcomeFile(same);
+  EXPECT_EQ(t.header.provenance.model.fingerprint, made);
+  EXPECT_EQ(t.header.plans_model_fingerprint, made);
+  ASSERT_FALSE(t.header.provenance.model.files.empty());
+  EXPECT_EQ(t.header.provenance.model.files[0].path, "peg.xml");
+
+  // One number of the fixture changed: refused, naming the file, both fingerprints and the MJCF file.
+  std::string xml;
+  {
+    std::ifstream in(scenario + "/peg.xml");
+    xml.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const std::string from = "pos=\" 0.02025 0 -0.015\"";
+  ASSERT_NE(xml.find(from), std::string::npos);
+  xml.replace(xml.find(from), from.size(), "pos=\" 0.0203 0 -0.015\"");
+  std::ofstream(scenario + "/peg.xml") << xml;
+  const std::string now = ScenarioModelSource(LoadScenario(scenario)).fingerprint;
+  ASSERT_NE(now, made);
+  const std::string refused = dir + "/refused.h5";
+  r = Shell(Evaluate(args + refused));
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("rcap-evaluate: error: " + plans + ": the plans were made on a different model of scenario "
+                          "'peg': model fingerprint " + made + " in the plans file, " + now + " of " + scenario +
+                          "/peg.xml (changed MJCF: peg.xml)"),
+            std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--allow-model-mismatch"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(refused));
+  EXPECT_FALSE(fs::exists(refused + ".tmp"));
+
+  // Asked for: replayed with a warning; the outcomes record both fingerprints.
+  const std::string allowed = dir + "/allowed.h5";
+  r = Shell(Evaluate(args + allowed + " --allow-model-mismatch"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("rcap-evaluate: warning: " + plans + ": the plans were made on a different model"),
+            std::string::npos) << r.output;
+  const OutcomeTable u = ReadOutcomeFile(allowed);
+  EXPECT_EQ(u.header.provenance.model.fingerprint, now);
+  EXPECT_EQ(u.header.plans_model_fingerprint, made);
+
+  // A plans file from before the fingerprint (format version 2): replayed, with a warning that names it.
+  const std::string old = dir + "/plans_v2.h5";
+  fs::copy_file(plans, old);
+  {
+    const h5::Node f = h5::OpenFile(old, /*writable=*/true);
+    ASSERT_GE(H5Adelete(f.id(), "model_fingerprint_fnv1a64"), 0);
+    ASSERT_GE(H5Ldelete(f.id(), "mjcf", H5P_DEFAULT), 0);
+    f.SetAttr("format_version", std::int64_t{2});
+  }
+  const std::string unchecked = dir + "/unchecked.h5";
+  r = Shell(Evaluate("--plans " + old + " --scenario " + scenario + " --executions 2 --out " + unchecked));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("rcap-evaluate: warning: " + old + " records no model fingerprint (plans format version 2)"),
+            std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(now), std::string::npos) << r.output;
+  const OutcomeTable v = ReadOutcomeFile(unchecked);
+  EXPECT_EQ(v.header.plans_model_fingerprint, "");
+  EXPECT_EQ(v.header.provenance.model.fingerprint, now);
 }
 
 TEST_F(EvaluateCliTest, BadInputsFailCleanly) {

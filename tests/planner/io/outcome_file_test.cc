@@ -9,12 +9,16 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/planner/io/sample_provenance.h"
 #include "tests/support/shell.h"
 
 namespace rcap {
 namespace {
 
 namespace fs = std::filesystem;
+
+using testing::ExpectSameProvenance;
+using testing::SampleProvenance;
 
 std::string Temp(const std::string& name) { return testing::TempPath("outcome_file_test", name); }
 
@@ -36,9 +40,9 @@ ExecutionOutcome Row(int i) {
 
 TEST(OutcomeFileTest, RoundTripAndAtomicRename) {
   OutcomeFileHeader h;
-  h.scenario = "peg";
-  h.scenario_ini = "[scenario]\n";
+  h.provenance = SampleProvenance();
   h.plans_hash = "0123456789abcdef";
+  h.plans_model_fingerprint = "fedcba9876543210";
   h.vary = "friction";
   h.executions_per_plan = 3;
   h.conditions = "condition,friction,note\nwet,0.1,\ndry,0.5,\n";
@@ -58,6 +62,9 @@ TEST(OutcomeFileTest, RoundTripAndAtomicRename) {
   EXPECT_FALSE(fs::exists(path + ".tmp"));
   const OutcomeTable t = ReadOutcomeFile(path);
   EXPECT_EQ(t.header.plans_hash, h.plans_hash);
+  EXPECT_EQ(t.header.format_version, kOutcomesFormatVersion);
+  ExpectSameProvenance(t.header.provenance, h.provenance);
+  EXPECT_EQ(t.header.plans_model_fingerprint, "fedcba9876543210");
   EXPECT_EQ(t.header.conditions, h.conditions);
   EXPECT_EQ(t.header.executions_per_condition, 2);
   ASSERT_EQ(t.header.intervals.size(), 2u);
@@ -88,7 +95,7 @@ TEST(OutcomeFileTest, RoundTripAndAtomicRename) {
 // says to re-run the evaluation. Unknown versions are refused.
 TEST(OutcomeFileTest, OlderVersionIsReadWithoutIntervalsNewerIsRefused) {
   OutcomeFileHeader h;
-  h.scenario = "peg";
+  h.provenance = SampleProvenance();
   h.total = 1;
   h.intervals = {{"friction", 0.5, 0.0625, 4.0}};
   const std::string path = Temp("v2.h5");
@@ -103,6 +110,8 @@ TEST(OutcomeFileTest, OlderVersionIsReadWithoutIntervalsNewerIsRefused) {
   const OutcomeTable t = ReadOutcomeFile(path);
   EXPECT_EQ(t.header.format_version, 2);
   EXPECT_TRUE(t.header.intervals.empty());
+  EXPECT_FALSE(t.header.provenance.model.recorded());
+  EXPECT_EQ(t.header.plans_model_fingerprint, "");
   ASSERT_EQ(t.rows.size(), 1u);
   EXPECT_TRUE(std::isnan(t.rows[0].peak_contact_force_N)) << "version 2 had no contact-force column";
   EXPECT_EQ(t.rows[0].params.friction, Row(0).params.friction);
@@ -119,6 +128,40 @@ TEST(OutcomeFileTest, OlderVersionIsReadWithoutIntervalsNewerIsRefused) {
     f.SetAttr("format_version", kOutcomesFormatVersion + 1);
   }
   EXPECT_THROW(ReadOutcomeFile(path), std::runtime_error);
+}
+
+// Version 3 files (intervals, no model) are read without the model: no fingerprint attributes and no
+// /mjcf group, as rcap wrote them then.
+TEST(OutcomeFileTest, VersionThreeIsReadWithoutAModel) {
+  OutcomeFileHeader h;
+  h.provenance = SampleProvenance();
+  h.plans_model_fingerprint = h.provenance.model.fingerprint;
+  h.total = 1;
+  h.intervals = {{"friction", 0.5, 0.0625, 4.0}};
+  const std::string path = Temp("v3.h5");
+  fs::remove(path);
+  OutcomeWriter w(path, h, false);
+  w.Append({Row(0)});
+  w.Finish();
+  {
+    const h5::Node f = h5::OpenFile(path, /*writable=*/true);
+    ASSERT_GE(H5Adelete(f.id(), "model_fingerprint_fnv1a64"), 0);
+    ASSERT_GE(H5Adelete(f.id(), "plans_model_fingerprint_fnv1a64"), 0);
+    ASSERT_GE(H5Ldelete(f.id(), "mjcf", H5P_DEFAULT), 0);
+  }
+  EXPECT_THROW(ReadOutcomeFile(path), std::runtime_error) << "version 4 requires the model";
+  {
+    const h5::Node f = h5::OpenFile(path, /*writable=*/true);
+    f.SetAttr("format_version", std::int64_t{3});
+  }
+  const OutcomeTable t = ReadOutcomeFile(path);
+  EXPECT_EQ(t.header.format_version, 3);
+  EXPECT_FALSE(t.header.provenance.model.recorded());
+  EXPECT_EQ(t.header.plans_model_fingerprint, "");
+  EXPECT_EQ(t.header.provenance.scenario_ini, h.provenance.scenario_ini);
+  EXPECT_EQ(t.header.Interval("friction", path).max, 4.0);
+  ASSERT_EQ(t.rows.size(), 1u);
+  EXPECT_EQ(t.rows[0].peak_contact_force_N, Row(0).peak_contact_force_N);
 }
 
 // docs/FORMATS.md lists every dataset the outcomes file writes.

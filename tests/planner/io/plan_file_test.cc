@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 
 #include "planner/io/h5.h"
+#include "planner/sim/model_source.h"
+#include "tests/planner/io/sample_provenance.h"
 #include "tests/support/peg_fixture.h"
 #include "tests/support/shell.h"
 
@@ -19,6 +21,8 @@ namespace fs = std::filesystem;
 
 using testing::Shell;
 using testing::ShellResult;
+using testing::ExpectSameProvenance;
+using testing::SampleProvenance;
 
 std::string Temp(const std::string& name) { return testing::TempPath("plan_file_test", name); }
 
@@ -68,8 +72,7 @@ StoredPlan SamplePlan(std::uint64_t index, int controls, int points) {
 
 TEST(PlanFileTest, RoundTripsEveryField) {
   PlanFileHeader h;
-  h.scenario = "peg";
-  h.scenario_ini = "[scenario]\nname = peg\n";
+  h.provenance = SampleProvenance();
   h.method = "mbest";
   h.particles = 2;
   h.seed = 42;
@@ -81,18 +84,15 @@ TEST(PlanFileTest, RoundTripsEveryField) {
   h.validation_scale = "log-uniform";
   h.validation_rounds = 6;
   h.estimate_particles = 100;
-  h.command_line = "rcap-plan --method mbest";
   h.config_text = "";
-  h.rcap_version = "0.1.0 (test)";
-  h.mujoco_version = "2.2.2";
   const std::vector<StoredPlan> plans = {SamplePlan(0, 3, 2500), SamplePlan(1, 1, 7)};
   const std::string path = Temp("round_trip.h5");
   WritePlanFile(path, h, plans);
   EXPECT_FALSE(fs::exists(path + ".tmp"));
 
   const PlanFile f = ReadPlanFile(path);
-  EXPECT_EQ(f.header.scenario, "peg");
-  EXPECT_EQ(f.header.scenario_ini, h.scenario_ini);
+  EXPECT_EQ(f.header.format_version, kPlansFormatVersion);
+  ExpectSameProvenance(f.header.provenance, h.provenance);
   EXPECT_EQ(f.header.seed, 42u);
   EXPECT_EQ(f.header.config_text, "");
   EXPECT_EQ(f.header.design, "lhs");
@@ -172,7 +172,7 @@ TEST(PlanFileTest, RoundTripsEveryField) {
 // Version 1 files (before validation and estimates) are read; newer versions are refused.
 TEST(PlanFileTest, VersionOneIsReadNewerIsRefused) {
   PlanFileHeader h;
-  h.scenario = "peg";
+  h.provenance = SampleProvenance();
   h.method = "best";
   const std::string path = Temp("v1.h5");
   WritePlanFile(path, h, {SamplePlan(0, 2, 10)});
@@ -187,6 +187,8 @@ TEST(PlanFileTest, VersionOneIsReadNewerIsRefused) {
   EXPECT_EQ(v1.plans[0].estimate.trials, 0);
   EXPECT_TRUE(std::isnan(v1.plans[0].estimate.rate()));
   EXPECT_EQ(v1.plans[0].particles.size(), 4u);
+  EXPECT_FALSE(v1.header.provenance.model.recorded());
+  EXPECT_EQ(v1.header.provenance.scenario, "peg");
   {
     const h5::Node f = h5::OpenFile(path, /*writable=*/true);
     f.SetAttr("format_version", kPlansFormatVersion + 1);
@@ -195,8 +197,45 @@ TEST(PlanFileTest, VersionOneIsReadNewerIsRefused) {
     ReadPlanFile(path);
     ADD_FAILURE() << "a newer version was read";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("format version 3 is not supported"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("format version " + std::to_string(kPlansFormatVersion + 1) + " is not supported"),
+              std::string::npos) << e.what();
   }
+}
+
+// Version 2 files (before the model was recorded) are read without it, as rcap 0.x wrote them: no
+// fingerprint attribute, no /mjcf group. A version 3 file without them is damaged, and named.
+TEST(PlanFileTest, VersionTwoIsReadWithoutAModel) {
+  PlanFileHeader h;
+  h.provenance = SampleProvenance();
+  h.method = "mbest";
+  const std::string path = Temp("v2.h5");
+  WritePlanFile(path, h, {SamplePlan(0, 2, 10)});
+  {
+    const h5::Node f = h5::OpenFile(path, /*writable=*/true);
+    ASSERT_GE(H5Adelete(f.id(), kModelFingerprintAttr), 0);
+  }
+  try {
+    ReadPlanFile(path);
+    ADD_FAILURE() << "a version 3 file without a fingerprint was read";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(path), std::string::npos) << m;
+    EXPECT_NE(m.find("missing attribute 'model_fingerprint_fnv1a64'"), std::string::npos) << m;
+  }
+  {
+    const h5::Node f = h5::OpenFile(path, /*writable=*/true);
+    ASSERT_GE(H5Ldelete(f.id(), "mjcf", H5P_DEFAULT), 0);
+    f.SetAttr("format_version", std::int64_t{2});
+  }
+  const PlanFile v2 = ReadPlanFile(path);
+  EXPECT_EQ(v2.header.format_version, 2);
+  EXPECT_FALSE(v2.header.provenance.model.recorded());
+  EXPECT_TRUE(v2.header.provenance.model.files.empty());
+  EXPECT_EQ(v2.header.provenance.scenario_ini, h.provenance.scenario_ini);
+  EXPECT_EQ(v2.header.provenance.command_line, h.provenance.command_line);
+  EXPECT_EQ(v2.header.design, h.design);
+  ASSERT_EQ(v2.plans.size(), 1u);
+  EXPECT_EQ(v2.plans[0].metrics.validation.size(), 2u);
 }
 
 TEST(PlanFileTest, BadFilesAreNamed) {
@@ -242,8 +281,16 @@ TEST(PlanFileTest, PlanAndExportCommandLines) {
   const PlanFile f = ReadPlanFile(out);
   ASSERT_EQ(f.plans.size(), 2u);
   EXPECT_EQ(f.header.method, "est");
-  EXPECT_NE(f.header.command_line.find("--max-iterations 2000"), std::string::npos);
-  EXPECT_NE(f.header.scenario_ini.find("[friction]"), std::string::npos);
+  EXPECT_NE(f.header.provenance.command_line.find("--max-iterations 2000"), std::string::npos);
+  EXPECT_NE(f.header.provenance.scenario_ini.find("[friction]"), std::string::npos);
+  // The model it was made on: the fingerprint and MJCF texts of data/scenarios/peg.
+  const ModelSource peg = ScenarioModelSource(LoadScenario("peg"));
+  EXPECT_EQ(f.header.provenance.model.fingerprint, peg.fingerprint);
+  ASSERT_EQ(f.header.provenance.model.files.size(), peg.files.size());
+  for (std::size_t i = 0; i < peg.files.size(); ++i) {
+    EXPECT_EQ(f.header.provenance.model.files[i].path, peg.files[i].path);
+    EXPECT_EQ(f.header.provenance.model.files[i].text, peg.files[i].text);
+  }
   // The progress history runs from the root to the confirmed goal node, and reports/plan_progress.py
   // tabulates it.
   for (const StoredPlan& p : f.plans) {
@@ -264,6 +311,7 @@ TEST(PlanFileTest, PlanAndExportCommandLines) {
   const ShellResult exp = Shell(std::string(RCAP_EXPORT_EXE) + " --plans " + out + " --trajectory 1 --out " + csv +
                         " --allow-unsolved");
   ASSERT_EQ(exp.code, 0) << exp.output;
+  EXPECT_NE(exp.output.find("scenario peg, model fingerprint " + peg.fingerprint), std::string::npos) << exp.output;
   std::ifstream in(csv);
   std::string line;
   int lines = 0;

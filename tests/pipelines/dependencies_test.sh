@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# pipelines/study.mk's prerequisites (pipelines/README.md): once every target of a study is up to
+# date, an edited MJCF file of the scenario or of the robot, or a rebuilt binary, re-runs exactly what
+# depends on it. make -t creates the targets (empty, in order); make -q asks whether a target is up to
+# date and -W FILE pretends FILE was just modified, so no input is touched.
+#   tests/pipelines/dependencies_test.sh SOURCE_DIR BUILD_DIR
+set -uo pipefail
+src=${1:?source dir} bin=${2:?build dir}
+out=$(mktemp -d "${TMPDIR:-/tmp}/rcap_pipeline_deps.XXXXXX")
+trap 'rm -rf "$out"' EXIT
+cd "$src" || exit 1
+data=${RCAP_DATA_DIR:-data}
+make_study() { make --no-print-directory -f pipelines/study.mk PRESET=smoke OUT="$out" BIN="$bin" "$@"; }
+failures=0
+# expect STALE|FRESH TARGET [WHAT-IF FILE]: whether TARGET would be remade if FILE were new.
+expect() {
+  local want=$1 target=$2 file=${3:-} code
+  if [ -n "$file" ]; then make_study -q -W "$file" "$out/$target"; else make_study -q "$out/$target"; fi
+  code=$?
+  if { [ "$want" = STALE ] && [ $code -ne 1 ]; } || { [ "$want" = FRESH ] && [ $code -ne 0 ]; }; then
+    echo "FAIL: $target should be ${want,,} after a change of ${file:-nothing} (make -q exit $code)"
+    failures=$((failures + 1))
+  fi
+}
+for f in "$data/scenarios/peg/peg.xml" "$data/scenarios/peg/payload.xml" "$data/robots/iiwa7/arm.xml" \
+         "$bin/planner/rcap-plan" "$bin/evaluator/rcap-evaluate" "$bin/stats/rcap-stats"; do
+  [ -e "$f" ] || { echo "FAIL: $f does not exist"; exit 1; }
+done
+mkdir -p "$out/ablation"
+make_study -t all > /dev/null || { echo "FAIL: make -t all"; exit 1; }
+
+expect FRESH report.md
+# The scenario's MJCF, the payload it includes through the arm, the robot's MJCF: plans and all after.
+for f in "$data/scenarios/peg/peg.xml" "$data/scenarios/peg/payload.xml" "$data/robots/iiwa7/arm.xml"; do
+  expect STALE plans_est.h5 "$f"
+  expect STALE ablation/plans_mbest_N1.h5 "$f"
+  expect STALE outcomes_mbest.h5 "$f"
+  expect STALE report.md "$f"
+done
+# Each binary: what it makes, not what comes before.
+expect STALE plans_best.h5 "$bin/planner/rcap-plan"
+expect FRESH plans_best.h5 "$bin/evaluator/rcap-evaluate"
+expect STALE outcomes_best.h5 "$bin/evaluator/rcap-evaluate"
+expect STALE conditions_best.h5 "$bin/evaluator/rcap-evaluate"
+expect FRESH outcomes_best.h5 "$bin/stats/rcap-stats"
+expect STALE curve_friction.csv "$bin/stats/rcap-stats"
+expect STALE ablation_friction.csv "$bin/stats/rcap-stats"
+expect STALE table_conditions.md "$bin/stats/rcap-stats"
+expect STALE report.md "$bin/stats/rcap-stats"
+# Another scenario's model is not this study's input.
+expect FRESH plans_est.h5 "$data/scenarios/gear/gear.xml"
+
+if [ $failures -ne 0 ]; then echo "$failures failed"; exit 1; fi
+echo "pipeline dependencies: ok"
