@@ -38,7 +38,7 @@ target_link_libraries(rcap_sim PUBLIC rcap_base mujoco::mujoco Eigen3::Eigen Ope
 target_compile_definitions(rcap_sim PRIVATE RCAP_DATA_DIR="${RCAP_DATA_DIR}")
 
 # File formats: HDF5 (RAII over the C API), the plans and outcomes files (schema and I/O only).
-add_library(rcap_formats io/conditions.cc io/h5.cc io/outcome_file.cc io/plan.cc io/plan_file.cc io/provenance.cc)
+add_library(rcap_formats io/conditions.cc io/h5.cc io/merge.cc io/outcome_file.cc io/plan.cc io/plan_file.cc io/provenance.cc)
 add_library(rcap::formats ALIAS rcap_formats)
 target_link_libraries(rcap_formats PUBLIC rcap_base hdf5::hdf5)
 
@@ -65,6 +65,9 @@ target_link_libraries(rcap-plan PRIVATE rcap_planner rcap_version Boost::program
 
 add_executable(rcap-export apps/rcap_export.cc)
 target_link_libraries(rcap-export PRIVATE rcap_formats rcap_version Boost::program_options)
+
+add_executable(rcap-merge apps/rcap_merge.cc)
+target_link_libraries(rcap-merge PRIVATE rcap_formats rcap_version Boost::program_options)
 
 add_executable(rcap-probe tools/probe.cc)
 target_link_libraries(rcap-probe PRIVATE rcap_sim rcap_version Boost::headers)

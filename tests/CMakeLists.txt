@@ -24,6 +24,7 @@ rcap_test_suite(rcap_base_tests LIBS rcap_base Boost::headers SOURCES
   planner/base/intervals_test.cc
   planner/base/random_test.cc
   planner/base/reference_test.cc
+  planner/base/shard_test.cc
   planner/base/utf8_test.cc
 )
 
@@ -43,7 +44,8 @@ rcap_test_suite(rcap_sim_tests LIBS rcap_sim EXES rcap-scenario rcap-simulate SO
 )
 
 # The formats' tests make real plans with the planner (and the rcap-plan / rcap-export commands).
-rcap_test_suite(rcap_formats_tests LIBS rcap_planner EXES rcap-plan rcap-export SOURCES
+rcap_test_suite(rcap_formats_tests LIBS rcap_planner EXES rcap-plan rcap-export rcap-evaluate rcap-merge SOURCES
+  planner/io/merge_test.cc
   planner/io/outcome_file_test.cc
   planner/io/plan_file_test.cc
   planner/io/provenance_test.cc
@@ -66,6 +68,7 @@ rcap_test_suite(rcap_evaluator_tests LIBS rcap_evaluator rcap_planner rcap_stats
 # Bad input, faults and signals across every executable (docs/RELIABILITY.md).
 rcap_test_suite(rcap_reliability_tests LIBS rcap_formats
   EXES rcap-plan rcap-evaluate rcap-stats rcap-export rcap-scenario rcap-simulate rcap-bench-propagate rcap-probe
+  rcap-merge
   SOURCES reliability/bad_input_test.cc reliability/faults_test.cc)
 
 add_subdirectory(stats)

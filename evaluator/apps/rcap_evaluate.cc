@@ -16,7 +16,7 @@ namespace po = boost::program_options;
 int main(int argc, char** argv) {
   return rcap::cli::Run("rcap-evaluate", argc, argv, [&] {
     rcap::InstallMujocoHandlers();
-    std::string plans_path, scenario_name, vary, out, conditions_path;
+    std::string plans_path, scenario_name, vary, out, conditions_path, shard_text;
     std::int64_t executions = 0, block = 0, stop_after = 0;
     std::uint64_t seed = 0;
     int threads = 0;
@@ -40,6 +40,9 @@ int main(int argc, char** argv) {
         "threads", po::value(&threads)->default_value(0), "OpenMP threads (0: default)")(
         "block", po::value(&block)->default_value(1000), "executions per written (and resumable) block")(
         "resume", po::bool_switch(&resume), "continue an interrupted run from OUT.tmp")(
+        "shard", po::value(&shard_text)->default_value("1/1"),
+        "replay only shard I of N (1-based): a contiguous range of the (plan, execution) pairs; draws are keyed by "
+        "execution index, so rcap-merge of all N shard files equals the unsharded run (docs/SCALE.md)")(
         "stop-after", po::value(&stop_after)->default_value(0), "stop after this many executions, leaving OUT.tmp (testing)")(
         "out", po::value(&out)->required(), "outcomes file (written to OUT.tmp, renamed when complete)");
     po::variables_map vm;
@@ -50,6 +53,12 @@ int main(int argc, char** argv) {
     if (vm.count("settle-time")) rcap::cli::RequireInRange("--settle-time", settle, 0, 3600);
     rcap::cli::RequireThreads(threads);
     rcap::cli::CheckOutputPath("--out", out, {{"--plans", plans_path}, {"--conditions", conditions_path}});
+    rcap::Shard shard;
+    try {
+      shard = rcap::ParseShard(shard_text);
+    } catch (const std::invalid_argument& e) {
+      throw po::error(std::string("--shard: ") + e.what());
+    }
 
     const rcap::PlanFile file = rcap::ReadPlanFile(plans_path);
     const rcap::Provenance& made = file.header.provenance;
@@ -115,7 +124,11 @@ int main(int argc, char** argv) {
       h.executions_per_condition = executions;
     }
     h.settle_time_s = config.settle_time_s;
-    h.total = evaluator.total();
+    const auto [first, last] = rcap::ShardRange(evaluator.total(), shard);
+    h.shard = shard;
+    h.first_execution = first;
+    h.executions_total = evaluator.total();
+    h.total = last - first;
     for (int i = 0; i < argc; ++i) h.provenance.command_line += (i ? " " : "") + rcap::SanitizeUtf8(argv[i]);
     h.provenance.rcap_version = std::string(RCAP_VERSION) + " (" + RCAP_GIT_DESCRIBE + ")";
     h.provenance.mujoco_version = mj_versionString();
@@ -128,11 +141,13 @@ int main(int argc, char** argv) {
     }
     rcap::cli::ProgressLine progress("rcap-evaluate");
     const auto t0 = std::chrono::steady_clock::now();
+    // Row r of this file is execution first + r of the run (the whole run: first = 0).
     const std::int64_t start = writer.completed();
+    const std::int64_t mine = h.total;
     std::int64_t successes = 0, steps = 0;
-    while (writer.completed() < evaluator.total()) {
+    while (writer.completed() < mine) {
       const std::int64_t begin = writer.completed();
-      std::int64_t end = std::min(evaluator.total(), begin + block);
+      std::int64_t end = std::min(mine, begin + block);
       if (stop_after > 0) end = std::min(end, start + stop_after);
       if (end <= begin) break;
       // A block is simulated in batches of a few executions per thread, so the progress line moves every
@@ -141,7 +156,7 @@ int main(int argc, char** argv) {
       std::vector<rcap::ExecutionOutcome> rows;
       const std::int64_t batch = 4 * std::max(1, evaluator.threads());
       for (std::int64_t b = begin; b < end; b += batch) {
-        const std::vector<rcap::ExecutionOutcome> part = evaluator.Run(b, std::min(end, b + batch));
+        const std::vector<rcap::ExecutionOutcome> part = evaluator.Run(first + b, first + std::min(end, b + batch));
         for (const rcap::ExecutionOutcome& o : part) {
           successes += o.success;
           steps += o.steps;
@@ -151,24 +166,29 @@ int main(int argc, char** argv) {
         const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const double rate = (done - start) / std::max(elapsed, 1e-9);
         progress.Print(rcap::cli::Format(
-            "%s %s: %lld/%lld executions (%.1f/s), %.1f %% successful this run, ETA %s", s.name().c_str(),
-            h.method.c_str(), static_cast<long long>(done), static_cast<long long>(evaluator.total()), rate,
-            100.0 * successes / std::max<std::int64_t>(1, done - start),
-            rcap::cli::ProgressLine::Eta((evaluator.total() - done) / rate).c_str()));
+            "%s %s%s: %lld/%lld executions (%.1f/s), %.1f %% successful this run, ETA %s", s.name().c_str(),
+            h.method.c_str(), shard.whole() ? "" : (" shard " + shard.Name()).c_str(), static_cast<long long>(done),
+            static_cast<long long>(mine), rate, 100.0 * successes / std::max<std::int64_t>(1, done - start),
+            rcap::cli::ProgressLine::Eta((mine - done) / rate).c_str()));
       }
       writer.Append(rows);
       if (stop_after > 0 && writer.completed() - start >= stop_after) break;
     }
     progress.Done();
-    if (writer.completed() < evaluator.total()) {
+    if (writer.completed() < mine) {
       std::printf("stopped after %lld of %lld executions; continue with --resume (%s.tmp)\n",
-                  static_cast<long long>(writer.completed()), static_cast<long long>(evaluator.total()), out.c_str());
+                  static_cast<long long>(writer.completed()), static_cast<long long>(mine), out.c_str());
       return rcap::cli::kExitOk;
     }
     writer.Finish();
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("%lld executions of %zu plans; wrote %s\n", static_cast<long long>(evaluator.total()), plans.size(),
-                out.c_str());
+    if (shard.whole()) {
+      std::printf("%lld executions of %zu plans; wrote %s\n", static_cast<long long>(mine), plans.size(), out.c_str());
+    } else {
+      std::printf("%lld executions (shard %s: executions %lld to %lld of %lld, %zu plans); wrote %s\n",
+                  static_cast<long long>(mine), shard.Name().c_str(), static_cast<long long>(first),
+                  static_cast<long long>(last - 1), static_cast<long long>(evaluator.total()), plans.size(), out.c_str());
+    }
     if (writer.completed() > start) {
       std::fprintf(stderr, "rcap-evaluate: %lld executions, %lld simulated steps in %.1f s: %.1f executions/s, "
                            "%.0f steps/s on %d threads\n",

@@ -16,7 +16,7 @@ namespace po = boost::program_options;
 int main(int argc, char** argv) {
   return rcap::cli::Run("rcap-plan", argc, argv, [&] {
     rcap::InstallMujocoHandlers();
-    std::string scenario_name, method, out, config, scale, design, validation_scale;
+    std::string scenario_name, method, out, config, scale, design, validation_scale, shard_text;
     int particles = 0, trajectories = 0, threads = 0, validation = 0, rounds = 0, estimate = 0, shorten = 0;
     std::uint64_t seed = 0;
     double time_budget = 0;
@@ -46,6 +46,9 @@ int main(int argc, char** argv) {
         "shorten", po::value(&shorten), "candidate changes the shortening pass tries on each solved plan, 0: none "
         "(default: shorten.checks)")(
         "threads", po::value(&threads)->default_value(0), "OpenMP threads (0: default)")(
+        "shard", po::value(&shard_text)->default_value("1/1"),
+        "plan only shard I of N (1-based) of the K trajectories: a contiguous range, each trajectory with its own "
+        "streams, so rcap-merge of all N shard files equals the unsharded run (docs/SCALE.md)")(
         "out", po::value(&out)->default_value("plans.h5"), "output HDF5 file (written to OUT.tmp, then renamed)");
     po::options_description cli("Usage: rcap-plan [options]");
     cli.add_options()("help,h", "show this help")("config", po::value(&config), "INI file with the options below");
@@ -80,6 +83,13 @@ int main(int argc, char** argv) {
     rcap::cli::RequireThreads(threads);
     rcap::cli::CheckOutputPath("--out", out, {{"--config", config}});
     if (time_budget == 0 && max_iterations == 0) throw po::error("set --time-budget, --max-iterations or both");
+    rcap::Shard shard;
+    try {
+      shard = rcap::ParseShard(shard_text);
+    } catch (const std::invalid_argument& e) {
+      throw po::error(std::string("--shard: ") + e.what());
+    }
+    const auto [first, last] = rcap::ShardRange(trajectories, shard);
 
     rcap::PlanRequest req;
     req.method = rcap::ParseMethod(method);
@@ -131,6 +141,8 @@ int main(int argc, char** argv) {
     h.estimate_particles = *req.estimate_particles;
     for (int i = 0; i < argc; ++i) h.provenance.command_line += (i ? " " : "") + rcap::SanitizeUtf8(argv[i]);
     h.config_text = config_text;
+    h.shard = shard;
+    h.trajectories_total = trajectories;
     h.provenance.rcap_version = std::string(RCAP_VERSION) + " (" + RCAP_GIT_DESCRIBE + ")";
     h.provenance.mujoco_version = mj_versionString();
 
@@ -138,23 +150,25 @@ int main(int argc, char** argv) {
     std::vector<rcap::StoredPlan> plans;
     const auto t0 = std::chrono::steady_clock::now();
     int solved = 0;
-    for (int k = 0; k < trajectories; ++k) {
+    const int mine = static_cast<int>(last - first);
+    for (int k = static_cast<int>(first); k < last; ++k) {
+      const int done = k - static_cast<int>(first);
       auto report = [&](const rcap::SearchProgress& sp) {
         const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const double per_traj = time_budget > 0 ? time_budget : (k > 0 ? total / k : sp.elapsed_s * 2);
+        const double per_traj = time_budget > 0 ? time_budget : (done > 0 ? total / done : sp.elapsed_s * 2);
         progress.Print(rcap::cli::Format(
             "%s %s: trajectory %d/%d, %lld iterations (%.0f/s), %lld nodes, %d particles, round %d, lead %.0f %% in "
             "goal, %d solved, ETA %s",
-            s.name().c_str(), h.method.c_str(), k + 1, trajectories, static_cast<long long>(sp.iterations),
+            s.name().c_str(), h.method.c_str(), done + 1, mine, static_cast<long long>(sp.iterations),
             sp.iterations / sp.elapsed_s, static_cast<long long>(sp.nodes), sp.particles, sp.round,
             100 * sp.lead_goal_fraction, solved,
-            rcap::cli::ProgressLine::Eta(per_traj * (trajectories - k) - sp.elapsed_s).c_str()));
+            rcap::cli::ProgressLine::Eta(per_traj * (mine - done) - sp.elapsed_s).c_str()));
       };
       plans.push_back(rcap::ToStoredPlan(rcap::PlanTrajectory(s, req, k, report)));
       const rcap::StoredPlan& p = plans.back();
       solved += p.solved();
       std::string line = rcap::cli::Format("%s %s: trajectory %d/%d %s in %.1f s (%lld iterations, %lld nodes), %d solved",
-                                           s.name().c_str(), h.method.c_str(), k + 1, trajectories,
+                                           s.name().c_str(), h.method.c_str(), done + 1, mine,
                                            rcap::StatusName(p.status), p.metrics.wall_time_s,
                                            static_cast<long long>(p.metrics.iterations),
                                            static_cast<long long>(p.metrics.nodes), solved);
@@ -180,7 +194,13 @@ int main(int argc, char** argv) {
     }
     progress.Done();
     rcap::WritePlanFile(out, h, plans);
-    std::printf("%d/%d trajectories solved; wrote %s\n", solved, trajectories, out.c_str());
+    if (shard.whole()) {
+      std::printf("%d/%d trajectories solved; wrote %s\n", solved, trajectories, out.c_str());
+    } else {
+      std::printf("%d/%d trajectories solved (shard %s: trajectories %lld to %lld of %d); wrote %s\n", solved, mine,
+                  shard.Name().c_str(), static_cast<long long>(first), static_cast<long long>(last - 1), trajectories,
+                  out.c_str());
+    }
     return rcap::cli::kExitOk;
   }, mj_versionString());
 }

@@ -88,6 +88,10 @@ void WriteHeader(const h5::Node& f, const OutcomeFileHeader& h) {
   f.SetAttr("executions_per_condition", h.executions_per_condition);
   f.SetAttr("settle_time_s", h.settle_time_s);
   f.SetAttr("total", h.total);
+  f.SetAttr("shard_index", h.shard.index);
+  f.SetAttr("shard_count", h.shard.count);
+  f.SetAttr("first_execution", h.first_execution);
+  f.SetAttr("executions_total", h.executions_total);
   std::string names;
   for (const EvalInterval& i : h.intervals) {
     names += (names.empty() ? "" : ",") + i.parameter;
@@ -129,6 +133,22 @@ OutcomeFileHeader ReadHeader(const h5::Node& f) {
   h.executions_per_condition = f.IntAttr("executions_per_condition");
   h.settle_time_s = f.DoubleAttr("settle_time_s");
   h.total = f.IntAttr("total");
+  h.executions_total = h.total;
+  if (f.HasAttr("shard_count")) {  // optional: files without them are whole runs
+    h.shard.index = f.IntAttr("shard_index");
+    h.shard.count = f.IntAttr("shard_count");
+    h.first_execution = f.IntAttr("first_execution");
+    h.executions_total = f.IntAttr("executions_total");
+    if (h.shard.count < 1 || h.shard.index < 1 || h.shard.index > h.shard.count) {
+      f.Fail("attribute 'shard_index' / 'shard_count' out of range: " + h.shard.Name());
+    }
+    const auto [begin, end] = ShardRange(h.executions_total, h.shard);
+    if (h.first_execution != begin || h.total != end - begin) {
+      f.Fail("attributes 'first_execution' " + std::to_string(h.first_execution) + " and 'total' " +
+             std::to_string(h.total) + " are not shard " + h.shard.Name() + " of " + std::to_string(h.executions_total) +
+             " executions");
+    }
+  }
   if (version >= 3) {
     std::istringstream names(f.StringAttr("parameters"));
     std::string name;
@@ -179,6 +199,9 @@ OutcomeWriter::OutcomeWriter(const std::string& path, const OutcomeFileHeader& h
     same(old.conditions == h.conditions, "conditions");
     same(old.settle_time_s == h.settle_time_s, "settle_time_s");
     same(old.total == h.total, "total");
+    same(old.shard == h.shard, "shard_index");
+    same(old.first_execution == h.first_execution, "first_execution");
+    same(old.executions_total == h.executions_total, "executions_total");
     completed_ = file_->IntAttr("completed");
     if (completed_ < 0 || completed_ > total_) file_->Fail("cannot resume: attribute 'completed' is out of range");
     outcomes_ = std::make_unique<h5::Node>(file_->OpenGroup("outcomes"));
@@ -269,6 +292,8 @@ OutcomeTable ReadOutcomeFile(const std::string& path) {
   });
   return t;
 }
+
+OutcomeFileHeader ReadOutcomeHeader(const std::string& path) { return ReadHeader(h5::OpenFile(path)); }
 
 std::vector<std::string> OutcomeColumns() {
   std::vector<std::string> names;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "planner/base/model_params.h"
+#include "planner/base/shard.h"
 #include "planner/base/verdict.h"
 #include "planner/io/h5.h"
 #include "planner/io/provenance.h"
@@ -64,7 +65,13 @@ struct OutcomeFileHeader {
   std::string conditions;                ///< CSV text of the named conditions (FormatConditions), or ""
   std::int64_t executions_per_condition = 0;  ///< per plan and condition, 0 without conditions
   double settle_time_s = 0.0;
-  std::int64_t total = 0;  ///< executions in the finished file
+  std::int64_t total = 0;  ///< executions (rows) in the finished file
+  /// Which share of the run this file holds (docs/SCALE.md): shard I/N replays the executions
+  /// [first_execution, first_execution + total) of executions_total = ShardRange(executions_total,
+  /// shard); 1/1, 0 and total for an unsharded (or merged) file and for files without these attributes.
+  Shard shard;
+  std::int64_t first_execution = 0;
+  std::int64_t executions_total = 0;
   /// Every uncertain model parameter of the scenario with its evaluation interval (empty in files
   /// of format version 2).
   std::vector<EvalInterval> intervals;
@@ -112,5 +119,8 @@ std::vector<std::string> OutcomeColumns();
 
 /// Reads a finished outcomes file; throws naming the file and what is wrong.
 OutcomeTable ReadOutcomeFile(const std::string& path);
+
+/// Reads only the header of an outcomes file (its root attributes); throws like ReadOutcomeFile.
+OutcomeFileHeader ReadOutcomeHeader(const std::string& path);
 
 }  // namespace rcap

@@ -82,6 +82,10 @@ void WritePlanFile(const std::string& path, const PlanFileHeader& h, const std::
     f.SetAttr("estimate_particles", h.estimate_particles);
     f.SetAttr("config", h.config_text);
     f.SetAttr("trajectories", static_cast<std::int64_t>(plans.size()));
+    f.SetAttr("shard_index", h.shard.index);
+    f.SetAttr("shard_count", h.shard.count);
+    f.SetAttr("trajectories_total", h.trajectories_total > 0 ? h.trajectories_total
+                                                              : static_cast<std::int64_t>(plans.size()));
 
     // A flat table, one row per trajectory (pandas: pd.DataFrame({k: f["summary"][k][:] ...})).
     const h5::Node summary = f.CreateGroup("summary");
@@ -425,6 +429,25 @@ PlanFile ReadPlanFile(const std::string& path) {
   if (static_cast<std::int64_t>(out.plans.size()) != f.IntAttr("trajectories")) {
     f.Fail("file holds " + std::to_string(out.plans.size()) + " trajectories, its header says " +
            std::to_string(f.IntAttr("trajectories")));
+  }
+  h.trajectories_total = static_cast<std::int64_t>(out.plans.size());
+  if (f.HasAttr("shard_count")) {  // optional: files without them are whole runs
+    h.shard.index = f.IntAttr("shard_index");
+    h.shard.count = f.IntAttr("shard_count");
+    h.trajectories_total = f.IntAttr("trajectories_total");
+    if (h.shard.count < 1 || h.shard.index < 1 || h.shard.index > h.shard.count || h.trajectories_total < 0) {
+      f.Fail("attributes 'shard_index' / 'shard_count' / 'trajectories_total' out of range: shard " + h.shard.Name() +
+             " of " + std::to_string(h.trajectories_total));
+    }
+    const auto [begin, end] = ShardRange(h.trajectories_total, h.shard);
+    bool match = static_cast<std::int64_t>(out.plans.size()) == end - begin;
+    for (std::size_t i = 0; match && i < out.plans.size(); ++i) {
+      match = static_cast<std::int64_t>(out.plans[i].index) == begin + static_cast<std::int64_t>(i);
+    }
+    if (!match) {
+      f.Fail("its trajectories are not shard " + h.shard.Name() + " of " + std::to_string(h.trajectories_total) +
+             " (trajectories " + std::to_string(begin) + " to " + std::to_string(end - 1) + ")");
+    }
   }
   return out;
 }

@@ -7,6 +7,7 @@
 
 #include "planner/base/model_params.h"
 #include "planner/base/reference.h"
+#include "planner/base/shard.h"
 #include "planner/io/plan.h"
 #include "planner/io/provenance.h"
 
@@ -34,6 +35,11 @@ struct PlanFileHeader {
   std::int64_t validation_rounds = 0;
   std::int64_t estimate_particles = 0;
   std::string config_text;  ///< rcap-plan's config file text, if any
+  /// Which share of the run this file holds (docs/SCALE.md): shard I/N plans the trajectories
+  /// ShardRange(trajectories_total, shard); 1/1 for an unsharded (or merged) file. Files without
+  /// these attributes are whole runs.
+  Shard shard;
+  std::int64_t trajectories_total = 0;  ///< K of the whole run (0: the file's trajectory count)
   std::int64_t format_version = kPlansFormatVersion;  ///< of the file read
 };
 

@@ -219,7 +219,7 @@ TEST(BadInputTest, EveryExecutableRefusesUnknownOptionsAndPrintsItsVersion) {
   const std::vector<std::pair<std::string, bool>> exes = {
       {RCAP_PLAN_EXE, true},      {RCAP_EVALUATE_EXE, true},        {RCAP_STATS_EXE, false},
       {RCAP_EXPORT_EXE, false},   {RCAP_SCENARIO_EXE, true},        {RCAP_SIMULATE_EXE, true},
-      {RCAP_BENCH_PROPAGATE_EXE, true}};
+      {RCAP_BENCH_PROPAGATE_EXE, true}, {RCAP_MERGE_EXE, false}};
   for (const auto& [exe, mujoco] : exes) {
     const std::string tool = fs::path(exe).filename().string();
     const std::string dir = Dir("cli_" + tool);
