@@ -12,7 +12,7 @@ BENCHMARK_OUT ?= out/benchmark
 BASELINE ?= data/baselines/benchmark_peg.csv
 GATE_ALPHA ?= 0.01
 
-.PHONY: help setup build test asan-test demo smoke bench mutants robustness-benchmark robustness-gate clean
+.PHONY: help setup build test asan-test demo smoke bench mutants slurm-test robustness-benchmark robustness-gate clean
 
 help:
 	@echo "make demo       set-up, build, small PEG study (plan, evaluate, stats, report); prints where it is"
@@ -20,6 +20,7 @@ help:
 	@echo "make test       set-up, build, all tests (ctest)"
 	@echo "make asan-test  all tests under AddressSanitizer + UndefinedBehaviorSanitizer"
 	@echo "make bench      propagation benchmark vs mujoco-testspeed (docs/PERFORMANCE.md)"
+	@echo "make slurm-test the pipeline on a one-node Slurm cluster equals the local run (docs/SCALE.md)"
 	@echo "make robustness-benchmark"
 	@echo "                the scheduled benchmark: preset 'benchmark', report, regression gate against"
 	@echo "                \$$(BASELINE) (exit 4 on a significant drop; BENCHMARK_OUT, GATE_ALPHA)"
@@ -48,6 +49,10 @@ demo: build
 
 smoke: build
 	@$(MAKE) --no-print-directory -f pipelines/study.mk PRESET=smoke OUT=out/smoke BIN=$(BUILD)
+
+# The pipeline on a one-node Slurm cluster against the local run (also in make test).
+slurm-test: build
+	@bash tests/pipelines/slurm_test.sh $(CURDIR) $(CURDIR)/$(BUILD)
 
 bench: build
 	@scripts/bench.sh

@@ -44,6 +44,24 @@ HEATMAP_BINS ?= 16
 MBEST_DRAW_SCALE ?=
 ROUNDS ?=
 PLAN_FLAGS ?=
+# Where the stages run (docs/SCALE.md): local (the default), or slurm: planning and replays as job
+# arrays of PLAN_SHARDS and EVAL_SHARDS shards (rcap-plan/rcap-evaluate --shard) merged by a dependent
+# rcap-merge job, statistics and the report as jobs; every recipe waits for its jobs, so make's logic
+# and -j work unchanged. Resources per task: SLURM_CPUS, SLURM_MEM, SLURM_TIME, SLURM_PARTITION,
+# SLURM_ACCOUNT (scripts/slurm_stage.sh). Logs per task in OUT/slurm/.
+SCHEDULER ?= local
+PLAN_SHARDS ?= $(TRAJECTORIES)
+EVAL_SHARDS ?= 4
+ifeq ($(SCHEDULER),slurm)
+STAGE_LOGS = $(OUT)/slurm/$(subst /,_,$(patsubst $(OUT)/%,%,$@))
+STAGE_PLAN = scripts/slurm_stage.sh array --shards $(PLAN_SHARDS) --merge $(BIN)/planner/rcap-merge --logs $(STAGE_LOGS) --
+STAGE_EVAL = scripts/slurm_stage.sh array --shards $(EVAL_SHARDS) --resume --merge $(BIN)/planner/rcap-merge \
+  --logs $(STAGE_LOGS) --
+STAGE_JOB = scripts/slurm_stage.sh job --logs $(STAGE_LOGS) --
+else ifneq ($(SCHEDULER),local)
+$(error SCHEDULER must be local or slurm, not '$(SCHEDULER)')
+endif
+
 PLAN = $(BIN)/planner/rcap-plan --scenario $(SCENARIO) --seed $(SEED) --time-budget $(TIME_BUDGET_S) \
   --max-iterations $(MAX_ITERATIONS) $(PLAN_FLAGS)
 MBEST_SCALE_FLAG = $(if $(MBEST_DRAW_SCALE),--draw-scale $(MBEST_DRAW_SCALE))
@@ -78,43 +96,43 @@ $(OUT) $(OUT)/ablation:
 
 # EST plans with one nominal particle; the belief planners with N particles.
 $(OUT)/plans_%.h5: $(CONFIG) | $(OUT)
-	$(PLAN) --method $* --particles $(PARTICLES) --trajectories $(TRAJECTORIES) $(if $(ROUNDS),--rounds $(ROUNDS)) \
+	$(STAGE_PLAN) $(PLAN) --method $* --particles $(PARTICLES) --trajectories $(TRAJECTORIES) $(if $(ROUNDS),--rounds $(ROUNDS)) \
 	  $(if $(filter mbest,$*),$(MBEST_SCALE_FLAG)) --out $@
 
 $(OUT)/ablation/plans_mbest_N%.h5: $(CONFIG) | $(OUT)/ablation
-	$(PLAN) --method mbest --particles $* --trajectories $(ABLATION_TRAJECTORIES) \
+	$(STAGE_PLAN) $(PLAN) --method mbest --particles $* --trajectories $(ABLATION_TRAJECTORIES) \
 	  $(MBEST_SCALE_FLAG) --rounds 0 --out $@
 
 EVALUATE_BIN := $(wildcard $(BIN)/evaluator/rcap-evaluate)
 $(OUT)/outcomes_%.h5: $(OUT)/plans_%.h5 $(EVALUATE_BIN)
-	$(EVALUATE) --plans $< --vary $(VARY) --executions $(EXECUTIONS) --out $@
+	$(STAGE_EVAL) $(EVALUATE) --plans $< --vary $(VARY) --executions $(EXECUTIONS) --out $@
 
 $(OUT)/ablation/outcomes_%.h5: $(OUT)/ablation/plans_%.h5 $(EVALUATE_BIN)
-	$(EVALUATE) --plans $< --vary $(VARY) --executions $(EXECUTIONS) --out $@
+	$(STAGE_EVAL) $(EVALUATE) --plans $< --vary $(VARY) --executions $(EXECUTIONS) --out $@
 
 $(OUT)/conditions_%.h5: $(OUT)/plans_%.h5 $(CONDITIONS) $(EVALUATE_BIN)
-	$(EVALUATE) --plans $< --conditions $(CONDITIONS) --executions $(CONDITION_EXECUTIONS) --out $@
+	$(STAGE_EVAL) $(EVALUATE) --plans $< --conditions $(CONDITIONS) --executions $(CONDITION_EXECUTIONS) --out $@
 
 $(CURVE_CSV): $(OUTCOMES) $(STATS_BIN)
-	$(STATS) curve --param $(CURVE_PARAM) --bins $(BINS) --bootstrap $(BOOTSTRAP) --seed $(SEED) --out $@ \
+	$(STAGE_JOB) $(STATS) curve --param $(CURVE_PARAM) --bins $(BINS) --bootstrap $(BOOTSTRAP) --seed $(SEED) --out $@ \
 	  $(filter %.h5,$^)
 
 # The ablation compares MB-EST plan sets of different N: the main one and the extra ones.
 $(ABLATION_CSV): $(filter %/outcomes_mbest.h5,$(OUTCOMES)) $(ABLATION_OUTCOMES) $(STATS_BIN)
-	$(STATS) curve --param $(CURVE_PARAM) --bins $(BINS) --bootstrap $(BOOTSTRAP) --seed $(SEED) --out $@ \
+	$(STAGE_JOB) $(STATS) curve --param $(CURVE_PARAM) --bins $(BINS) --bootstrap $(BOOTSTRAP) --seed $(SEED) --out $@ \
 	  $(filter %.h5,$^)
 
 $(OUT)/table_conditions.md: $(CONDITION_OUTCOMES) $(STATS_BIN)
-	$(STATS) table --out $@ --csv $(OUT)/table_conditions.csv $(filter %.h5,$^)
+	$(STAGE_JOB) $(STATS) table --out $@ --csv $(OUT)/table_conditions.csv $(filter %.h5,$^)
 
 $(HEATMAP_CSV): $(OUTCOMES) $(STATS_BIN)
-	$(STATS) heatmap --x $(HEATMAP_X) --y $(HEATMAP_Y) --bins $(HEATMAP_BINS) --out $@ $(filter %.h5,$^)
+	$(STAGE_JOB) $(STATS) heatmap --x $(HEATMAP_X) --y $(HEATMAP_Y) --bins $(HEATMAP_BINS) --out $@ $(filter %.h5,$^)
 
 REPORT_INPUTS := $(CURVE_CSV) $(ABLATION_CSV) $(TABLE_MD) $(HEATMAP_CSV) $(PLANS) $(OUTCOMES) \
   $(ABLATION_PLANS) reports/report.py reports/plan_summary.py $(STATS_BIN)
 
 $(OUT)/report.md: $(REPORT_INPUTS)
-	/usr/bin/python3 reports/report.py --out $@ --curve $(CURVE_CSV) --parameter $(CURVE_PARAM) --rcap-stats $(STATS) \
+	$(STAGE_JOB) /usr/bin/python3 reports/report.py --out $@ --curve $(CURVE_CSV) --parameter $(CURVE_PARAM) --rcap-stats $(STATS) \
 	  --plans $(PLANS) --outcomes $(OUTCOMES) \
 	  $(if $(ABLATION_CSV),--ablation $(ABLATION_CSV) --ablation-plans $(ABLATION_PLANS)) \
 	  $(if $(TABLE_MD),--table $(TABLE_MD)) $(if $(HEATMAP_CSV),--heatmap $(HEATMAP_CSV))

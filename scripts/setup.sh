@@ -14,6 +14,7 @@ PACKAGES=(
   librandom123-dev
   python3-matplotlib python3-h5py python3-numpy python3-pandas
   python3-yaml                         # tests/ci: the scheduled workflow file is checked
+  slurmctld slurmd slurm-client munge  # a one-node Slurm cluster for the pipeline test (docs/SCALE.md)
 )
 
 missing=()

@@ -93,6 +93,16 @@ add_test(NAME pipeline.dependencies
   COMMAND bash ${PROJECT_SOURCE_DIR}/tests/pipelines/dependencies_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(pipeline.dependencies PROPERTIES ENVIRONMENT "RCAP_DATA_DIR=${RCAP_DATA_DIR}")
 
+# The pipeline on a real one-node Slurm cluster (scripts/slurm_cluster.sh): sharded plans and replays,
+# merged by dependent jobs, equal the local run; a failed shard is re-submitted alone (docs/SCALE.md).
+# Not in the sanitizer build: it tests orchestration, whose binaries the other suites check under ASan.
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  add_test(NAME pipeline.slurm
+    COMMAND bash ${PROJECT_SOURCE_DIR}/tests/pipelines/slurm_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(pipeline.slurm PROPERTIES
+    ENVIRONMENT "RCAP_DATA_DIR=${RCAP_DATA_DIR};OMP_NUM_THREADS=2" TIMEOUT 900 RUN_SERIAL TRUE)
+endif()
+
 # The layers depend one way (docs/ARCHITECTURE.md).
 add_test(NAME ci.layers COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/ci/check_layers.py ${PROJECT_SOURCE_DIR})
 
