@@ -14,6 +14,7 @@ PACKAGES=(
   librandom123-dev
   python3-matplotlib python3-h5py python3-numpy python3-pandas
   python3-yaml                         # tests/ci: the scheduled workflow file is checked
+  libosmesa6-dev libpng-dev ffmpeg     # rcap-render: headless MuJoCo frames, PNG, MP4 and GIF
 )
 
 missing=()

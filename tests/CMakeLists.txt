@@ -70,6 +70,14 @@ rcap_test_suite(rcap_reliability_tests LIBS rcap_formats
 
 add_subdirectory(stats)
 
+# Rendering (optional, like rcap-render): the part's pixels against the simulation, and the command.
+if(RCAP_HAVE_RENDER)
+  rcap_test_suite(rcap_render_tests LIBS rcap_render EXES rcap-render rcap-plan rcap-evaluate SOURCES
+    render/render_test.cc
+    render/apps/rcap_render_test.cc
+  )
+endif()
+
 # The study pipeline at smoke scale: plan -> evaluate -> stats -> report, with a figure.
 add_test(NAME pipeline.smoke_report
   COMMAND bash -c "rm -rf '${CMAKE_BINARY_DIR}/pipeline_smoke' && make --no-print-directory -s -f pipelines/study.mk PRESET=smoke OUT='${CMAKE_BINARY_DIR}/pipeline_smoke' BIN='${CMAKE_BINARY_DIR}' && test -s '${CMAKE_BINARY_DIR}/pipeline_smoke/report_success_friction.png' && grep -q '^## Execution under model error' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^| est_N1 | 2 | 80 (40 per plan)' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^| best_N3 | 2 | 80 (40 per plan)' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^| mbest_N3 | 2 | 80 (40 per plan)' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^## Predicted vs measured robustness' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^| mbest_N3 | best_N3 | ' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && test -s '${CMAKE_BINARY_DIR}/pipeline_smoke/report_calibration.png' && test -s '${CMAKE_BINARY_DIR}/pipeline_smoke/report_planning.png' && test -s '${CMAKE_BINARY_DIR}/pipeline_smoke/report_ablation.png' && grep -q '^## Particle-count ablation' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^| lubricated_plastic | 0.1 | [0-9]*/6 ' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^| \\*\\*all\\*\\* |' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && ! ls '${CMAKE_BINARY_DIR}/pipeline_smoke/'*.tmp 2>/dev/null"

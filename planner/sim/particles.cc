@@ -88,6 +88,11 @@ ParticleSimulator::ParticleSimulator(const Scenario& scenario)
     : scenario_(scenario), model_(CopyModel(scenario.model())), data_(MakeData(*model_)) {}
 
 PropagationResult ParticleSimulator::Simulate(const Particle& particle, const Reference& ref) {
+  return Simulate(particle, ref, StepObserver());
+}
+
+PropagationResult ParticleSimulator::Simulate(const Particle& particle, const Reference& ref,
+                                              const StepObserver& observer) {
   const mjModel& m = *model_;
   mjData* d = data_.get();
   if (std::abs(ref.dt_s - m.opt.timestep) > 1e-12) {
@@ -108,6 +113,7 @@ PropagationResult ParticleSimulator::Simulate(const Particle& particle, const Re
     if (!(ratio <= r.peak_torque_ratio)) r.peak_torque_ratio = std::isnan(ratio) ? INFINITY : ratio;
     mj_step2(&m, d);
     ++r.steps;
+    if (observer) observer(m, *d, r.steps);
 
     // Contacts and kinematics below belong to the state at the start of this step.
     for (int i = 0; i < d->ncon; ++i) {

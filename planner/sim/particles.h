@@ -2,6 +2,7 @@
 // Particles: full MuJoCo state snapshots with their own model parameters, simulated in parallel.
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -70,8 +71,17 @@ class ParticleSimulator {
  public:
   explicit ParticleSimulator(const Scenario& scenario);
 
+  /// Called after every simulated step with the worker's model (the particle's parameters applied),
+  /// its data and the number of steps done so far. The data's time, qpos and qvel are the state after
+  /// the step; its kinematics (xpos, site_xpos) still those of the state before it (mj_step2 does not
+  /// recompute them): an observer that needs positions runs mj_kinematics on its own mjData. It must not
+  /// modify the simulation (it gets const references) and does not change any result.
+  using StepObserver = std::function<void(const mjModel& m, const mjData& d, int steps)>;
+
   /// Simulates `particle` through `ref` in closed loop and returns what happened.
   PropagationResult Simulate(const Particle& particle, const Reference& ref);
+  /// The same simulation, calling `observer` after every step (rendering, traces).
+  PropagationResult Simulate(const Particle& particle, const Reference& ref, const StepObserver& observer);
 
   /// The data after the last Simulate() (for inspection in tests and tools).
   const mjData& data() const { return *data_; }

@@ -21,6 +21,9 @@ LAYERS = {
     "planner/tools": ("apps", {"base", "sim"}),
     "evaluator": ("evaluator", {"base", "sim", "formats", "evaluator"}),
     "stats": ("stats", {"base", "formats", "stats"}),
+    # Rendering sits on top: it may use the evaluator; nothing may use it.
+    "render": ("render", {"base", "sim", "formats", "evaluator", "render"}),
+    "render/apps": ("apps", {"base", "sim", "formats", "evaluator", "render"}),
 }
 # External headers a layer must not include (MuJoCo only in sim and above, HDF5 only in formats).
 FORBIDDEN = {

@@ -1,0 +1,140 @@
+// rcap-render: a rendering with its videos, a recorded execution re-created, traces, and bad input
+// refused with a message naming the file or option and no output left behind.
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "planner/io/outcome_file.h"
+#include "tests/support/mujoco_guard.h"
+#include "tests/support/shell.h"
+
+namespace rcap {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::Shell;
+using testing::ShellResult;
+
+std::string Temp(const std::string& name) { return testing::TempPath("rcap_render_test", name); }
+std::string Render(const std::string& args) { return std::string(RCAP_RENDER_EXE) + " " + args; }
+
+std::string PlanFile(const std::string& name, int max_iterations) {
+  const std::string path = Temp(name);
+  fs::remove(path);
+  const ShellResult r = Shell(std::string(RCAP_PLAN_EXE) + " --method est --particles 1 --seed 3 --trajectories 1 " +
+                              "--validation 0 --estimate 0 --shorten 0 --time-budget 0 --max-iterations " +
+                              std::to_string(max_iterations) + " --out " + path);
+  EXPECT_EQ(r.code, 0) << r.output;
+  return path;
+}
+
+std::map<std::string, std::string> ReadInfo(const std::string& path) {
+  std::map<std::string, std::string> info;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto colon = line.find(": ");
+    if (colon != std::string::npos) info[line.substr(0, colon)] = line.substr(colon + 2);
+  }
+  return info;
+}
+
+class RenderCliTest : public testing::MujocoTest {};
+
+TEST_F(RenderCliTest, RendersAPlanAndReCreatesARecordedExecution) {
+  const std::string plans = PlanFile("plans.h5", 2500);
+  const std::string out = testing::FreshTempDir("rcap_render_test", "parent") + "/video";
+  ShellResult r = Shell(Render("--plans " + plans + " --friction 0.2 --offset 0.3,-0.2 --fps 4 --size 160x120 --out " + out));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("[rcap-render] frame "), std::string::npos) << "a progress line";
+  for (const char* f : {"render.txt", "frames.csv", "video.mp4", "video.gif", "frames/frame_00000.png"}) {
+    EXPECT_GT(fs::file_size(out + "/" + f), 0u) << f;
+  }
+  EXPECT_FALSE(fs::exists(out + ".tmp"));
+  std::map<std::string, std::string> info = ReadInfo(out + "/render.txt");
+  EXPECT_EQ(info["friction"], "0.20000000000000001");
+  EXPECT_EQ(info["offset_x_mm"], "0.300000");
+  EXPECT_EQ(info["size"], "160x120");
+  // An existing output is replaced only when asked.
+  r = Shell(Render("--plans " + plans + " --fps 2 --size 160x120 --no-video --out " + out));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--out " + out + " exists"), std::string::npos) << r.output;
+  r = Shell(Render("--plans " + plans + " --fps 2 --size 160x120 --no-video --overwrite --out " + out));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(out + "/video.mp4")) << "replaced, not merged";
+
+  // Re-create recorded executions: the rendering's verdict and goal distance are the row's.
+  const std::string outcomes = Temp("outcomes.h5");
+  fs::remove(outcomes);
+  r = Shell(std::string(RCAP_EVALUATE_EXE) + " --plans " + plans + " --vary friction --executions 3 --seed 5 --out " + outcomes);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const OutcomeTable table = ReadOutcomeFile(outcomes);
+  for (int e : {0, 2}) {
+    const std::string dir = out + std::to_string(e);
+    r = Shell(Render("--outcomes " + outcomes + " --execution " + std::to_string(e) + " --fps 2 --size 160x120 --no-video --out " + dir));
+    ASSERT_EQ(r.code, 0) << r.output;
+    info = ReadInfo(dir + "/render.txt");
+    const ExecutionOutcome& o = table.rows[e];
+    char friction[64];
+    std::snprintf(friction, sizeof(friction), "%.17g", o.params.friction);
+    EXPECT_EQ(info["friction"], friction);
+    EXPECT_EQ(info["success"], o.success ? "1" : "0");
+    EXPECT_EQ(info["failure"], FailureName(o.failure));
+    EXPECT_EQ(info["execution"], std::to_string(e));
+  }
+  // The row fixes the parameters.
+  r = Shell(Render("--outcomes " + outcomes + " --execution 0 --friction 0.3 --out " + out + "x"));
+  EXPECT_EQ(r.code, 2) << r.output;
+
+  // Traces: the belief particle through the plan and two replays at the friction extremes.
+  const std::string trace = Temp("trace.csv");
+  r = Shell(Render("--plans " + plans + " --trace " + trace + " --trace-every 10"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream in(trace);
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_EQ(header, "plan,kind,id,friction,offset_x_mm,offset_y_mm,success,failure,time_s,tip_x_mm,tip_y_mm,tip_z_mm");
+  int particle = 0, replay = 0;
+  while (std::getline(in, line)) {
+    particle += line.find(",particle,") != std::string::npos;
+    replay += line.find(",replay,") != std::string::npos;
+  }
+  EXPECT_GT(particle, 10);
+  EXPECT_GT(replay, 2 * 10);
+}
+
+TEST_F(RenderCliTest, BadInputIsRefusedAndLeavesNothing) {
+  const std::string plans = PlanFile("good.h5", 2500), unsolved = PlanFile("unsolved.h5", 1);
+  const std::string parent = testing::FreshTempDir("rcap_render_test", "bad"), out = parent + "/r";
+  const struct {
+    std::string args;
+    int code;
+    std::string message;
+  } cases[] = {
+      {"--plans " + parent + "/missing.h5 --out " + out, 1, parent + "/missing.h5"},
+      {"--plans " + plans + " --trajectory 3 --out " + out, 1, "--trajectory 3 is out of range (the file has 1"},
+      {"--plans " + unsolved + " --out " + out, 1, "trajectory 0 is not solved"},
+      {"--plans " + plans + " --size 640 --out " + out, 2, "--size must be WxH"},
+      {"--plans " + plans + " --size 8x8 --out " + out, 2, "--size must be WxH"},
+      {"--plans " + plans + " --camera top --out " + out, 2, "--camera must be 'part' or 'wide'"},
+      {"--plans " + plans + " --offset 1 --out " + out, 2, "--offset must be X,Y"},
+      {"--plans " + plans + " --friction -1 --out " + out, 2, "--friction must be"},
+      {"--plans " + plans + " --fps 0 --out " + out, 2, "--fps must be"},
+      {"--plans " + plans, 2, "--out DIR is required"},
+      {"--outcomes " + parent + "/none.h5 --execution 0 --out " + out, 1, parent + "/none.h5"},
+      {"--outcomes " + parent + "/none.h5 --out " + out, 2, "--outcomes and --execution go together"},
+      {"--plans " + unsolved + " --trace " + parent + "/t.csv", 1, "no solved trajectory"},
+  };
+  for (const auto& c : cases) {
+    const ShellResult r = Shell(Render(c.args));
+    EXPECT_EQ(r.code, c.code) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.message), std::string::npos) << c.args << "\n" << r.output;
+    EXPECT_TRUE(testing::DirEntries(parent).empty()) << c.args << ": left output behind";
+  }
+}
+
+}  // namespace
+}  // namespace rcap
