@@ -110,11 +110,14 @@ $(OUT)/table_conditions.md: $(CONDITION_OUTCOMES) $(STATS_BIN)
 $(HEATMAP_CSV): $(OUTCOMES) $(STATS_BIN)
 	$(STATS) heatmap --x $(HEATMAP_X) --y $(HEATMAP_Y) --bins $(HEATMAP_BINS) --out $@ $(filter %.h5,$^)
 
+# Executions and tip traces in the report (rcap-render is optional: without it the report says so).
+RENDER := $(BIN)/render/rcap-render
+RENDER_BIN := $(wildcard $(RENDER))
 REPORT_INPUTS := $(CURVE_CSV) $(ABLATION_CSV) $(TABLE_MD) $(HEATMAP_CSV) $(PLANS) $(OUTCOMES) \
-  $(ABLATION_PLANS) reports/report.py reports/plan_summary.py $(STATS_BIN)
+  $(ABLATION_PLANS) reports/report.py reports/plan_summary.py $(STATS_BIN) $(RENDER_BIN)
 
 $(OUT)/report.md: $(REPORT_INPUTS)
 	/usr/bin/python3 reports/report.py --out $@ --curve $(CURVE_CSV) --parameter $(CURVE_PARAM) --rcap-stats $(STATS) \
-	  --plans $(PLANS) --outcomes $(OUTCOMES) \
+	  --plans $(PLANS) --outcomes $(OUTCOMES) --rcap-render $(RENDER) \
 	  $(if $(ABLATION_CSV),--ablation $(ABLATION_CSV) --ablation-plans $(ABLATION_PLANS)) \
 	  $(if $(TABLE_MD),--table $(TABLE_MD)) $(if $(HEATMAP_CSV),--heatmap $(HEATMAP_CSV))

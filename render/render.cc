@@ -227,7 +227,7 @@ ReplayRender RenderReplay(const Scenario& s, const ModelParams& params, const Re
   int last_rendered_step = -1;
   const auto frame = [&](const mjData& d, int step) {
     char label[160];
-    std::snprintf(label, sizeof(label), "t = %.2f s   friction %.3g   offset %.2f, %.2f mm", d.time, params.friction,
+    std::snprintf(label, sizeof(label), "t = %.2f s\nfriction %.3g\noffset %.2f, %.2f mm", d.time, params.friction,
                   1e3 * params.offset_x_m, 1e3 * params.offset_y_m);
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<unsigned char>& rgb = renderer.Render(d, label);

@@ -4,10 +4,13 @@ curves, and (when given) the particle-count ablation, the named-conditions table
 
 usage: /usr/bin/python3 reports/report.py --out REPORT.md --curve CURVE.csv --rcap-stats BIN
            --plans P1.h5 ... --outcomes O1.h5 ... [--ablation ABLATION.csv --ablation-plans A1.h5 ...]
-           [--table TABLE.md] [--heatmap GRID.csv]
+           [--table TABLE.md] [--heatmap GRID.csv] [--rcap-render BIN]
 Plans and outcomes files pair up in order (one per method). Figures are written next to the report
 (REPORT_*.png). Fisher's exact tests come from `rcap-stats fisher` (one implementation, tested
-against R); the CSV inputs come from `rcap-stats curve`, `table` and `heatmap`.
+against R); the CSV inputs come from `rcap-stats curve`, `table` and `heatmap`. With --rcap-render, the
+report shows executions (filmstrips of a success and a failure at low and high friction per method,
+re-created from the outcomes rows, with videos) and the Fig. 4 view (part-tip traces along each
+method's plan); without it, or when the binary is missing, it says rendering is unavailable.
 """
 import argparse
 import csv
@@ -15,6 +18,7 @@ import math
 import os
 import subprocess
 import sys
+import time
 
 import h5py
 import matplotlib
@@ -238,6 +242,183 @@ def plot_heatmaps(path, figure):
     return xname, yname
 
 
+# --- executions (rcap-render) -------------------------------------------------------------------
+FILM_FRAMES = 6
+RENDER_ARGS = ["--fps", "8", "--size", "240x180", "--camera", "part"]
+
+
+def read_render_info(path):
+    info = {}
+    with open(path) as f:
+        for line in f:
+            key, _, value = line.rstrip("\n").partition(": ")
+            info[key] = value
+    return info
+
+
+def pick_executions(outcomes_path):
+    """(band, verdict, row) for a success and a failure in the lowest and the highest quarter of the
+    drawn frictions, each the most extreme such row; missing combinations are left out."""
+    with h5py.File(outcomes_path, "r") as f:
+        mu = f["outcomes"]["friction"][:]
+        ok = f["outcomes"]["success"][:].astype(bool)
+    if len(mu) == 0:
+        return []
+    low, high = np.quantile(mu, 0.25), np.quantile(mu, 0.75)
+    picks = []
+    for band, mask, order in (("low", mu <= low, 1), ("high", mu >= high, -1)):
+        for verdict, want in (("success", True), ("failure", False)):
+            rows = np.nonzero(mask & (ok == want))[0]
+            if len(rows):
+                picks.append((band, verdict, int(rows[np.argmin(order * mu[rows])])))
+    return picks
+
+
+def render_executions(rcap_render, outcomes_path, name, exec_dir):
+    """Renders the picked executions of one method; returns (band, verdict, row, dir, info) tuples."""
+    done = []
+    for band, verdict, row in pick_executions(outcomes_path):
+        d = os.path.join(exec_dir, f"{name}_{band}_{verdict}")
+        subprocess.run([rcap_render, "--outcomes", outcomes_path, "--execution", str(row), "--overwrite",
+                        "--out", d] + RENDER_ARGS, check=True, capture_output=True, text=True)
+        done.append((band, verdict, row, d, read_render_info(os.path.join(d, "render.txt"))))
+    return done
+
+
+def plot_filmstrip(name, rendered, path):
+    fig, axes = plt.subplots(len(rendered), FILM_FRAMES, figsize=(1.9 * FILM_FRAMES, 1.55 * len(rendered)),
+                             squeeze=False)
+    for r, (band, verdict, row, d, info) in enumerate(rendered):
+        frames = int(info["frames"])
+        picks = np.linspace(0, frames - 1, FILM_FRAMES).round().astype(int)
+        fps = float(info["fps"])
+        for c, k in enumerate(picks):
+            ax = axes[r][c]
+            ax.imshow(plt.imread(os.path.join(d, "frames", f"frame_{k:05d}.png")))
+            ax.set_xticks([])
+            ax.set_yticks([])
+            t = min(k / fps, float(info["duration_s"]))
+            title = f"t = {t:.1f} s"
+            if c == FILM_FRAMES - 1:
+                title = "success" if info["success"] == "1" else f"failed: {info['failure']}"
+                ax.set_title(title, fontsize=8, color="tab:green" if info["success"] == "1" else "tab:red")
+            else:
+                ax.set_title(title, fontsize=7)
+            if c == 0:
+                ax.set_ylabel(f"{band} \u03bc = {float(info['friction']):.3g}\n#{row}", fontsize=7)
+    fig.suptitle(f"{name}: executions re-created from the outcomes file", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def read_trace(path):
+    series = {}
+    for r in csv_rows(path):
+        key = (int(r["plan"]), r["kind"], int(r["id"]))
+        s = series.setdefault(key, {"friction": float(r["friction"]), "success": r["success"] == "1",
+                                    "failure": r["failure"], "t": [], "x": [], "y": [], "z": []})
+        s["t"].append(float(r["time_s"]))
+        for axis in "xyz":
+            s[axis].append(float(r[f"tip_{axis}_mm"]))
+    return series
+
+
+def plot_traces(traces, path, nominal, mu_range):
+    """The paper's Fig. 4 view: tip depth and lateral position along each method's (first solved) plan."""
+    fig, axes = plt.subplots(2, len(traces), figsize=(4.2 * len(traces) + 1.2, 5.6), squeeze=False, sharex="col",
+                             constrained_layout=True)
+    norm = matplotlib.colors.LogNorm(vmin=mu_range[0], vmax=mu_range[1])
+    cmap = plt.get_cmap("viridis")
+    for c, (name, series) in enumerate(traces):
+        plans = sorted({k[0] for k in series})
+        if not plans:
+            continue
+        plan = plans[0]
+        for (p, kind, i), s in sorted(series.items()):
+            if p != plan:
+                continue
+            lateral = np.hypot(s["x"], s["y"])
+            if kind == "particle":
+                style = dict(color=cmap(norm(s["friction"])), lw=0.9, alpha=0.8)
+            else:
+                style = dict(color="tab:blue" if s["friction"] < nominal else "tab:red", lw=2.0, ls="--",
+                             label=f"replay \u03bc = {s['friction']:.3g}: "
+                                   + ("success" if s["success"] else s["failure"]))
+            axes[0][c].plot(s["t"], s["z"], **style)
+            axes[1][c].plot(s["t"], lateral, **style)
+        axes[0][c].axhline(0, color="k", lw=0.6)
+        axes[0][c].axhline(20, color="0.5", lw=0.6, ls=":")
+        axes[0][c].set_title(f"{name}, plan {plan}", fontsize=9)
+        if c == 0:
+            axes[0][c].set_ylabel("tip height above the goal, mm")
+            axes[1][c].set_ylabel("tip off the hole axis, mm")
+        axes[1][c].set_xlabel("time, s")
+        axes[0][c].legend(fontsize=7, loc="upper right")
+    sm = matplotlib.cm.ScalarMappable(norm=norm, cmap=cmap)
+    fig.colorbar(sm, ax=axes, label="planning particle's friction", shrink=0.8)
+    fig.suptitle("Part tip along each plan (dotted: the fixture's top; solid: the goal depth)", fontsize=9)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def executions_section(args, out_dir, stem, rel, figures):
+    lines = ["", "## Executions", ""]
+    render = args.rcap_render
+    if not render or not os.access(render, os.X_OK):
+        why = f"`{render}` is not built" if render else "no rcap-render given"
+        return lines + [f"Rendering unavailable ({why}: it needs OSMesa and libpng, see docs/RENDERING.md): "
+                        "no filmstrips and no tip traces in this report."]
+    start = time.monotonic()
+    exec_dir = os.path.join(out_dir, "executions")
+    os.makedirs(exec_dir, exist_ok=True)
+    lines += ["For each method, a success and a failure from the lowest and the highest quarter of the drawn "
+              "frictions (the most extreme such execution), re-created exactly from its outcomes row by "
+              "`rcap-render --outcomes O --execution I` (the re-simulation is checked against the row). "
+              "Camera on the part and the opening, fixture drawn transparent; the last frame gives the verdict.", ""]
+    traces = []
+    for p, o in zip(args.plans, args.outcomes):
+        name = label(p)
+        try:
+            rendered = render_executions(render, o, name, exec_dir)
+        except subprocess.CalledProcessError as e:
+            lines += [f"- {name}: rendering failed: {e.stderr.strip().splitlines()[-1] if e.stderr else e}"]
+            continue
+        if rendered:
+            film = f"{stem}_executions_{name}.png"
+            plot_filmstrip(name, rendered, film)
+            figures.append(film)
+            links = ", ".join(f"{band} \u03bc {float(info['friction']):.3g} {verdict}"
+                              + (f" ({info['failure']})" if verdict == "failure" else "")
+                              + f": [MP4]({rel(os.path.join(d, 'video.mp4'))}) [GIF]({rel(os.path.join(d, 'video.gif'))})"
+                              for band, verdict, row, d, info in rendered)
+            lines += [f"### {name}", "", f"![executions of {name}]({rel(film)})", "", f"Videos: {links}.", ""]
+        else:
+            lines += [f"### {name}", "", "No executions to show (no solved plans).", ""]
+        trace = os.path.join(out_dir, f"trace_{name}.csv")
+        r = subprocess.run([render, "--plans", p, "--trace", trace, "--trace-every", "10"], capture_output=True, text=True)
+        if r.returncode == 0:
+            traces.append((name, read_trace(trace)))
+    if traces:
+        with h5py.File(args.outcomes[0], "r") as f:
+            nominal = float(f.attrs["nominal_friction"]) if "nominal_friction" in f.attrs else 0.5
+            lo = float(f.attrs["eval_min_friction"]) if "eval_min_friction" in f.attrs else None
+            hi = float(f.attrs["eval_max_friction"]) if "eval_max_friction" in f.attrs else None
+        frictions = [s["friction"] for _, tr in traces for s in tr.values()]
+        mu_range = (lo or min(frictions), hi or max(frictions))
+        trace_png = stem + "_traces.png"
+        plot_traces(traces, trace_png, nominal, mu_range)
+        figures.append(trace_png)
+        lines += ["## Part-tip traces (the paper's Fig. 4 view)", "",
+                  "Each method's first solved plan: its planning particles (the final belief) simulated through the "
+                  "plan, coloured by their friction, and replays at the evaluation interval's friction extremes "
+                  "(nominal grasp offset, plan plus settle hold, dashed). Data from `rcap-render --trace`: "
+                  + ", ".join(f"`trace_{n}.csv`" for n, _ in traces) + ".", "",
+                  f"![part-tip traces]({rel(trace_png)})", ""]
+    lines += [f"Rendering and traces took {time.monotonic() - start:.1f} s."]
+    return lines
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", required=True)
@@ -250,6 +431,7 @@ def main():
     ap.add_argument("--ablation-plans", nargs="*", default=[])
     ap.add_argument("--table", help="rcap-stats table Markdown (named conditions)")
     ap.add_argument("--heatmap", help="rcap-stats heatmap CSV")
+    ap.add_argument("--rcap-render", help="rcap-render binary (executions and tip traces; optional)")
     args = ap.parse_args()
     if len(args.plans) != len(args.outcomes):
         raise SystemExit("report.py: --plans and --outcomes must pair up")
@@ -384,6 +566,8 @@ def main():
         figures.append(heat_png)
         lines += ["", f"## Success over {xname} x {yname}", "", f"![heat map]({rel(heat_png)})", "",
                   f"Data: `{rel(args.heatmap)}` (log2 cells; empty cells had no executions)."]
+
+    lines += executions_section(args, out_dir, stem, rel, figures)
 
     lines += ["", "## Inputs", ""]
     lines += [f"- `{p}`, `{o}`" for p, o in zip(args.plans, args.outcomes)]
