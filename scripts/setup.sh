@@ -15,6 +15,7 @@ PACKAGES=(
   python3-matplotlib python3-h5py python3-numpy python3-pandas
   python3-yaml                         # tests/ci: the scheduled workflow file is checked
   slurmctld slurmd slurm-client munge  # a one-node Slurm cluster for the pipeline test (docs/SCALE.md)
+  libosmesa6-dev libpng-dev ffmpeg     # rcap-render: headless MuJoCo frames, PNG, MP4 and GIF
 )
 
 missing=()
