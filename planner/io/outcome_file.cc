@@ -91,7 +91,7 @@ void WriteHeader(const h5::Node& f, const OutcomeFileHeader& h) {
   f.SetAttr("shard_index", h.shard.index);
   f.SetAttr("shard_count", h.shard.count);
   f.SetAttr("first_execution", h.first_execution);
-  f.SetAttr("executions_total", h.executions_total);
+  f.SetAttr("executions_total", h.executions_total > 0 ? h.executions_total : h.total);  // 0: a whole run
   std::string names;
   for (const EvalInterval& i : h.intervals) {
     names += (names.empty() ? "" : ",") + i.parameter;
@@ -201,7 +201,7 @@ OutcomeWriter::OutcomeWriter(const std::string& path, const OutcomeFileHeader& h
     same(old.total == h.total, "total");
     same(old.shard == h.shard, "shard_index");
     same(old.first_execution == h.first_execution, "first_execution");
-    same(old.executions_total == h.executions_total, "executions_total");
+    same(old.executions_total == (h.executions_total > 0 ? h.executions_total : h.total), "executions_total");
     completed_ = file_->IntAttr("completed");
     if (completed_ < 0 || completed_ > total_) file_->Fail("cannot resume: attribute 'completed' is out of range");
     outcomes_ = std::make_unique<h5::Node>(file_->OpenGroup("outcomes"));

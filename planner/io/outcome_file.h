@@ -71,7 +71,7 @@ struct OutcomeFileHeader {
   /// shard); 1/1, 0 and total for an unsharded (or merged) file and for files without these attributes.
   Shard shard;
   std::int64_t first_execution = 0;
-  std::int64_t executions_total = 0;
+  std::int64_t executions_total = 0;  ///< written as `total` when 0 (a whole run)
   /// Every uncertain model parameter of the scenario with its evaluation interval (empty in files
   /// of format version 2).
   std::vector<EvalInterval> intervals;
