@@ -47,9 +47,13 @@ PLAN_FLAGS ?=
 # Where the stages run (docs/SCALE.md): local (the default), or slurm: planning and replays as job
 # arrays of PLAN_SHARDS and EVAL_SHARDS shards (rcap-plan/rcap-evaluate --shard) merged by a dependent
 # rcap-merge job, statistics and the report as jobs; every recipe waits for its jobs, so make's logic
-# and -j work unchanged. Resources per task: SLURM_CPUS, SLURM_MEM, SLURM_TIME, SLURM_PARTITION,
-# SLURM_ACCOUNT (scripts/slurm_stage.sh). Logs per task in OUT/slurm/.
+# and -j work unchanged. Resources per task: RCAP_SLURM_CPUS, RCAP_SLURM_MEM, RCAP_SLURM_TIME, RCAP_SLURM_PARTITION,
+# RCAP_SLURM_ACCOUNT (scripts/slurm_stage.sh). Logs per task in OUT/slurm/.
 SCHEDULER ?= local
+RCAP_SLURM_CPUS ?= 2
+RCAP_SLURM_MEM ?= 1G
+RCAP_SLURM_TIME ?= 60
+export RCAP_SLURM_CPUS RCAP_SLURM_MEM RCAP_SLURM_TIME RCAP_SLURM_PARTITION RCAP_SLURM_ACCOUNT RCAP_SBATCH_FLAGS
 PLAN_SHARDS ?= $(TRAJECTORIES)
 EVAL_SHARDS ?= 4
 ifeq ($(SCHEDULER),slurm)

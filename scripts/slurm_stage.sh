@@ -10,8 +10,8 @@
 #   slurm_stage.sh job --logs DIR -- COMMAND ...
 #     COMMAND as one job (statistics, reports); waits for it and fails if it failed.
 #
-# Per-task resources come from SLURM_CPUS (default 2), SLURM_MEM (default 1G), SLURM_TIME (default 60,
-# minutes), SLURM_PARTITION and SLURM_ACCOUNT (optional); SBATCH_FLAGS adds anything else.
+# Per-task resources come from RCAP_SLURM_CPUS (default 2), RCAP_SLURM_MEM (default 1G), RCAP_SLURM_TIME (default 60,
+# minutes), RCAP_SLURM_PARTITION and RCAP_SLURM_ACCOUNT (optional); RCAP_SBATCH_FLAGS adds anything else.
 set -euo pipefail
 mode=${1:?array or job}
 shift
@@ -30,12 +30,12 @@ shift
 [ -n "$logs" ] || { echo "slurm_stage.sh: --logs DIR is required" >&2; exit 2; }
 mkdir -p "$logs"
 logs=$(cd "$logs" && pwd)
-flags=(--parsable --cpus-per-task="${SLURM_CPUS:-2}" --mem="${SLURM_MEM:-1G}" --time="${SLURM_TIME:-60}"
+flags=(--parsable --cpus-per-task="${RCAP_SLURM_CPUS:-2}" --mem="${RCAP_SLURM_MEM:-1G}" --time="${RCAP_SLURM_TIME:-60}"
        --kill-on-invalid-dep=yes)
-[ -n "${SLURM_PARTITION:-}" ] && flags+=(--partition="$SLURM_PARTITION")
-[ -n "${SLURM_ACCOUNT:-}" ] && flags+=(--account="$SLURM_ACCOUNT")
+[ -n "${RCAP_SLURM_PARTITION:-}" ] && flags+=(--partition="$RCAP_SLURM_PARTITION")
+[ -n "${RCAP_SLURM_ACCOUNT:-}" ] && flags+=(--account="$RCAP_SLURM_ACCOUNT")
 # shellcheck disable=SC2206
-[ -n "${SBATCH_FLAGS:-}" ] && flags+=($SBATCH_FLAGS)
+[ -n "${RCAP_SBATCH_FLAGS:-}" ] && flags+=($RCAP_SBATCH_FLAGS)
 
 # A bash script holding the command with every word quoted (sbatch --wrap runs under dash).
 script() {  # script FILE WORD...
@@ -89,7 +89,8 @@ dependency=()
 if [ ${#missing[@]} -gt 0 ]; then
   list=$(IFS=,; echo "${missing[*]}")
   array=$(sbatch "${flags[@]}" --job-name="rcap-$name" --array="$list" --output="$logs/task_%a.log" "$logs/task.sh")
-  echo "slurm_stage.sh: submitted $array: ${#missing[@]} of $shards shards ($list); logs: $logs/task_I.log" >&2
+  echo "slurm_stage.sh: submitted $array: ${#missing[@]} of $shards shards ($list), per task" \
+       "${RCAP_SLURM_CPUS:-2} CPUs, ${RCAP_SLURM_MEM:-1G}, ${RCAP_SLURM_TIME:-60} min; logs: $logs/task_I.log" >&2
   dependency=(--dependency="afterok:$array")
 fi
 shard_files=()

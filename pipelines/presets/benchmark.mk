@@ -16,3 +16,9 @@ SEED := 1
 MBEST_DRAW_SCALE := log-uniform
 CONDITIONS := data/conditions/peg_materials.csv
 CONDITION_EXECUTIONS := 10
+# On Slurm (SCHEDULER=slurm, docs/SCALE.md): shards per stage and minutes per task, sized from the
+# measured costs (an MB-EST plan takes up to about 5 min on 2 cores; replays of long MB-EST plans
+# about 10 executions/s).
+PLAN_SHARDS := 6
+EVAL_SHARDS := 2
+RCAP_SLURM_TIME := 20

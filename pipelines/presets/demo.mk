@@ -21,3 +21,9 @@ ABLATION_TRAJECTORIES := 2
 # Table I: the four named PEG materials, 16 executions per plan and material.
 CONDITIONS := data/conditions/peg_materials.csv
 CONDITION_EXECUTIONS := 16
+# On Slurm (SCHEDULER=slurm, docs/SCALE.md): shards per stage and minutes per task, sized from the
+# measured costs (an MB-EST plan takes up to about 5 min on 2 cores; replays of long MB-EST plans
+# about 10 executions/s).
+PLAN_SHARDS := 4
+EVAL_SHARDS := 2
+RCAP_SLURM_TIME := 20

@@ -17,3 +17,9 @@ ABLATION_TRAJECTORIES := 50
 # robot ran 30).
 CONDITIONS := data/conditions/peg_materials.csv
 CONDITION_EXECUTIONS := 1
+# On Slurm (SCHEDULER=slurm, docs/SCALE.md): shards per stage and minutes per task, sized from the
+# measured costs (an MB-EST plan takes up to about 5 min on 2 cores; replays of long MB-EST plans
+# about 10 executions/s).
+PLAN_SHARDS := 50
+EVAL_SHARDS := 40
+RCAP_SLURM_TIME := 30

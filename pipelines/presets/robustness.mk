@@ -13,3 +13,9 @@ BOOTSTRAP := 1000
 SEED := 273586428
 CONDITIONS := data/conditions/peg_materials.csv
 CONDITION_EXECUTIONS := 10
+# On Slurm (SCHEDULER=slurm, docs/SCALE.md): shards per stage and minutes per task, sized from the
+# measured costs (an MB-EST plan takes up to about 5 min on 2 cores; replays of long MB-EST plans
+# about 10 executions/s).
+PLAN_SHARDS := 10
+EVAL_SHARDS := 4
+RCAP_SLURM_TIME := 30

@@ -19,7 +19,7 @@ t0=$(date +%s)
 make --no-print-directory -s "${study[@]}" OUT="$work/local" > "$work/local.log" 2>&1 || { cat "$work/local.log"; exit 1; }
 t1=$(date +%s)
 make --no-print-directory -s "${study[@]}" OUT="$work/slurm" SCHEDULER=slurm PLAN_SHARDS=2 EVAL_SHARDS=3 \
-  > "$work/slurm.log" 2>&1 || { cat "$work/slurm.log"; exit 1; }
+  RCAP_SLURM_TIME=17 > "$work/slurm.log" 2>&1 || { cat "$work/slurm.log"; exit 1; }
 t2=$(date +%s)
 echo "local run $((t1 - t0)) s, Slurm run $((t2 - t1)) s"
 status=0
@@ -33,6 +33,8 @@ done
 [ "$files" -eq 6 ] || { echo "expected plans, outcomes and conditions files of two methods, found $files"; exit 1; }
 # Every shard ran as a task of an array job, and each stage was merged by its own job.
 grep -q "submitted .*: 2 of 2 shards" "$work/slurm.log" || { echo "no planning array"; status=1; }
+# The make variable reaches sbatch (the preset's RCAP_SLURM_TIME is 10; the command line's wins).
+grep -q "per task 2 CPUs, 1G, 17 min" "$work/slurm.log" || { echo "RCAP_SLURM_TIME did not reach sbatch"; status=1; }
 grep -q "merged 3 shards into $work/slurm/outcomes_best.h5" "$work/slurm.log" || { echo "no replay merge"; status=1; }
 [ -s "$work/slurm/slurm/outcomes_best.h5/task_3.log" ] || { echo "no per-task log"; status=1; }
 # The report's tables, except the planning table (wall times).
