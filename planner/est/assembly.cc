@@ -342,6 +342,7 @@ PlannerConfig AssemblyPlannerConfig(const Scenario& s) {
   config.settle_time_s = s.config().goal.settle_time_s;
   config.progress_bias = sm.progress_bias;
   config.progress_pool = sm.progress_pool;
+  config.keep_goal = s.config().validity.keep_goal;
   config.progress_distance_m = sm.progress_distance_m;
   if (!std::isnan(sm.progress_entry_height_m)) {  // the goal frame's xy plane at the entry height
     const Pose goal = SitePoseAt(s.model(), s.goal_site(), s.config().initial_q_rad);

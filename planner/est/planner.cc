@@ -167,6 +167,15 @@ void ExpansiveTreePlanner::AddToPool(int node) {
   if (static_cast<int>(pool_.size()) > config_.progress_pool) pool_.pop_back();
 }
 
+bool ExpansiveTreePlanner::LeftGoal(const std::vector<std::uint8_t>& in_goal_before, std::size_t first,
+                                    const std::vector<PropagationResult>& results) const {
+  if (!config_.keep_goal) return false;
+  for (std::size_t j = 0; j < results.size(); ++j) {
+    if (in_goal_before.at(first + j) && !goal_->Reached(results[j])) return true;
+  }
+  return false;
+}
+
 void ExpansiveTreePlanner::RebuildSelection() {
   grid_ = std::make_unique<GridNodeSelector>(config_.grid_cell_m);
   pool_.clear();
@@ -226,7 +235,7 @@ std::int64_t ExpansiveTreePlanner::AddParticles(const std::vector<ModelParams>& 
     }
     std::vector<PropagationResult> results =
         propagator_->Simulate(states[node.parent], propagator_->MakeReference(parent, node.control));
-    if (validity_->Check(results) != Rejection::kNone) {
+    if (validity_->Check(results) != Rejection::kNone || LeftGoal(parent.in_goal, old_n, results)) {
       node.alive = false;
       ++pruned;
       continue;
@@ -405,7 +414,8 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
     }
     Propagation p = propagator_->Propagate(nodes_[from], u);
     count_steps(p.results);
-    const Rejection why = validity_->Check(p.results);
+    Rejection why = validity_->Check(p.results);
+    if (why == Rejection::kNone && LeftGoal(nodes_[from].in_goal, 0, p.results)) why = Rejection::kLeftGoal;
     if (why != Rejection::kNone) {
       ++m.rejected[static_cast<int>(why)];
       continue;

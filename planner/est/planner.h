@@ -178,6 +178,9 @@ struct PlannerConfig {
   /// When the budget ends after a failed validation, the candidate with the best validation rate so
   /// far is the solution (status exact: it reached the goal for the belief it was planned with).
   double validation_bar = 0.95;
+  /// Reject a control after which a particle that was in the goal at the control's start is out
+  /// of it (Rejection::kLeftGoal), also for particles added by augmentation.
+  bool keep_goal = false;
   int validation_rounds = 0;
   int validation_add = 3;
 };
@@ -234,6 +237,10 @@ class ExpansiveTreePlanner {
   bool Better(int a, int b) const;
   void AddToPool(int node);
   void RebuildSelection();
+  /// With keep_goal: whether a particle in the goal before (in_goal_before[first + j]) is out of
+  /// it in results[j].
+  bool LeftGoal(const std::vector<std::uint8_t>& in_goal_before, std::size_t first,
+                const std::vector<PropagationResult>& results) const;
 
   std::unique_ptr<ControlSampler> sampler_;
   std::unique_ptr<StatePropagator> propagator_;

@@ -10,6 +10,7 @@ const char* RejectionName(Rejection r) {
     case Rejection::kPenetration: return "penetration";
     case Rejection::kContactForce: return "contact_force";
     case Rejection::kIkFailure: return "ik_failure";
+    case Rejection::kLeftGoal: return "left_goal";
     case Rejection::kCount: break;
   }
   return "?";

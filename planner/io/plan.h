@@ -31,6 +31,7 @@ enum class Rejection : int {
   kPenetration,   ///< a contact penetrated beyond the bound
   kContactForce,  ///< a contact force beyond the bound
   kIkFailure,     ///< the control's Cartesian target had no IK solution
+  kLeftGoal,      ///< a particle in the goal at the segment's start was out of it at its end (keep_goal)
   kCount
 };
 const char* RejectionName(Rejection r);

@@ -21,7 +21,8 @@ std::string TrajectoryName(std::uint64_t k) {
 }
 
 const char* const kRejectionColumns[] = {"", "rejected_torque", "rejected_instability", "rejected_penetration",
-                                         "rejected_contact_force", "rejected_ik_failure"};
+                                         "rejected_contact_force", "rejected_ik_failure",
+                                         "rejected_left_goal"};
 
 PlannerStatus ParseStatus(const h5::Node& g, const std::string& s) {
   if (s == "exact") return PlannerStatus::kExactSolution;
@@ -328,7 +329,10 @@ PlanFile ReadPlanFile(const std::string& path) {
     p.metrics.simulated_steps = g.IntAttr("simulated_steps");
     p.metrics.goal_fraction = g.DoubleAttr("goal_fraction");
     p.metrics.grid_cells = g.IntAttr("grid_cells");
-    for (int r = 1; r < static_cast<int>(Rejection::kCount); ++r) p.metrics.rejected[r] = g.IntAttr(kRejectionColumns[r]);
+    for (int r = 1; r < static_cast<int>(Rejection::kCount); ++r) {
+      // Files written before a reason existed have no attribute for it: none were counted.
+      p.metrics.rejected[r] = g.HasAttr(kRejectionColumns[r]) ? g.IntAttr(kRejectionColumns[r]) : 0;
+    }
     if (version >= 2) {
       p.metrics.particles_added = g.IntAttr("particles_added");
       p.metrics.solution_validation = g.HasAttr("solution_validation") ? static_cast<int>(g.IntAttr("solution_validation")) : -1;

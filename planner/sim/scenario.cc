@@ -33,7 +33,7 @@ const char* const kKeys[] = {
     "robot.initial_q_rad",
     "part.body", "part.tip_site",
     "goal.site", "goal.threshold_m", "goal.lateral_tolerance_m", "goal.gamma", "goal.settle_time_s",
-    "validity.torque_ratio_max", "validity.penetration_max_m", "validity.contact_force_max_N",
+    "validity.torque_ratio_max", "validity.penetration_max_m", "validity.contact_force_max_N", "validity.keep_goal",
     "sampler.task_box_min_m", "sampler.task_box_max_m", "sampler.orientation_tolerance_rad",
     "sampler.duration_min_s", "sampler.duration_max_s", "sampler.max_tip_speed_m_per_s",
     "selection.grid_cell_m", "selection.progress_bias", "selection.progress_pool", "selection.progress_distance_m",
@@ -449,6 +449,11 @@ ScenarioConfig LoadScenarioConfig(const std::string& ini_path) {
   ini.Positive("validity.penetration_max_m", c.validity.penetration_max_m);
   c.validity.contact_force_max_N = ini.Number("validity.contact_force_max_N", 200.0);
   ini.Positive("validity.contact_force_max_N", c.validity.contact_force_max_N);
+  {
+    const std::string keep = ini.String("validity.keep_goal", "false");
+    if (keep != "true" && keep != "false") ini.Fail("validity.keep_goal", "must be true or false, got '" + keep + "'");
+    c.validity.keep_goal = keep == "true";
+  }
 
   SamplerConfig& sm = c.sampler;
   sm.task_box_min_m = ini.Vector3("sampler.task_box_min_m", sm.task_box_min_m);

@@ -49,6 +49,9 @@ struct ValidityConfig {
   double torque_ratio_max = 1.0;       ///< reject when max_i |tau_i| / tau_max_i exceeds this
   double penetration_max_m = 0.001;    ///< reject when any contact penetrates deeper
   double contact_force_max_N = 200.0;  ///< reject when any contact's normal force exceeds this
+  /// Planning only: reject a control after which a particle that was in the goal at its start is
+  /// out of it (the plan must not undo an insertion while it serves the other particles).
+  bool keep_goal = false;
 };
 
 /// A box in the goal site's frame (m): min and max corners.

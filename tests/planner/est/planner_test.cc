@@ -70,8 +70,10 @@ class ToyPropagator final : public StatePropagator {
   ToyWorld* world_;
 };
 
-std::unique_ptr<ExpansiveTreePlanner> ToyPlanner(ToyWorld* w, double settle_s, double progress_bias = 0.0) {
+std::unique_ptr<ExpansiveTreePlanner> ToyPlanner(ToyWorld* w, double settle_s, double progress_bias = 0.0,
+                                                 bool keep_goal = false) {
   PlannerConfig config;
+  config.keep_goal = keep_goal;
   config.grid_cell_m = 0.1;
   config.progress_bias = progress_bias;
   config.progress_pool = 3;
@@ -248,6 +250,50 @@ TEST(PlannerTest, AddedParticlesPruneTheNodesTheyMakeInvalid) {
   EXPECT_EQ(dead, pruned);
   EXPECT_GT(pruned, 0);
   EXPECT_EQ(tree.front().particles.size(), 3u);
+}
+
+// Nodes whose control took particle i out of the goal it was in at the parent.
+int NodesThatLeftTheGoal(const std::vector<BeliefNode>& tree) {
+  int left = 0;
+  for (std::size_t n = 1; n < tree.size(); ++n) {
+    if (!tree[n].alive) continue;
+    const BeliefNode& parent = tree[tree[n].parent];
+    for (std::size_t i = 0; i < tree[n].in_goal.size(); ++i) left += parent.in_goal[i] && !tree[n].in_goal[i];
+  }
+  return left;
+}
+
+TEST(PlannerTest, KeepGoalRejectsControlsThatTakeAParticleOutOfTheGoal) {
+  // Particle 0 is in the goal at x >= 1, particle 1 never (it needs x >= 6): the search runs to its
+  // budget and keeps stepping back and forth across x = 1.
+  BeliefNode root = ToyRoot();
+  root.particles[1].params.offset_x_m = 5.0;
+  auto run = [&](bool keep, ToyWorld* world) {
+    auto planner = ToyPlanner(world, 0.0, 0.0, keep);
+    const PlannerResult r = planner->Solve(root, RandomStream(3, 1), [](std::int64_t it) { return it >= 3000; });
+    EXPECT_EQ(r.status, PlannerStatus::kTimeout);
+    return std::make_pair(std::move(planner), r);
+  };
+  ToyWorld w0, w1;
+  auto [free_planner, free_run] = run(false, &w0);
+  auto [kept_planner, kept_run] = run(true, &w1);
+  // Without the rule the tree steps out of the goal (the negative control); with it, never.
+  EXPECT_GT(NodesThatLeftTheGoal(free_planner->tree()), 10);
+  EXPECT_EQ(free_run.metrics.rejected[static_cast<int>(Rejection::kLeftGoal)], 0);
+  EXPECT_EQ(NodesThatLeftTheGoal(kept_planner->tree()), 0);
+  const std::int64_t left = kept_run.metrics.rejected[static_cast<int>(Rejection::kLeftGoal)];
+  EXPECT_GT(left, 10);
+  EXPECT_EQ(kept_run.metrics.nodes,
+            kept_run.metrics.iterations - left - kept_run.metrics.rejected[static_cast<int>(Rejection::kTorque)] + 1);
+  // A particle added later (in the goal at x >= 1.1) prunes the nodes where it would step out.
+  bool reached_1_1 = false;
+  for (const BeliefNode& n : kept_planner->tree()) reached_1_1 = reached_1_1 || n.mean_tip_m.x() >= 1.1;
+  ASSERT_TRUE(reached_1_1);
+  ModelParams late;
+  late.offset_x_m = 0.1;
+  EXPECT_GT(kept_planner->AddParticles({late}), 0);
+  EXPECT_EQ(NodesThatLeftTheGoal(kept_planner->tree()), 0);
+  EXPECT_EQ(kept_planner->tree().front().in_goal.size(), 3u);
 }
 
 TEST(PlannerTest, SameStreamSameTreeAndBudgetStops) {

@@ -37,6 +37,7 @@ StoredPlan SamplePlan(std::uint64_t index, int controls, int points) {
   p.metrics.goal_fraction = 0.7;
   p.metrics.grid_cells = 17;
   p.metrics.rejected[static_cast<int>(Rejection::kContactForce)] = 3;
+  p.metrics.rejected[static_cast<int>(Rejection::kLeftGoal)] = 5 + static_cast<int>(index);
   for (int i = 0; i < controls; ++i) {
     p.metrics.progress.push_back(ProgressRecord{10 * i, 0.125 * i, 3 * i, i, 2 * i, 0.1 * i, 0.02 - 0.001 * i});
   }
@@ -200,6 +201,24 @@ TEST(PlanFileTest, VersionOneIsReadNewerIsRefused) {
     EXPECT_NE(std::string(e.what()).find("format version " + std::to_string(kPlansFormatVersion + 1) + " is not supported"),
               std::string::npos) << e.what();
   }
+}
+
+// Files written before keep_goal existed have no rejected_left_goal attribute: read as none.
+TEST(PlanFileTest, ARejectionReasonAFileLacksReadsAsZero) {
+  PlanFileHeader h;
+  h.provenance = SampleProvenance();
+  h.method = "mbest";
+  const std::string path = Temp("no_left_goal.h5");
+  WritePlanFile(path, h, {SamplePlan(0, 2, 10)});
+  EXPECT_EQ(ReadPlanFile(path).plans[0].metrics.rejected[static_cast<int>(Rejection::kLeftGoal)], 5);
+  {
+    const h5::Node f = h5::OpenFile(path, /*writable=*/true);
+    const h5::Node g = f.OpenGroup("trajectories").OpenGroup(f.OpenGroup("trajectories").Children().front());
+    ASSERT_GE(H5Adelete(g.id(), "rejected_left_goal"), 0);
+  }
+  const PlanFile old = ReadPlanFile(path);
+  EXPECT_EQ(old.plans[0].metrics.rejected[static_cast<int>(Rejection::kLeftGoal)], 0);
+  EXPECT_EQ(old.plans[0].metrics.rejected[static_cast<int>(Rejection::kContactForce)], 3);
 }
 
 // Version 2 files (before the model was recorded) are read without it, as rcap 0.x wrote them: no

@@ -220,6 +220,8 @@ const BadCase kBadCases[] = {
     {"belief_design_unknown", "design = random", "design = sobol", "belief.design", "particle design must be random or lhs"},
     {"validation_bar_range", "bar = 0.95", "bar = 1.5", "validation.bar", "must be in [0, 1], got 1.5"},
     {"shorten_checks_integer", "checks = 60", "checks = 6.5", "shorten.checks", "must be an integer"},
+    {"keep_goal_not_bool", "contact_force_max_N = 150", "contact_force_max_N = 150\nkeep_goal = yes", "validity.keep_goal",
+     "must be true or false, got 'yes'"},
 };
 
 TEST_F(ScenarioTest, BadFilesNameFileAndField) {
