@@ -8,6 +8,7 @@
 # parameters, verdicts).
 add_library(rcap_base
   base/atomic_file.cc
+  base/benchmark_log.cc
   base/csv.cc
   base/hash.cc
   base/intervals.cc
@@ -38,7 +39,7 @@ target_link_libraries(rcap_sim PUBLIC rcap_base mujoco::mujoco Eigen3::Eigen Ope
 target_compile_definitions(rcap_sim PRIVATE RCAP_DATA_DIR="${RCAP_DATA_DIR}")
 
 # File formats: HDF5 (RAII over the C API), the plans and outcomes files (schema and I/O only).
-add_library(rcap_formats io/conditions.cc io/h5.cc io/merge.cc io/outcome_file.cc io/plan.cc io/plan_file.cc io/provenance.cc)
+add_library(rcap_formats io/conditions.cc io/h5.cc io/merge.cc io/outcome_file.cc io/plan.cc io/plan_benchmark.cc io/plan_file.cc io/provenance.cc)
 add_library(rcap::formats ALIAS rcap_formats)
 target_link_libraries(rcap_formats PUBLIC rcap_base hdf5::hdf5)
 

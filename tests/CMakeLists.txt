@@ -45,6 +45,7 @@ rcap_test_suite(rcap_sim_tests LIBS rcap_sim EXES rcap-scenario rcap-simulate SO
 
 # The formats' tests make real plans with the planner (and the rcap-plan / rcap-export commands).
 rcap_test_suite(rcap_formats_tests LIBS rcap_planner EXES rcap-plan rcap-export rcap-evaluate rcap-merge SOURCES
+  planner/apps/rcap_plan_test.cc
   planner/io/merge_test.cc
   planner/io/outcome_file_test.cc
   planner/io/plan_file_test.cc

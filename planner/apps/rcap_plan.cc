@@ -1,14 +1,18 @@
 // rcap-plan: plan K trajectories with EST, B-EST or MB-EST and write them to an HDF5 plans file.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 
+#include "planner/base/atomic_file.h"
+#include "planner/base/benchmark_log.h"
 #include "planner/base/cli.h"
 #include "planner/base/progress.h"
 #include "planner/base/utf8.h"
 #include "planner/est/assembly.h"
+#include "planner/io/plan_benchmark.h"
 #include "planner/sim/model_source.h"
 
 namespace po = boost::program_options;
@@ -16,7 +20,7 @@ namespace po = boost::program_options;
 int main(int argc, char** argv) {
   return rcap::cli::Run("rcap-plan", argc, argv, [&] {
     rcap::InstallMujocoHandlers();
-    std::string scenario_name, method, out, config, scale, design, validation_scale, shard_text;
+    std::string scenario_name, method, out, config, scale, design, validation_scale, shard_text, benchmark_log;
     int particles = 0, trajectories = 0, threads = 0, validation = 0, rounds = 0, estimate = 0, shorten = 0;
     std::uint64_t seed = 0;
     double time_budget = 0;
@@ -49,7 +53,10 @@ int main(int argc, char** argv) {
         "shard", po::value(&shard_text)->default_value("1/1"),
         "plan only shard I of N (1-based) of the K trajectories: a contiguous range, each trajectory with its own "
         "streams, so rcap-merge of all N shard files equals the unsharded run (docs/SCALE.md)")(
-        "out", po::value(&out)->default_value("plans.h5"), "output HDF5 file (written to OUT.tmp, then renamed)");
+        "out", po::value(&out)->default_value("plans.h5"), "output HDF5 file (written to OUT.tmp, then renamed)")(
+        "benchmark-log", po::value(&benchmark_log),
+        "also write the runs as an OMPL benchmark log (the format ompl_benchmark_statistics.py reads; written to "
+        "FILE.tmp, then renamed; docs/PERFORMANCE.md)");
     po::options_description cli("Usage: rcap-plan [options]");
     cli.add_options()("help,h", "show this help")("config", po::value(&config), "INI file with the options below");
     cli.add(opts);
@@ -82,6 +89,9 @@ int main(int argc, char** argv) {
     if (max_iterations < 0) throw po::error("--max-iterations must be >= 0");
     rcap::cli::RequireThreads(threads);
     rcap::cli::CheckOutputPath("--out", out, {{"--config", config}});
+    if (vm.count("benchmark-log")) {
+      rcap::cli::CheckOutputPath("--benchmark-log", benchmark_log, {{"--config", config}, {"--out", out}});
+    }
     if (time_budget == 0 && max_iterations == 0) throw po::error("set --time-budget, --max-iterations or both");
     rcap::Shard shard;
     try {
@@ -148,6 +158,8 @@ int main(int argc, char** argv) {
 
     rcap::cli::ProgressLine progress("rcap-plan");
     std::vector<rcap::StoredPlan> plans;
+    std::vector<rcap::RunMeasures> measures;
+    const std::string start_date = rcap::BenchmarkDate(std::chrono::system_clock::now());
     const auto t0 = std::chrono::steady_clock::now();
     int solved = 0;
     const int mine = static_cast<int>(last - first);
@@ -164,7 +176,12 @@ int main(int argc, char** argv) {
             100 * sp.lead_goal_fraction, solved,
             rcap::cli::ProgressLine::Eta(per_traj * (mine - done) - sp.elapsed_s).c_str()));
       };
+      const double memory_before_mb = rcap::ResidentMemoryMb();
+      const auto trajectory_t0 = std::chrono::steady_clock::now();
       plans.push_back(rcap::ToStoredPlan(rcap::PlanTrajectory(s, req, k, report)));
+      measures.push_back(rcap::RunMeasures{
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - trajectory_t0).count(),
+          std::max(0.0, rcap::ResidentMemoryMb() - memory_before_mb)});
       const rcap::StoredPlan& p = plans.back();
       solved += p.solved();
       std::string line = rcap::cli::Format("%s %s: trajectory %d/%d %s in %.1f s (%lld iterations, %lld nodes), %d solved",
@@ -194,12 +211,19 @@ int main(int argc, char** argv) {
     }
     progress.Done();
     rcap::WritePlanFile(out, h, plans);
+    if (vm.count("benchmark-log")) {
+      const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      rcap::WriteFileAtomically(benchmark_log, rcap::FormatBenchmarkLog(rcap::PlanBenchmarkExperiment(
+                                                   h, plans, measures, start_date, total)));
+    }
     if (shard.whole()) {
-      std::printf("%d/%d trajectories solved; wrote %s\n", solved, trajectories, out.c_str());
+      std::printf("%d/%d trajectories solved; wrote %s%s\n", solved, trajectories, out.c_str(),
+                  benchmark_log.empty() ? "" : (" and " + benchmark_log).c_str());
     } else {
       std::printf("%d/%d trajectories solved (shard %s: trajectories %lld to %lld of %d); wrote %s\n", solved, mine,
                   shard.Name().c_str(), static_cast<long long>(first), static_cast<long long>(last - 1), trajectories,
                   out.c_str());
+      if (!benchmark_log.empty()) std::printf("wrote %s\n", benchmark_log.c_str());
     }
     return rcap::cli::kExitOk;
   }, mj_versionString());
