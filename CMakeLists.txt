@@ -44,6 +44,17 @@ else()
   message(STATUS "rcap-render not built: OSMesa (libosmesa6-dev) or libpng (libpng-dev) not found")
 endif()
 
+# Optional: the cross-check against OMPL (rcap-ompl-est) when OMPL is installed (Debian libompl-dev).
+find_package(ompl QUIET)
+if(OMPL_FOUND)
+  set(RCAP_HAVE_OMPL ON)
+  message(STATUS "rcap-ompl-est: building the OMPL cross-check against OMPL ${OMPL_VERSION}")
+  add_subdirectory(ompl_bridge)
+else()
+  set(RCAP_HAVE_OMPL OFF)
+  message(STATUS "rcap-ompl-est not built: OMPL (libompl-dev) not found")
+endif()
+
 include(CTest)
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)

@@ -16,6 +16,7 @@ PACKAGES=(
   python3-yaml                         # tests/ci: the scheduled workflow file is checked
   slurmctld slurmd slurm-client munge  # a one-node Slurm cluster for the pipeline test (docs/SCALE.md)
   libosmesa6-dev libpng-dev ffmpeg     # rcap-render: headless MuJoCo frames, PNG, MP4 and GIF
+  libompl-dev                          # rcap-ompl-est: the cross-check against OMPL 1.5.2 (optional target)
 )
 
 missing=()

@@ -82,6 +82,13 @@ if(RCAP_HAVE_RENDER)
   )
 endif()
 
+# The OMPL cross-check (optional, like rcap-ompl-est): the adapter against rcap's own components.
+if(RCAP_HAVE_OMPL)
+  rcap_test_suite(rcap_ompl_bridge_tests LIBS rcap_ompl_bridge EXES rcap-ompl-est SOURCES
+    ompl_bridge/est_bridge_test.cc
+  )
+endif()
+
 # The study pipeline at smoke scale: plan -> evaluate -> stats -> report, with a figure (and, when
 # rcap-render is built, the executions' filmstrips, their videos and the tip traces).
 set(RCAP_SMOKE_RENDER_CHECKS "")

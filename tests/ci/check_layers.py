@@ -24,6 +24,9 @@ LAYERS = {
     # Rendering sits on top: it may use the evaluator; nothing may use it.
     "render": ("render", {"base", "sim", "formats", "evaluator", "render"}),
     "render/apps": ("apps", {"base", "sim", "formats", "evaluator", "render"}),
+    # The OMPL cross-check sits on the engine: it wraps the engine's components; nothing may use it.
+    "ompl_bridge": ("ompl_bridge", {"base", "sim", "formats", "engine", "ompl_bridge"}),
+    "ompl_bridge/apps": ("apps", {"base", "sim", "formats", "engine", "ompl_bridge"}),
 }
 # External headers a layer must not include (MuJoCo only in sim and above, HDF5 only in formats).
 FORBIDDEN = {
@@ -31,6 +34,9 @@ FORBIDDEN = {
     "formats": ("mujoco/", "omp.h"),
     "stats": ("mujoco/", "hdf5.h"),
 }
+# OMPL only in the bridge (and its apps).
+for _layer in ("base", "sim", "formats", "engine", "evaluator", "stats", "render"):
+    FORBIDDEN[_layer] = FORBIDDEN.get(_layer, ()) + ("ompl/",)
 INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^">]+)[">]')
 
 
