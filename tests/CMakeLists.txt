@@ -67,9 +67,17 @@ rcap_test_suite(rcap_evaluator_tests LIBS rcap_evaluator rcap_planner rcap_stats
 )
 
 # Bad input, faults and signals across every executable (docs/RELIABILITY.md).
+# The optional executables join the list when they are built (RCAP_RENDER_EXE, RCAP_OMPL_EST_EXE).
+set(RCAP_OPTIONAL_EXES "")
+if(RCAP_HAVE_RENDER)
+  list(APPEND RCAP_OPTIONAL_EXES rcap-render)
+endif()
+if(RCAP_HAVE_OMPL)
+  list(APPEND RCAP_OPTIONAL_EXES rcap-ompl-est)
+endif()
 rcap_test_suite(rcap_reliability_tests LIBS rcap_formats
   EXES rcap-plan rcap-evaluate rcap-stats rcap-export rcap-scenario rcap-simulate rcap-bench-propagate rcap-probe
-  rcap-merge
+  rcap-merge ${RCAP_OPTIONAL_EXES}
   SOURCES reliability/bad_input_test.cc reliability/faults_test.cc)
 
 add_subdirectory(stats)

@@ -216,10 +216,17 @@ TEST(BadInputTest, FisherOnBillionsOfTrialsFitsInOneGibibyte) {
 // Every executable, tools and benchmarks included, goes through the same command-line error path and
 // prints its version (rcap version, commit, MuJoCo version where it simulates).
 TEST(BadInputTest, EveryExecutableRefusesUnknownOptionsAndPrintsItsVersion) {
-  const std::vector<std::pair<std::string, bool>> exes = {
+  std::vector<std::pair<std::string, bool>> exes = {
       {RCAP_PLAN_EXE, true},      {RCAP_EVALUATE_EXE, true},        {RCAP_STATS_EXE, false},
       {RCAP_EXPORT_EXE, false},   {RCAP_SCENARIO_EXE, true},        {RCAP_SIMULATE_EXE, true},
       {RCAP_BENCH_PROPAGATE_EXE, true}, {RCAP_MERGE_EXE, false}};
+  // The optional executables, when built (tests/CMakeLists.txt).
+#ifdef RCAP_RENDER_EXE
+  exes.emplace_back(RCAP_RENDER_EXE, true);
+#endif
+#ifdef RCAP_OMPL_EST_EXE
+  exes.emplace_back(RCAP_OMPL_EST_EXE, true);
+#endif
   for (const auto& [exe, mujoco] : exes) {
     const std::string tool = fs::path(exe).filename().string();
     const std::string dir = Dir("cli_" + tool);
