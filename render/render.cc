@@ -214,6 +214,18 @@ Eigen::Vector3d TipInGoalFrame(const Scenario& s, const mjData& d) {
   return r.transpose() * (tip - goal);
 }
 
+int ReplayFrameBound(int steps, double dt_s, double fps) {
+  return 2 + static_cast<int>(std::floor(steps * dt_s * fps + 1e-9));
+}
+
+double CappedFps(int steps, double dt_s, double fps, int max_frames) {
+  if (max_frames < 3) throw std::invalid_argument("max_frames must be >= 3 (the first and last states and one more)");
+  if (ReplayFrameBound(steps, dt_s, fps) <= max_frames || steps <= 0) return fps;
+  double capped = (max_frames - 2) / (steps * dt_s);
+  while (capped > 0 && ReplayFrameBound(steps, dt_s, capped) > max_frames) capped = std::nextafter(capped, 0.0);
+  return capped;
+}
+
 ReplayRender RenderReplay(const Scenario& s, const ModelParams& params, const Reference& ref,
                           const RenderOptions& options, double fps, const std::string& frames_dir,
                           const std::function<void(int, int)>& progress) {
@@ -221,7 +233,7 @@ ReplayRender RenderReplay(const Scenario& s, const ModelParams& params, const Re
   FrameRenderer renderer(s, params, options);
   const double dt = s.model().opt.timestep;
   const int total_steps = static_cast<int>(ref.points.size());
-  const int frames_total = 2 + static_cast<int>(std::floor(total_steps * dt * fps + 1e-9));
+  const int frames_total = ReplayFrameBound(total_steps, dt, fps);
   ReplayRender out;
   out.frames_csv = "frame,time_s,step,tip_x_mm,tip_y_mm,tip_z_mm,goal_distance_mm\n";
   int last_rendered_step = -1;

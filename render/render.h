@@ -94,6 +94,14 @@ struct ReplayRender {
 /// Simulates `params` from the scenario's initial state through `ref` (exactly as the evaluator's
 /// ParticleSimulator does) and renders the state at t = 0 and every 1/fps s after it, plus the last
 /// state, into frames_dir/frame_NNNNN.png. `progress(frames_done, frames_total)` is called per frame.
+/// The frames RenderReplay draws at most for a replay of `steps` simulation steps of `dt_s`: the
+/// initial state, one per 1/fps of simulated time, and the last state.
+int ReplayFrameBound(int steps, double dt_s, double fps);
+/// The frame rate that keeps a replay within `max_frames` frames (>= 3): `fps` if it already does,
+/// else the rate at which ReplayFrameBound is max_frames (the video then plays in real time, with
+/// fewer frames). Throws std::invalid_argument for max_frames < 3.
+double CappedFps(int steps, double dt_s, double fps, int max_frames);
+
 ReplayRender RenderReplay(const Scenario& s, const ModelParams& params, const Reference& ref,
                           const RenderOptions& options, double fps, const std::string& frames_dir,
                           const std::function<void(int, int)>& progress = {});

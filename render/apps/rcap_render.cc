@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
         scenario_name, trace_path;
     std::int64_t trajectory = 0, execution = -1;
     double friction = 0, fps = 30, settle = 0;
-    int trace_every = 2, threads = 0;
+    int trace_every = 2, threads = 0, max_frames = 0;
     bool no_video = false, overwrite = false;
     po::options_description desc(
         "Usage: rcap-render --plans P [--trajectory K] [--friction MU] [--offset X,Y] --out DIR\n"
@@ -112,6 +112,9 @@ int main(int argc, char** argv) {
         "execution", po::value(&execution), "row of the outcomes file to re-create (0-based)")(
         "scenario", po::value(&scenario_name), "scenario to replay on (default: the one the plans were made on)")(
         "fps", po::value(&fps)->default_value(30), "frames per simulated second")(
+        "max-frames", po::value(&max_frames)->default_value(0),
+        "at most N frames (>= 3): a long replay is drawn at a lower frame rate, the video still in real time (0: no "
+        "limit)")(
         "size", po::value(&size_text)->default_value("640x480"), "frame size WxH in pixels")(
         "camera", po::value(&camera_text)->default_value("part"), "part (the part and the opening) | wide (the arm)")(
         "no-video", po::bool_switch(&no_video), "PNG frames only (no MP4 and GIF, no ffmpeg)")(
@@ -133,6 +136,9 @@ int main(int argc, char** argv) {
     if (vm.count("friction")) rcap::cli::RequireInRange("--friction", friction, 1e-6, 100);
     if (vm.count("settle-time")) rcap::cli::RequireInRange("--settle-time", settle, 0, 3600);
     rcap::cli::RequireInRange("--fps", fps, 1, 1000);
+    if (max_frames != 0 && (max_frames < 3 || max_frames > 10000000)) {
+      throw po::error("--max-frames must be 0 (no limit) or in [3, 10000000], got " + std::to_string(max_frames));
+    }
     if (trace_every < 1 || trace_every > 100000) throw po::error("--trace-every must be in [1, 100000]");
     rcap::cli::RequireThreads(threads);
     const auto [offset_x_mm, offset_y_mm] = ParseOffset(offset_text);
@@ -225,6 +231,7 @@ int main(int argc, char** argv) {
       if (vm.count("settle-time")) hold = settle;
     }
     const rcap::Reference ref = rcap::ExecutedReference(*plan, hold);
+    if (max_frames > 0) fps = rcap::CappedFps(static_cast<int>(ref.points.size()), s.model().opt.timestep, fps, max_frames);
 
     std::error_code ec;
     fs::remove_all(tmp, ec);

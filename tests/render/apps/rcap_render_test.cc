@@ -106,6 +106,32 @@ TEST_F(RenderCliTest, RendersAPlanAndReCreatesARecordedExecution) {
   EXPECT_GT(replay, 2 * 10);
 }
 
+// --max-frames caps the frames of a long replay (a lower frame rate) and leaves a short one alone.
+TEST_F(RenderCliTest, MaxFramesCapsTheFrameCount) {
+  const std::string plans = PlanFile("capped.h5", 2500);
+  const std::string dir = testing::FreshTempDir("rcap_render_test", "capped");
+  ShellResult r = Shell(Render("--plans " + plans + " --fps 30 --max-frames 7 --size 96x72 --no-video --out " + dir + "/a"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::map<std::string, std::string> info = ReadInfo(dir + "/a/render.txt");
+  const int frames = std::stoi(info["frames"]);
+  EXPECT_LE(frames, 7);
+  EXPECT_GE(frames, 6) << "the cap is used, not undershot";
+  EXPECT_LT(std::stod(info["fps"]), 30.0);
+  int pngs = 0;
+  for (const auto& e : fs::directory_iterator(dir + "/a/frames")) pngs += e.path().extension() == ".png";
+  EXPECT_EQ(pngs, frames);
+  // The last frame is the replay's end either way.
+  std::stringstream csv;
+  csv << std::ifstream(dir + "/a/frames.csv").rdbuf();
+  EXPECT_NE(csv.str().find("," + info["steps"] + ","), std::string::npos) << csv.str();
+  // A cap above the frame count changes nothing.
+  r = Shell(Render("--plans " + plans + " --fps 2 --max-frames 100000 --size 96x72 --no-video --out " + dir + "/b"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  info = ReadInfo(dir + "/b/render.txt");
+  EXPECT_EQ(info["fps"], "2");
+  EXPECT_GT(std::stoi(info["frames"]), 7) << "2 frames per second of a replay of several seconds";
+}
+
 TEST_F(RenderCliTest, BadInputIsRefusedAndLeavesNothing) {
   const std::string plans = PlanFile("good.h5", 2500), unsolved = PlanFile("unsolved.h5", 1);
   const std::string parent = testing::FreshTempDir("rcap_render_test", "bad"), out = parent + "/r";
@@ -123,6 +149,7 @@ TEST_F(RenderCliTest, BadInputIsRefusedAndLeavesNothing) {
       {"--plans " + plans + " --offset 1 --out " + out, 2, "--offset must be X,Y"},
       {"--plans " + plans + " --friction -1 --out " + out, 2, "--friction must be"},
       {"--plans " + plans + " --fps 0 --out " + out, 2, "--fps must be"},
+      {"--plans " + plans + " --max-frames 2 --out " + out, 2, "--max-frames must be 0 (no limit) or in [3, "},
       {"--plans " + plans, 2, "--out DIR is required"},
       {"--outcomes " + parent + "/none.h5 --execution 0 --out " + out, 1, parent + "/none.h5"},
       {"--outcomes " + parent + "/none.h5 --out " + out, 2, "--outcomes and --execution go together"},
