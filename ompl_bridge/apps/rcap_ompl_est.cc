@@ -64,6 +64,9 @@ int main(int argc, char** argv) {
     const std::string start_date = rcap::BenchmarkDate(std::chrono::system_clock::now());
     const auto t0 = std::chrono::steady_clock::now();
     int solved = 0, confirmed = 0;
+    const unsigned state_dimension = rcap::ompl_bridge::Codec(s).state_dimension();
+    std::printf("%s: OMPL states of %u doubles, controls of %u\n", s.name().c_str(), state_dimension,
+                rcap::ompl_bridge::Codec::kControlDimension);
     std::printf("trajectory status iterations tree_states time_s confirmed\n");
     for (int k = 0; k < trajectories; ++k) {
       const double memory_before = rcap::ResidentMemoryMb();
@@ -90,7 +93,8 @@ int main(int argc, char** argv) {
       e.date = start_date;
       std::string command;
       for (int i = 0; i < argc; ++i) command += (i ? " " : "") + rcap::SanitizeUtf8(argv[i]);
-      e.setup = "scenario " + s.name() + "\nmodel fingerprint " + rcap::ScenarioModelSource(s).fingerprint +
+      e.setup = "scenario " + s.name() + "\nstate dimension " + std::to_string(state_dimension) +
+                "\nmodel fingerprint " + rcap::ScenarioModelSource(s).fingerprint +
                 "\ncommand line " + command + "\nrcap " + RCAP_VERSION + " (" + RCAP_GIT_DESCRIBE + ")\n";
       e.cpuinfo = rcap::BenchmarkCpuInfo();
       e.seed = std::to_string(seed);
