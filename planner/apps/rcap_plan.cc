@@ -210,12 +210,14 @@ int main(int argc, char** argv) {
       progress.Print(line, /*force=*/true);
     }
     progress.Done();
-    rcap::WritePlanFile(out, h, plans);
+    // The log's text is made first, so a field it cannot hold fails before any output is written.
+    std::string log_text;
     if (vm.count("benchmark-log")) {
       const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      rcap::WriteFileAtomically(benchmark_log, rcap::FormatBenchmarkLog(rcap::PlanBenchmarkExperiment(
-                                                   h, plans, measures, start_date, total)));
+      log_text = rcap::FormatBenchmarkLog(rcap::PlanBenchmarkExperiment(h, plans, measures, start_date, total));
     }
+    rcap::WritePlanFile(out, h, plans);
+    if (vm.count("benchmark-log")) rcap::WriteFileAtomically(benchmark_log, log_text);
     if (shard.whole()) {
       std::printf("%d/%d trajectories solved; wrote %s%s\n", solved, trajectories, out.c_str(),
                   benchmark_log.empty() ? "" : (" and " + benchmark_log).c_str());
