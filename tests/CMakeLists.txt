@@ -45,6 +45,7 @@ rcap_test_suite(rcap_sim_tests LIBS rcap_sim EXES rcap-scenario rcap-simulate SO
 
 # The formats' tests make real plans with the planner (and the rcap-plan / rcap-export commands).
 rcap_test_suite(rcap_formats_tests LIBS rcap_planner EXES rcap-plan rcap-export rcap-evaluate rcap-merge SOURCES
+  planner/apps/rcap_plan_test.cc
   planner/io/merge_test.cc
   planner/io/outcome_file_test.cc
   planner/io/plan_file_test.cc
@@ -66,9 +67,17 @@ rcap_test_suite(rcap_evaluator_tests LIBS rcap_evaluator rcap_planner rcap_stats
 )
 
 # Bad input, faults and signals across every executable (docs/RELIABILITY.md).
+# The optional executables join the list when they are built (RCAP_RENDER_EXE, RCAP_OMPL_EST_EXE).
+set(RCAP_OPTIONAL_EXES "")
+if(RCAP_HAVE_RENDER)
+  list(APPEND RCAP_OPTIONAL_EXES rcap-render)
+endif()
+if(RCAP_HAVE_OMPL)
+  list(APPEND RCAP_OPTIONAL_EXES rcap-ompl-est)
+endif()
 rcap_test_suite(rcap_reliability_tests LIBS rcap_formats
   EXES rcap-plan rcap-evaluate rcap-stats rcap-export rcap-scenario rcap-simulate rcap-bench-propagate rcap-probe
-  rcap-merge
+  rcap-merge ${RCAP_OPTIONAL_EXES}
   SOURCES reliability/bad_input_test.cc reliability/faults_test.cc)
 
 add_subdirectory(stats)
@@ -78,6 +87,13 @@ if(RCAP_HAVE_RENDER)
   rcap_test_suite(rcap_render_tests LIBS rcap_render EXES rcap-render rcap-plan rcap-evaluate SOURCES
     render/render_test.cc
     render/apps/rcap_render_test.cc
+  )
+endif()
+
+# The OMPL cross-check (optional, like rcap-ompl-est): the adapter against rcap's own components.
+if(RCAP_HAVE_OMPL)
+  rcap_test_suite(rcap_ompl_bridge_tests LIBS rcap_ompl_bridge EXES rcap-ompl-est SOURCES
+    ompl_bridge/est_bridge_test.cc
   )
 endif()
 
