@@ -136,7 +136,7 @@ $(HEATMAP_CSV): $(OUTCOMES) $(STATS_BIN)
 RENDER := $(BIN)/render/rcap-render
 RENDER_BIN := $(wildcard $(RENDER))
 REPORT_INPUTS := $(CURVE_CSV) $(ABLATION_CSV) $(TABLE_MD) $(HEATMAP_CSV) $(PLANS) $(OUTCOMES) \
-  $(ABLATION_PLANS) reports/report.py reports/plan_summary.py $(STATS_BIN) $(RENDER_BIN)
+  $(ABLATION_PLANS) reports/report.py reports/plan_summary.py reports/rcap_files.py $(STATS_BIN) $(RENDER_BIN)
 
 $(OUT)/report.md: $(REPORT_INPUTS)
 	$(STAGE_JOB) /usr/bin/python3 reports/report.py --out $@ --curve $(CURVE_CSV) --parameter $(CURVE_PARAM) --rcap-stats $(STATS) \

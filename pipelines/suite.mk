@@ -22,5 +22,5 @@ all: $(OUT)/index.md
 $(REPORTS): $(OUT)/%/report.md:
 	$(MAKE) --no-print-directory -f pipelines/study.mk PRESET=$(PRESET) SCENARIO=$* OUT=$(OUT)/$* BIN=$(BIN)
 
-$(OUT)/index.md: $(REPORTS) reports/suite_index.py
-	/usr/bin/python3 reports/suite_index.py --out $@ $(foreach s,$(SCENARIOS),$(OUT)/$(s))
+$(OUT)/index.md: $(REPORTS) reports/suite_index.py reports/rcap_files.py
+	/usr/bin/python3 reports/suite_index.py --out $@ --rcap-stats $(BIN)/stats/rcap-stats $(foreach s,$(SCENARIOS),$(OUT)/$(s))

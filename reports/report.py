@@ -29,45 +29,8 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import plan_summary  # noqa: E402
-
-
-def text(v):
-    return v.decode() if isinstance(v, bytes) else str(v)
-
-
-def label(path):
-    with h5py.File(path, "r") as f:
-        return f"{text(f.attrs['method'])}_N{int(f.attrs['particles'])}"
-
-
-def outcome_counts(path):
-    with h5py.File(path, "r") as f:
-        s = f["outcomes"]["success"][:]
-        plans = len(np.unique(f["outcomes"]["plan"][:])) if len(s) else 0
-        return int(s.sum()), int(len(s)), plans, text(f.attrs["vary"]), int(f.attrs["executions_per_plan"])
-
-
-def wilson(k, n, z=1.959963984540054):
-    c = (k + z * z / 2) / (n + z * z)
-    h = z * math.sqrt(k * (n - k) / n + z * z / 4) / (n + z * z)
-    return c - h, c + h
-
-
-def fisher_less(rcap_stats, a, b):
-    """One-sided p (A worse than B) and two-sided p from rcap-stats fisher."""
-    out = subprocess.run([rcap_stats, "fisher", f"{a[0]}/{a[1]}", f"{b[0]}/{b[1]}"], check=True,
-                         capture_output=True, text=True).stdout
-    p = {}
-    for line in out.splitlines():
-        for key, tag in (("two", "two-sided"), ("less", "one-sided less")):
-            if line.strip().startswith(tag):
-                p[key] = line.split("p = ")[1].split()[0]
-    return p["less"], p["two"]
-
-
-def csv_rows(path):
-    with open(path) as f:
-        return list(csv.DictReader(r for r in f if not r.startswith("#")))
+import rcap_files  # noqa: E402
+from rcap_files import csv_rows, label, outcome_counts, text  # noqa: E402,F401
 
 
 def read_curves(path):
@@ -215,10 +178,7 @@ def octave_table(outcomes_paths, labels, parameter):
 def plot_heatmaps(path, figure):
     rows = csv_rows(path)
     labels = list(dict.fromkeys(r["label"] for r in rows))
-    with open(path) as f:
-        comment = f.readline()
-    xname = comment.split("x = ")[1].split(",")[0].strip()
-    yname = comment.split("y = ")[1].split(" ")[0].strip()
+    xname, yname = rows[0]["x_param"], rows[0]["y_param"]
     fig, axes = plt.subplots(1, len(labels), figsize=(4.2 * len(labels) + 1, 3.8), squeeze=False,
                              constrained_layout=True)
     mesh = None
@@ -464,7 +424,7 @@ def main():
         if n == 0:
             lines.append(f"| {label(p)} | 0 | 0 | - | no solved plans | - | {vary} + grasp offset |")
             continue
-        lo, hi = wilson(k, n)
+        lo, hi = rcap_files.wilson(args.rcap_stats, k, n)
         lines.append(f"| {label(p)} | {plans} | {n} ({per} per plan) | {k} | {100.0 * k / n:.1f} % "
                      f"| [{100 * lo:.1f}, {100 * hi:.1f}] % | {vary} + grasp offset |")
     names = [m for m in counts if counts[m][1] > 0]
@@ -475,7 +435,9 @@ def main():
                   "| A | B | p (A worse) | p two-sided |", "|---|---|---|---|"]
         for i, a in enumerate(names):
             for b in names[i + 1:]:
-                less, two = fisher_less(args.rcap_stats, counts[a], counts[b])
+                f = rcap_files.fisher(args.rcap_stats, counts[a], counts[b])
+                less = rcap_files.format_p(f["p_less"], f["log10_p_less"])
+                two = rcap_files.format_p(f["p_two_sided"], f["log10_p_two_sided"])
                 lines.append(f"| {a} | {b} | {less} | {two} |")
 
     if len(names) >= 2:
@@ -485,9 +447,7 @@ def main():
         by_label = {label(p): o for p, o in zip(args.plans, args.outcomes)}
         for i, a in enumerate(names):
             for b in names[i + 1:]:
-                out = subprocess.run([args.rcap_stats, "difference", "--format", "csv", by_label[b], by_label[a]],
-                                     check=True, capture_output=True, text=True).stdout.splitlines()
-                d = dict(zip(out[0].split(","), out[1].split(",")))
+                d = rcap_files.difference(args.rcap_stats, by_label[b], by_label[a])
                 lines.append(f"| {b} | {a} | {100 * float(d['difference']):+.1f} | "
                              f"[{100 * float(d['lower']):+.1f}, {100 * float(d['upper']):+.1f}] |")
 
@@ -503,8 +463,8 @@ def main():
         points = []
         for k in sorted(set(est) & set(meas)):
             (ek, en), (mk, mn) = est[k], meas[k]
-            elo, ehi = wilson(ek, en)
-            mlo, mhi = wilson(mk, mn)
+            elo, ehi = rcap_files.wilson(args.rcap_stats, ek, en)
+            mlo, mhi = rcap_files.wilson(args.rcap_stats, mk, mn)
             points.append((ek / en, mk / mn, elo, ehi, mlo, mhi))
             table.append(f"| {label(p)} | {k} | {ek}/{en} = {100 * ek / en:.1f} % [{100 * elo:.1f}, {100 * ehi:.1f}] | "
                          f"{mk}/{mn} = {100 * mk / mn:.1f} % [{100 * mlo:.1f}, {100 * mhi:.1f}] |")
@@ -548,7 +508,7 @@ def main():
             if n == 0:
                 lines.append(f"| {name.split('_N')[1]} | 0 | no solved plans | - |")
                 continue
-            lo, hi = wilson(k, n)
+            lo, hi = rcap_files.wilson(args.rcap_stats, k, n)
             lines.append(f"| {name.split('_N')[1]} | {n} | {100.0 * k / n:.1f} % | [{100 * lo:.1f}, {100 * hi:.1f}] % |")
         lines += ["", f"![ablation]({rel(ablation_png)})", "", f"Data: `{rel(args.ablation)}`."]
 

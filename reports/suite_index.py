@@ -2,7 +2,7 @@
 """Index report over several studies (pipelines/suite.mk): one table of every (benchmark, method)
 with its planning and replay figures, and links to each study's report.
 
-usage: /usr/bin/python3 reports/suite_index.py --out INDEX.md STUDY_DIR [STUDY_DIR ...]
+usage: /usr/bin/python3 reports/suite_index.py --out INDEX.md --rcap-stats BIN STUDY_DIR [STUDY_DIR ...]
 Each STUDY_DIR holds a study.mk output: plans_M.h5, outcomes_M.h5, report.md.
 """
 import argparse
@@ -12,10 +12,11 @@ import os
 import h5py
 import numpy as np
 
-from report import text, wilson
+import rcap_files
+from rcap_files import text
 
 
-def row(plans, outcomes):
+def row(rcap_stats, plans, outcomes):
     with h5py.File(plans, "r") as f:
         scenario, method, n = text(f.attrs["scenario"]), text(f.attrs["method"]), int(f.attrs["particles"])
         s = {k: f["summary"][k][:] for k in ("solved", "wall_time_s", "nodes")}
@@ -26,7 +27,7 @@ def row(plans, outcomes):
         ok = f["outcomes"]["success"][:]
         vary = text(f.attrs["vary"])
     if len(ok):
-        lo, hi = wilson(int(ok.sum()), len(ok))
+        lo, hi = rcap_files.wilson(rcap_stats, int(ok.sum()), len(ok))
         replay = f"{100.0 * ok.mean():.1f} % [{100 * lo:.1f}, {100 * hi:.1f}] % of {len(ok)}"
     else:
         replay = "no solved plans"
@@ -37,6 +38,7 @@ def row(plans, outcomes):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", required=True)
+    ap.add_argument("--rcap-stats", required=True, help="the rcap-stats binary (Wilson intervals)")
     ap.add_argument("studies", nargs="+")
     args = ap.parse_args()
     out_dir = os.path.dirname(os.path.abspath(args.out))
@@ -50,7 +52,7 @@ def main():
         for method in ("est", "best", "mbest"):
             plans = os.path.join(study, f"plans_{method}.h5")
             if os.path.exists(plans):
-                lines.append(row(plans, os.path.join(study, f"outcomes_{method}.h5")))
+                lines.append(row(args.rcap_stats, plans, os.path.join(study, f"outcomes_{method}.h5")))
     lines += ["", "## Reports", ""]
     for study in args.studies:
         report = os.path.join(study, "report.md")

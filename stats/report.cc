@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include "planner/base/intervals.h"
@@ -105,6 +106,115 @@ std::string FormatRateReport(const SuccessCount& count, double confidence) {
   out << "  Wilson " << level << " interval:          " << FormatInterval(w) << "\n";
   out << "  Clopper-Pearson " << level << " interval: " << FormatInterval(cp) << "\n";
   return out.str();
+}
+
+ReportFormat ParseReportFormat(const std::string& name) {
+  if (name == "text") return ReportFormat::kText;
+  if (name == "csv") return ReportFormat::kCsv;
+  if (name == "json") return ReportFormat::kJson;
+  throw std::invalid_argument("--format must be text, csv or json, not '" + name + "'");
+}
+
+Record& Record::Add(const std::string& name, double value) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.17g", value);
+  fields_.push_back({name, buf, false});
+  return *this;
+}
+
+Record& Record::Add(const std::string& name, long long value) {
+  fields_.push_back({name, std::to_string(value), false});
+  return *this;
+}
+
+Record& Record::Add(const std::string& name, const std::string& value) {
+  fields_.push_back({name, value, true});
+  return *this;
+}
+
+std::string Record::Format(ReportFormat format) const {
+  std::string out;
+  if (format == ReportFormat::kCsv) {
+    for (std::size_t i = 0; i < fields_.size(); ++i) out += (i ? "," : "") + fields_[i].name;
+    out += "\n";
+    for (std::size_t i = 0; i < fields_.size(); ++i) {
+      const Field& f = fields_[i];
+      const bool quote = f.quoted && f.value.find_first_of(",\"\n") != std::string::npos;
+      std::string v = f.value;
+      if (quote) {
+        std::string q = "\"";
+        for (char c : v) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+        v = q + "\"";
+      }
+      out += (i ? "," : "") + v;
+    }
+    return out + "\n";
+  }
+  if (format != ReportFormat::kJson) throw std::invalid_argument("Record::Format: csv or json");
+  out = "{";
+  for (std::size_t i = 0; i < fields_.size(); ++i) {
+    const Field& f = fields_[i];
+    out += (i ? ", \"" : "\"") + f.name + "\": ";
+    if (!f.quoted) {
+      out += f.value;
+      continue;
+    }
+    out += '"';
+    for (char c : f.value) {
+      if (c == '"' || c == '\\') out += '\\';
+      if (static_cast<unsigned char>(c) < 0x20) {
+        char esc[8];
+        std::snprintf(esc, sizeof(esc), "\\u%04x", c);
+        out += esc;
+        continue;
+      }
+      out += c;
+    }
+    out += '"';
+  }
+  return out + "}\n";
+}
+
+std::string FisherRecord(const SuccessCount& method_a, const SuccessCount& method_b, ReportFormat format,
+                         double confidence) {
+  if (format == ReportFormat::kText) return FormatFisherReport(method_a, method_b, confidence);
+  const FisherExactResult r = FisherExactTest(method_a, method_b);
+  Record rec;
+  rec.Add("confidence", confidence);
+  const auto counts = [&](const char* name, const SuccessCount& s) {
+    const RateInterval w = WilsonInterval(s.successes, s.trials, confidence);
+    const std::string p(name);
+    rec.Add(p + "_successes", static_cast<long long>(s.successes))
+        .Add(p + "_trials", static_cast<long long>(s.trials))
+        .Add(p + "_rate", static_cast<double>(s.successes) / static_cast<double>(s.trials))
+        .Add(p + "_wilson_lower", w.lower)
+        .Add(p + "_wilson_upper", w.upper);
+  };
+  counts("a", method_a);
+  counts("b", method_b);
+  rec.Add("p_two_sided", r.p_two_sided)
+      .Add("p_less", r.p_less)
+      .Add("p_greater", r.p_greater)
+      .Add("log10_p_two_sided", r.log10_p_two_sided)
+      .Add("log10_p_less", r.log10_p_less)
+      .Add("log10_p_greater", r.log10_p_greater);
+  return rec.Format(format);
+}
+
+std::string RateRecord(const SuccessCount& count, ReportFormat format, double confidence) {
+  if (format == ReportFormat::kText) return FormatRateReport(count, confidence);
+  const RateInterval w = WilsonInterval(count.successes, count.trials, confidence);
+  const RateInterval cp = ClopperPearsonInterval(count.successes, count.trials, confidence);
+  Record rec;
+  rec.Add("successes", static_cast<long long>(count.successes))
+      .Add("trials", static_cast<long long>(count.trials))
+      .Add("rate", static_cast<double>(count.successes) / static_cast<double>(count.trials))
+      .Add("confidence", confidence)
+      .Add("wilson_lower", w.lower)
+      .Add("wilson_upper", w.upper)
+      .Add("clopper_pearson_lower", cp.lower)
+      .Add("clopper_pearson_upper", cp.upper);
+  return rec.Format(format);
 }
 
 std::string SuccessCurveCsvHeader(const std::string& parameter) {

@@ -138,3 +138,7 @@ add_test(NAME ci.layers COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/ci/
 # The scheduled robustness workflow and the make target, preset and baseline it relies on.
 add_test(NAME ci.robustness_workflow
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/ci/check_workflow.py ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+
+# The report scripts' shared readers (reports/rcap_files.py) against reference values, through rcap-stats.
+add_test(NAME reports.rcap_files
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/reports/rcap_files_test.py ${PROJECT_SOURCE_DIR} $<TARGET_FILE:rcap-stats>)

@@ -29,9 +29,11 @@ std::vector<std::pair<std::string, std::string>> Inputs(const std::vector<std::s
 
 constexpr const char* kUsage =
     "Usage:\n"
-    "  rcap-stats fisher A B     Fisher's exact test of A against B, e.g. rcap-stats fisher 23/30 29/30\n"
+    "  rcap-stats fisher [--format text|csv|json] A B\n"
+    "                            Fisher's exact test of A against B, e.g. rcap-stats fisher 23/30 29/30\n"
     "                            (A and B are SUCCESSES/TRIALS; 'less' = A worse, 'greater' = A better)\n"
-    "  rcap-stats interval K/N   Wilson and Clopper-Pearson 95% intervals of a success rate\n"
+    "  rcap-stats interval [--format text|csv|json] K/N\n"
+    "                            Wilson and Clopper-Pearson 95% intervals of a success rate\n"
     "  rcap-stats curve --param P [--bins 200] [--bootstrap 1000] [--seed 1] --out CURVE.csv OUTCOMES.h5...\n"
     "                            binned success curves over P (friction, stiffness, damping) on the\n"
     "                            scenario's evaluation interval, one labelled curve per outcomes file\n"
@@ -44,7 +46,7 @@ constexpr const char* kUsage =
     "  rcap-stats gate --baseline B.h5|B.csv... --current C.h5... [--alpha 0.05] [--write-counts NEW.csv]\n"
     "                            regression gate: exit 4 if any (scenario, method) success rate dropped\n"
     "                            significantly (one-sided Fisher) or is missing from the current run\n"
-    "  rcap-stats difference [--bootstrap 2000] [--seed 1] [--format text|csv] A.h5 B.h5\n"
+    "  rcap-stats difference [--bootstrap 2000] [--seed 1] [--format text|csv|json] A.h5 B.h5\n"
     "                            pooled success rate of A minus B (outcomes files) with a 95 %% interval\n"
     "                            from a bootstrap that resamples whole plans\n"
     "  rcap-stats --help         this help\n";
@@ -137,7 +139,7 @@ int Heatmap(int argc, char** argv) {
   rcap::cli::CheckOutputPath("--out", out, Inputs(inputs));
   std::string csv = "# success per cell of a log2 grid; x = " + px + ", y = " + py +
                     " (friction dimensionless, stiffness N m/rad, damping N m s/rad); rate empty where count = 0\n"
-                    "label,x_left,x_right,y_left,y_right,count,successes,rate\n";
+                    "label,x_left,x_right,y_left,y_right,count,successes,rate,x_param,y_param\n";
   for (const std::string& path : inputs) {
     const rcap::OutcomeTable t = rcap::ReadOutcomeFile(path);
     const rcap::EvalInterval& rx = t.header.Interval(px, path);
@@ -169,7 +171,7 @@ int Heatmap(int argc, char** argv) {
           std::snprintf(line, sizeof(line), "%.17g", g.rate[k]);
           csv += line;
         }
-        csv += "\n";
+        csv += "," + px + "," + py + "\n";
       }
     }
   }
@@ -335,12 +337,12 @@ int Difference(int argc, char** argv) {
   desc.add_options()("help,h", "show this help")("bootstrap", po::value(&bootstrap)->default_value(2000),
                                                 "resamples of whole plans")(
       "seed", po::value(&seed)->default_value(1), "seed of the bootstrap stream")(
-      "format", po::value(&format)->default_value("text"), "text | csv")("outcomes", po::value(&inputs)->required(), "");
+      "format", po::value(&format)->default_value("text"), "text | csv | json")("outcomes", po::value(&inputs)->required(), "");
   po::variables_map vm;
   if (!rcap::cli::ParseCommandLine(argc, argv, desc, &vm, "outcomes")) return rcap::cli::kExitOk;
   if (inputs.size() != 2) throw po::error("difference takes two outcomes files, got " + std::to_string(inputs.size()));
   if (bootstrap < 1 || bootstrap > 10000000) throw po::error("--bootstrap must be in [1, 1e7]");
-  if (format != "text" && format != "csv") throw po::error("--format must be text or csv");
+  if (format != "text" && format != "csv" && format != "json") throw po::error("--format must be text, csv or json");
   std::vector<std::vector<rcap::PlanCount>> sets;
   std::vector<std::string> labels;
   for (const std::string& path : inputs) {
@@ -357,10 +359,17 @@ int Difference(int argc, char** argv) {
     labels.push_back(LabelOf(t));
   }
   const rcap::RateDifference d = rcap::BootstrapRateDifference(sets[0], sets[1], bootstrap, rcap::CounterRng(seed, 0x64696666));
-  if (format == "csv") {
-    std::printf("a,b,plans_a,plans_b,difference,lower,upper,resamples\n%s,%s,%zu,%zu,%.17g,%.17g,%.17g,%d\n",
-                labels[0].c_str(), labels[1].c_str(), sets[0].size(), sets[1].size(), d.difference, d.lower, d.upper,
-                d.resamples);
+  if (format != "text") {
+    rcap::Record rec;
+    rec.Add("a", labels[0])
+        .Add("b", labels[1])
+        .Add("plans_a", static_cast<long long>(sets[0].size()))
+        .Add("plans_b", static_cast<long long>(sets[1].size()))
+        .Add("difference", d.difference)
+        .Add("lower", d.lower)
+        .Add("upper", d.upper)
+        .Add("resamples", static_cast<long long>(d.resamples));
+    std::cout << rec.Format(rcap::ParseReportFormat(format));
   } else {
     std::printf("%s - %s: %+.2f percentage points, 95 %% plan-bootstrap interval [%+.2f, %+.2f] (%zu vs %zu plans, "
                 "%d resamples)\n",
@@ -386,20 +395,37 @@ int main(int argc, char** argv) {
     if (command == "gate") return Gate(argc - 1, argv + 1);
     if (command == "heatmap") return Heatmap(argc - 1, argv + 1);
     if (command == "table") return Table(argc - 1, argv + 1);
-    const std::size_t want = command == "fisher" ? 3 : command == "interval" ? 2 : 0;
+    const std::size_t want = command == "fisher" ? 2 : command == "interval" ? 1 : 0;
     if (want == 0) return Usage("unknown subcommand '" + command + "'");
-    if (args.size() != want) {
-      return Usage(command + " takes " + std::to_string(want - 1) + " argument(s), got " +
-                   std::to_string(args.size() - 1));
-    }
-    std::vector<rcap::SuccessCount> counts;
+    // Positional counts, and --format text|csv|json (or --format=...) anywhere among them.
+    std::vector<std::string> positional;
+    rcap::ReportFormat format = rcap::ReportFormat::kText;
     try {
-      for (std::size_t i = 1; i < args.size(); ++i) counts.push_back(rcap::ParseSuccessCount(args[i]));
+      for (std::size_t i = 1; i < args.size(); ++i) {
+        if (args[i] == "--format") {
+          if (i + 1 == args.size()) return Usage("--format needs a value: text, csv or json");
+          format = rcap::ParseReportFormat(args[++i]);
+        } else if (args[i].rfind("--format=", 0) == 0) {
+          format = rcap::ParseReportFormat(args[i].substr(9));
+        } else {
+          positional.push_back(args[i]);
+        }
+      }
     } catch (const std::invalid_argument& e) {
       return Usage(e.what());
     }
-    std::cout << (command == "fisher" ? rcap::FormatFisherReport(counts[0], counts[1])
-                                      : rcap::FormatRateReport(counts[0]));
+    if (positional.size() != want) {
+      return Usage(command + " takes " + std::to_string(want) + " argument(s), got " +
+                   std::to_string(positional.size()));
+    }
+    std::vector<rcap::SuccessCount> counts;
+    try {
+      for (const std::string& a : positional) counts.push_back(rcap::ParseSuccessCount(a));
+    } catch (const std::invalid_argument& e) {
+      return Usage(e.what());
+    }
+    std::cout << (command == "fisher" ? rcap::FisherRecord(counts[0], counts[1], format)
+                                      : rcap::RateRecord(counts[0], format));
     return rcap::cli::kExitOk;
   });
 }

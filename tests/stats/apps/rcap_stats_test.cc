@@ -105,6 +105,20 @@ TEST(StatsCliTest, IntervalPrintsWilsonAndClopperPearson) {
       << r.output;
 }
 
+TEST(StatsCliTest, FisherAndIntervalPrintCsvAndJsonRecords) {
+  const CliResult csv = RunStats("fisher --format csv 23/30 29/30");
+  ASSERT_EQ(csv.exit_code, 0) << csv.output;
+  EXPECT_EQ(csv.output.rfind("confidence,a_successes,a_trials,", 0), 0u) << csv.output;
+  EXPECT_NE(csv.output.find("\n0.94999999999999996,23,30,"), std::string::npos) << csv.output;
+  const CliResult json = RunStats("fisher 23/30 29/30 --format=json");
+  ASSERT_EQ(json.exit_code, 0) << json.output;
+  EXPECT_NE(json.output.find("\"p_less\": 0.0261574219"), std::string::npos) << json.output;
+  const CliResult rate = RunStats("interval --format json 29/30");
+  ASSERT_EQ(rate.exit_code, 0) << rate.output;
+  EXPECT_NE(rate.output.find("\"wilson_lower\": 0.8332960"), std::string::npos) << rate.output;
+  EXPECT_NE(rate.output.find("\"clopper_pearson_upper\": 0.99915"), std::string::npos) << rate.output;
+}
+
 TEST(StatsCliTest, MalformedArgumentsFailWithAMessage) {
   struct Case {
     std::string args;
@@ -118,6 +132,8 @@ TEST(StatsCliTest, MalformedArgumentsFailWithAMessage) {
       {"fisher 23/30", "fisher takes 2 argument(s), got 1"},
       {"fisher 1/2 1/2 1/2", "fisher takes 2 argument(s), got 3"},
       {"interval 0/0", "trials must be positive"},
+      {"fisher --format xml 1/2 1/2", "--format must be text, csv or json, not 'xml'"},
+      {"interval 1/2 --format", "--format needs a value"},
       {"frobnicate 1/2", "unknown subcommand 'frobnicate'"},
       {"", "missing subcommand"},
   };
@@ -167,7 +183,7 @@ TEST(StatsCliTest, TableFromARealRobotTrialLog) {
 TEST(StatsCliTest, HelpExitsZero) {
   const CliResult r = RunStats("--help");
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("rcap-stats fisher A B"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("rcap-stats fisher [--format text|csv|json] A B"), std::string::npos) << r.output;
 }
 
 }  // namespace
