@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "planner/io/conditions.h"
 #include "tests/planner/io/sample_provenance.h"
 #include "tests/support/shell.h"
 
@@ -89,6 +90,119 @@ TEST(OutcomeFileTest, RoundTripAndAtomicRename) {
     EXPECT_EQ(t.rows[i].params.offset_y_m, rows[i].params.offset_y_m);
     EXPECT_EQ(t.rows[i].draw, rows[i].draw);
   }
+}
+
+// Every header field and every column reads back equal, with values that differ from their defaults
+// and from row to row; a shard (2/3 of 21 executions: rows 7 to 13) keeps its range.
+TEST(OutcomeFileTest, RoundTripsEveryHeaderFieldAndColumn) {
+  OutcomeFileHeader h;
+  h.provenance = SampleProvenance();
+  h.plans_file = "/some/where/plans_mbest_N3.h5";
+  h.plans_hash = "0123456789abcdef";
+  h.plans_model_fingerprint = "fedcba9876543210";
+  h.method = "mbest";
+  h.particles = 3;
+  h.seed = 987654321;
+  h.vary = "stiffness";
+  h.executions_per_plan = 7;
+  h.conditions = "condition,friction,note\nwet,0.1,oil\ndry,0.5,\n";
+  h.executions_per_condition = 3;
+  h.settle_time_s = 0.75;
+  h.total = 7;
+  h.shard = Shard{2, 3};
+  h.first_execution = 7;
+  h.executions_total = 21;
+  h.intervals = {{"friction", 0.5, 0.0625, 4.0}, {"stiffness", 1.5, 0.125, 8.0}, {"damping", 0.25, 0.01, 2.0}};
+  std::vector<ExecutionOutcome> rows;
+  for (int i = 7; i < 14; ++i) {
+    ExecutionOutcome o = Row(i);
+    o.params.stiffness_Nm_per_rad = 3.0 + i;
+    o.params.damping_Nms_per_rad = 0.01 * i;
+    o.goal_distance_m = 1e-3 * i + 1e-5;
+    o.peak_torque_ratio = 0.05 * i;
+    o.max_penetration_m = 1e-6 * i;
+    o.first_goal_time_s = i % 2 ? NAN : 0.25 * i;
+    o.failure = static_cast<Failure>(i % 4);
+    rows.push_back(o);
+  }
+  const std::string path = Temp("round_trip_every_field.h5");
+  fs::remove(path);
+  OutcomeWriter w(path, h, false);
+  w.Append(rows);
+  w.Finish();
+  const OutcomeTable t = ReadOutcomeFile(path);
+  const OutcomeFileHeader& g = t.header;
+  ExpectSameProvenance(g.provenance, h.provenance);
+  EXPECT_EQ(g.plans_file, h.plans_file);
+  EXPECT_EQ(g.plans_hash, h.plans_hash);
+  EXPECT_EQ(g.plans_model_fingerprint, h.plans_model_fingerprint);
+  EXPECT_EQ(g.method, h.method);
+  EXPECT_EQ(g.particles, h.particles);
+  EXPECT_EQ(g.seed, h.seed);
+  EXPECT_EQ(g.vary, h.vary);
+  EXPECT_EQ(g.executions_per_plan, h.executions_per_plan);
+  EXPECT_EQ(g.conditions, h.conditions);
+  EXPECT_EQ(g.executions_per_condition, h.executions_per_condition);
+  EXPECT_EQ(g.settle_time_s, h.settle_time_s);
+  EXPECT_EQ(g.total, h.total);
+  EXPECT_EQ(g.shard, h.shard);
+  EXPECT_EQ(g.first_execution, h.first_execution);
+  EXPECT_EQ(g.executions_total, h.executions_total);
+  EXPECT_EQ(g.format_version, kOutcomesFormatVersion);
+  ASSERT_EQ(g.intervals.size(), h.intervals.size());
+  for (std::size_t i = 0; i < h.intervals.size(); ++i) {
+    EXPECT_EQ(g.intervals[i].parameter, h.intervals[i].parameter);
+    EXPECT_EQ(g.intervals[i].nominal, h.intervals[i].nominal);
+    EXPECT_EQ(g.intervals[i].min, h.intervals[i].min);
+    EXPECT_EQ(g.intervals[i].max, h.intervals[i].max);
+  }
+  // The header alone reads the same.
+  EXPECT_EQ(ReadOutcomeHeader(path).first_execution, h.first_execution);
+  ASSERT_EQ(t.rows.size(), rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const ExecutionOutcome &a = rows[i], &b = t.rows[i];
+    SCOPED_TRACE("row " + std::to_string(i));
+    EXPECT_EQ(b.plan, a.plan);
+    EXPECT_EQ(b.draw, a.draw);
+    EXPECT_EQ(b.params.offset_x_m, a.params.offset_x_m);
+    EXPECT_EQ(b.params.offset_y_m, a.params.offset_y_m);
+    EXPECT_EQ(b.params.friction, a.params.friction);
+    EXPECT_EQ(b.params.stiffness_Nm_per_rad, a.params.stiffness_Nm_per_rad);
+    EXPECT_EQ(b.params.damping_Nms_per_rad, a.params.damping_Nms_per_rad);
+    EXPECT_EQ(b.success, a.success);
+    EXPECT_EQ(b.failure, a.failure);
+    EXPECT_EQ(b.goal_distance_m, a.goal_distance_m);
+    EXPECT_EQ(b.peak_torque_ratio, a.peak_torque_ratio);
+    EXPECT_EQ(b.max_penetration_m, a.max_penetration_m);
+    if (std::isnan(a.first_goal_time_s)) {
+      EXPECT_TRUE(std::isnan(b.first_goal_time_s));
+    } else {
+      EXPECT_EQ(b.first_goal_time_s, a.first_goal_time_s);
+    }
+    EXPECT_EQ(b.peak_contact_force_N, a.peak_contact_force_N);
+    EXPECT_EQ(b.condition, a.condition);
+  }
+}
+
+// The conditions text an outcomes file stores parses back to the same conditions, in order.
+TEST(OutcomeFileTest, ConditionsRoundTripThroughTheirText) {
+  const std::vector<Condition> c = {{"lubricated_plastic", 0.1, "oil film (a note)"},
+                                    {"dry_steel", 0.5, ""},
+                                    {"rubber", 1.0 / 3.0, "third"}};
+  const std::string text = FormatConditions(c);
+  const std::vector<Condition> back = ParseConditions(text, "conditions.csv");
+  ASSERT_EQ(back.size(), c.size()) << text;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    EXPECT_EQ(back[i].name, c[i].name);
+    EXPECT_EQ(back[i].friction, c[i].friction) << text;
+    EXPECT_EQ(back[i].note, c[i].note) << text;
+  }
+  const std::string path = Temp("conditions.csv");
+  std::ofstream(path) << text;
+  const std::vector<Condition> file = ReadConditionsFile(path);
+  ASSERT_EQ(file.size(), c.size());
+  EXPECT_EQ(file[2].friction, c[2].friction);
+  EXPECT_EQ(file[0].note, c[0].note);
 }
 
 // Version 2 files (before the intervals) are read; asking them for an interval names the file and

@@ -169,6 +169,87 @@ TEST(PlanFileTest, RoundTripsEveryField) {
             (std::vector<std::int64_t>{-1, -1, 0, 0}));
 }
 
+// Every field the header, the metrics and the particles carry reads back equal, with values that
+// differ from their defaults (a field the reader dropped or swapped with another would show). A
+// sharded file (shard 2/3 of 6 trajectories: indices 2 and 3) keeps its shard and run size.
+TEST(PlanFileTest, RoundTripsEveryHeaderFieldMetricAndParticle) {
+  PlanFileHeader h;
+  h.provenance = SampleProvenance();
+  h.method = "best";
+  h.particles = 7;
+  h.seed = 0xfedcba9876ull;
+  h.time_budget_s = 12.5;
+  h.max_iterations = 3456;
+  h.draw_scale = "log-uniform";
+  h.design = "random";
+  h.validation_particles = 41;
+  h.validation_scale = "uniform";
+  h.validation_rounds = 5;
+  h.estimate_particles = 123;
+  h.config_text = "[planner]\nmax_iterations = 3456\n";
+  h.shard = Shard{2, 3};
+  h.trajectories_total = 6;
+  std::vector<StoredPlan> plans = {SamplePlan(2, 3, 5), SamplePlan(3, 2, 4)};
+  for (StoredPlan& p : plans) {
+    p.metrics.iterations = 1000 + 7 * p.index;
+    p.metrics.nodes = 333 + p.index;
+    p.metrics.goal_fraction = 0.25 + 0.125 * p.index;
+    p.metrics.grid_cells = 29 + p.index;
+    for (int r = 1; r < static_cast<int>(Rejection::kCount); ++r) p.metrics.rejected[r] = 10 * r + p.index;
+    p.metrics.shorten = ShortenRecord{4, 2, 3.75, 40, 37, 38};
+    // Distinct values in every field of every particle.
+    for (std::size_t i = 0; i < p.particles.size(); ++i) {
+      p.particles[i].stiffness_Nm_per_rad = 10.0 + i + p.index;
+      p.particles[i].damping_Nms_per_rad = 0.5 + 0.25 * i;
+    }
+  }
+  const std::string path = Temp("round_trip_every_field.h5");
+  WritePlanFile(path, h, plans);
+  const PlanFile f = ReadPlanFile(path);
+  const PlanFileHeader& g = f.header;
+  EXPECT_EQ(g.method, h.method);
+  EXPECT_EQ(g.particles, h.particles);
+  EXPECT_EQ(g.seed, h.seed);
+  EXPECT_EQ(g.time_budget_s, h.time_budget_s);
+  EXPECT_EQ(g.max_iterations, h.max_iterations);
+  EXPECT_EQ(g.draw_scale, h.draw_scale);
+  EXPECT_EQ(g.design, h.design);
+  EXPECT_EQ(g.validation_particles, h.validation_particles);
+  EXPECT_EQ(g.validation_scale, h.validation_scale);
+  EXPECT_EQ(g.validation_rounds, h.validation_rounds);
+  EXPECT_EQ(g.estimate_particles, h.estimate_particles);
+  EXPECT_EQ(g.config_text, h.config_text);
+  EXPECT_EQ(g.shard, h.shard);
+  EXPECT_EQ(g.trajectories_total, h.trajectories_total);
+  EXPECT_EQ(g.format_version, kPlansFormatVersion);
+  ASSERT_EQ(f.plans.size(), plans.size());
+  for (std::size_t i = 0; i < plans.size(); ++i) {
+    const StoredPlan &a = plans[i], &b = f.plans[i];
+    EXPECT_EQ(b.index, a.index);
+    EXPECT_EQ(b.status, a.status);
+    EXPECT_EQ(b.metrics.iterations, a.metrics.iterations);
+    EXPECT_EQ(b.metrics.nodes, a.metrics.nodes);
+    EXPECT_EQ(b.metrics.goal_fraction, a.metrics.goal_fraction);
+    EXPECT_EQ(b.metrics.grid_cells, a.metrics.grid_cells);
+    EXPECT_EQ(b.metrics.rejected, a.metrics.rejected);
+    EXPECT_EQ(b.metrics.shorten.checks, 4);
+    EXPECT_EQ(b.metrics.shorten.accepted, 2);
+    EXPECT_EQ(b.metrics.shorten.duration_before_s, 3.75);
+    EXPECT_EQ(b.metrics.shorten.check_trials, 40);
+    EXPECT_EQ(b.metrics.shorten.check_successes_before, 37);
+    EXPECT_EQ(b.metrics.shorten.check_successes_after, 38);
+    ASSERT_EQ(b.particles.size(), a.particles.size());
+    for (std::size_t k = 0; k < a.particles.size(); ++k) {
+      EXPECT_EQ(b.particles[k].offset_x_m, a.particles[k].offset_x_m) << "particle " << k;
+      EXPECT_EQ(b.particles[k].offset_y_m, a.particles[k].offset_y_m) << "particle " << k;
+      EXPECT_EQ(b.particles[k].friction, a.particles[k].friction) << "particle " << k;
+      EXPECT_EQ(b.particles[k].stiffness_Nm_per_rad, a.particles[k].stiffness_Nm_per_rad) << "particle " << k;
+      EXPECT_EQ(b.particles[k].damping_Nms_per_rad, a.particles[k].damping_Nms_per_rad) << "particle " << k;
+    }
+    EXPECT_EQ(b.final_goal_distance_m, a.final_goal_distance_m);
+  }
+}
+
 // Version 1 files (before validation and estimates) are read; newer versions are refused.
 TEST(PlanFileTest, VersionOneIsReadNewerIsRefused) {
   PlanFileHeader h;
