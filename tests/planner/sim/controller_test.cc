@@ -114,6 +114,89 @@ TEST_F(ControllerSimTest, GravityLoadWouldSagTheShoulderWithoutCompensation) {
   EXPECT_GT(std::abs(d->qfrc_bias[1]) / 200.0, 0.05);
 }
 
+// The control law itself, on the iiwa of PEG away from rest: Apply writes
+//   tau = M(q) qdd_d + K (q_d - q) + D (qd_d - qd) + c(q, qd)
+// with M from mj_fullM, the bias c from mj_rne (gravity and Coriolis, computed here independently of
+// mj_step1's qfrc_bias) and D the design for that M; every term is non-zero in every joint.
+TEST_F(ControllerSimTest, AppliedTorqueIsTheImpedanceLawOnMujocoTerms) {
+  const mjModel& m = scenario_.model();
+  UniqueMjData d = MakeData(m);
+  ImpedanceState state;
+  InitialState(scenario_).Restore(m, d.get(), &state);
+  Vector7 dq, v;
+  dq << 0.05, -0.04, 0.03, -0.02, 0.06, -0.05, 0.04;
+  v << 0.3, -0.2, 0.25, -0.15, 0.1, -0.3, 0.2;
+  for (int i = 0; i < kArmDof; ++i) {
+    d->qpos[i] += dq[i];
+    d->qvel[i] = v[i];
+  }
+  ReferencePoint ref;
+  ref.q = scenario_.config().initial_q_rad;
+  ref.qd << -0.1, 0.2, -0.05, 0.15, -0.25, 0.05, -0.1;
+  ref.qdd << 1.0, -0.5, 0.75, -1.25, 0.5, -0.25, 2.0;
+  const ImpedanceController& c = scenario_.controller();
+  state.steps_until_design = 0;  // D designed from this M
+  mj_step1(&m, d.get());
+  const double ratio = c.Apply(m, d.get(), ref, &state);
+
+  std::vector<mjtNum> full(m.nv * m.nv), rne(m.nv);
+  mj_fullM(&m, full.data(), d->qM);
+  mj_rne(&m, d.get(), 0, rne.data());
+  Matrix7 M;
+  for (int i = 0; i < kArmDof; ++i) {
+    for (int j = 0; j < kArmDof; ++j) M(i, j) = full[i * m.nv + j];
+  }
+  const Eigen::Map<const Vector7> q(d->qpos), qd(d->qvel), bias(rne.data());
+  const Vector7 K = c.config().stiffness_Nm_per_rad;
+  const Vector7 expected = M * ref.qdd + K.cwiseProduct(ref.q - q) + c.DesignDamping(M) * (ref.qd - qd) + bias;
+  double expected_ratio = 0.0;
+  for (int i = 0; i < kArmDof; ++i) {
+    ASSERT_LT(std::abs(expected[i]), c.torque_limits_Nm()[i]) << "joint " << i + 1 << " would clip";
+    EXPECT_NEAR(d->qfrc_applied[i], expected[i], 1e-9 * (1 + std::abs(expected[i]))) << "joint " << i + 1;
+    expected_ratio = std::max(expected_ratio, std::abs(expected[i]) / c.torque_limits_Nm()[i]);
+    // Each term matters in this state (the test would see any one dropped).
+    EXPECT_GT(std::abs((M * ref.qdd)[i]), 1e-3) << "joint " << i + 1;
+  }
+  EXPECT_GT(std::abs(bias[1]), 1.0) << "the shoulder carries the arm's weight";
+  EXPECT_NEAR(ratio, expected_ratio, 1e-12);
+  // The damping design is kept for damping_update_steps steps, then redesigned.
+  EXPECT_EQ(state.steps_until_design, c.config().damping_update_steps - 1);
+}
+
+// The torque bound clamps each joint at its own limit, keeping the sign, and leaves the joints
+// within their limits as they are; the returned ratio is the largest |tau_i| / limit_i before
+// clipping.
+TEST_F(ControllerSimTest, TorqueBoundClampsEachJointAtItsOwnLimit) {
+  const mjModel& m = scenario_.model();
+  UniqueMjData d = MakeData(m);
+  ImpedanceState state;
+  InitialState(scenario_).Restore(m, d.get(), &state);
+  ReferencePoint ref;
+  ref.q = scenario_.config().initial_q_rad;
+  ref.q << ref.q[0] + 0.2, ref.q[1] - 0.3, ref.q[2] + 0.1, ref.q[3] - 0.2, ref.q[4] + 0.3, ref.q[5] - 0.1, ref.q[6] + 0.2;
+  ref.qd.setZero();
+  ref.qdd.setZero();
+  mj_step1(&m, d.get());
+  const ImpedanceController unbounded(scenario_.config().controller, Vector7::Constant(1e9));
+  ImpedanceState s1 = state;
+  unbounded.Apply(m, d.get(), ref, &s1);
+  const Vector7 tau = Eigen::Map<const Vector7>(d->qfrc_applied);
+  // Joints 1, 3, 5, 7 get half their torque as limit (clipped), 2, 4, 6 twice (not clipped).
+  Vector7 limits;
+  for (int i = 0; i < kArmDof; ++i) {
+    ASSERT_GT(std::abs(tau[i]), 1e-3) << "joint " << i + 1;
+    limits[i] = std::abs(tau[i]) * (i % 2 == 0 ? 0.5 : 2.0);
+  }
+  const ImpedanceController bounded(scenario_.config().controller, limits);
+  ImpedanceState s2 = state;
+  const double ratio = bounded.Apply(m, d.get(), ref, &s2);
+  for (int i = 0; i < kArmDof; ++i) {
+    const double want = i % 2 == 0 ? std::copysign(limits[i], tau[i]) : tau[i];
+    EXPECT_EQ(d->qfrc_applied[i], want) << "joint " << i + 1;
+  }
+  EXPECT_NEAR(ratio, 2.0, 1e-12);
+}
+
 // Peak overshoot (fraction of the step) of joint j for the linear closed loop
 // M x'' + D x' + K x = 0 from x(0) = -step e_j, at rest. `h` > 0: as MuJoCo's Euler step
 // integrates it (semi-implicit: the controller's damping acts on the velocity at the start of
