@@ -1,5 +1,7 @@
 #pragma once
-// Fails the current test on any MuJoCo warning or error message (after MuJoCo's test/fixture.h).
+// Fails the current test on any MuJoCo warning (after MuJoCo's test/fixture.h). Only warnings: a MuJoCo
+// error ends the process (InstallMujocoHandlers in the executables, MuJoCo's default in tests), which
+// fails the test as a crash. tests/support/mujoco_guard_test.cc tests the guard itself.
 #include <mutex>
 #include <string>
 #include <vector>
