@@ -41,10 +41,14 @@ rcap_test_suite(rcap_sim_tests LIBS rcap_sim EXES rcap-scenario rcap-simulate SO
   planner/sim/particles_test.cc
   planner/sim/peg_physics_test.cc
   planner/sim/scenario_test.cc
+  support/mujoco_guard_test.cc
 )
 
 # The formats' tests make real plans with the planner (and the rcap-plan / rcap-export commands).
 rcap_test_suite(rcap_formats_tests LIBS rcap_planner EXES rcap-plan rcap-export rcap-evaluate rcap-merge SOURCES
+  planner/apps/rcap_export_test.cc
+  planner/apps/rcap_plan_test.cc
+  planner/io/format_version_test.cc
   planner/io/merge_test.cc
   planner/io/outcome_file_test.cc
   planner/io/plan_file_test.cc

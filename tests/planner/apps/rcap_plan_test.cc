@@ -1,0 +1,106 @@
+// rcap-plan's bad arguments and its --config file: a missing, malformed or unknown-keyed config, an
+// option value of the wrong type or out of range (on the command line or in the config) exits
+// non-zero with a message naming the file and the field or option, and plans nothing (its output
+// directory stays empty). A good config is read, recorded in the plans file, and the command line
+// overrides it.
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "planner/io/plan_file.h"
+#include "tests/support/refusal.h"
+#include "tests/support/shell.h"
+
+namespace rcap {
+namespace {
+
+using testing::Shell;
+using testing::ShellResult;
+
+const std::string kPlan = RCAP_PLAN_EXE;
+
+// A config file outside the cases' own (empty) directories.
+std::string Config(const std::string& name, const std::string& text) {
+  const std::string path = testing::TempPath("rcap_plan_test_configs", name);
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(RcapPlanTest, BadArgumentsAreRefusedNamingTheOption) {
+  const std::string plan = kPlan + " --method est --time-budget 0 --max-iterations 20 --out out.h5 ";
+  testing::ExpectRefusals("rcap_plan_test", "arguments", {
+      {plan + "--trajectories 0", 2, "--trajectories must be in [1, 100000]"},
+      {plan + "--trajectories 100001", 2, "--trajectories must be in [1, 100000]"},
+      {plan + "--particles 10001", 2, "--particles must be in [1, 10000]"},
+      {plan + "--shard 3/2", 2, "--shard: "},
+      {plan + "--shard 0/2", 2, "--shard: "},
+      {plan + "--shard two", 2, "--shard: "},
+      {plan + "--draw-scale cubic", 2, "--design/--draw-scale/--validation-scale: "},
+      {plan + "--design grid", 2, "--design/--draw-scale/--validation-scale: "},
+      {plan + "--validation -1", 2, "--validation must be in [0, 100000]"},
+      {plan + "--rounds 256", 2, "--rounds must be in [0, 255]"},
+      {plan + "--estimate 1000001", 2, "--estimate must be in [0, 1000000]"},
+      {plan + "--shorten -1", 2, "--shorten must be in [0, 100000]"},
+      {plan + "--particles many", 2, "particles"},
+      {plan + "--seed -x", 2, "seed"},
+      {plan + "--no-such-option 1", 2, "no-such-option"},
+      {plan + "--scenario no_such_scenario", 1, "no_such_scenario"},
+      {kPlan + " --method est --time-budget 0 --max-iterations 0 --out out.h5", 2,
+       "set --time-budget, --max-iterations or both"},
+  });
+}
+
+TEST(RcapPlanTest, BadConfigFilesAreRefusedNamingFileAndField) {
+  const std::string plan = kPlan + " --time-budget 0 --max-iterations 20 --out out.h5 --config ";
+  const std::string missing = testing::TempPath("rcap_plan_test_configs", "missing.ini");
+  const std::string malformed = Config("malformed.ini", "method = est\nthis line has no equals sign\n");
+  const std::string unknown = Config("unknown.ini", "method = est\nparticls = 3\n");
+  const std::string bad_type = Config("bad_type.ini", "method = est\nparticles = three\n");
+  const std::string bad_method = Config("bad_method.ini", "method = fastest\n");
+  const std::string out_of_range = Config("out_of_range.ini", "method = mbest\nparticles = 0\n");
+  const std::string rounds = Config("rounds.ini", "method = mbest\nrounds = 999\n");
+  const std::string not_utf8 = Config("not_utf8.ini", "method = est\nscenario = p\xe9g\n");
+  const std::string self = Config("self.ini", "method = est\n");
+  testing::ExpectRefusals("rcap_plan_test", "config", {
+      {plan + missing, 1, missing + ": cannot open config file"},
+      {plan + malformed, 1, malformed + ": "},
+      {plan + malformed, 1, "this line has no equals sign"},
+      {plan + unknown, 1, unknown + ": "},
+      {plan + unknown, 1, "particls"},
+      {plan + bad_type, 1, bad_type + ": "},
+      {plan + bad_type, 1, "particles"},
+      {plan + bad_method, 1, "unknown method 'fastest'"},
+      {plan + out_of_range, 2, "--particles must be in [1, 10000]"},
+      {plan + rounds, 2, "--rounds must be in [0, 255]"},
+      {plan + not_utf8, 1, not_utf8},
+      {kPlan + " --time-budget 0 --max-iterations 20 --config " + self + " --out " + self, 2,
+       "is the same file as --config " + self + ": refusing to overwrite an input"},
+  });
+  // The config a refused run named is kept as it was.
+  std::ifstream in(self);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, "method = est\n");
+}
+
+// A good config is applied and recorded (its text in the plans file); the command line wins over it.
+TEST(RcapPlanTest, AConfigIsAppliedAndRecordedAndTheCommandLineOverridesIt) {
+  const std::string text = "# a study's planning settings\nmethod = est\nseed = 3\ntime-budget = 0\n"
+                           "max-iterations = 300\nestimate = 0\nshorten = 0\nvalidation = 0\ntrajectories = 2\n";
+  const std::string config = Config("good.ini", text);
+  const std::string out = testing::TempPath("rcap_plan_test", "configured.h5");
+  const ShellResult r = Shell(kPlan + " --config " + config + " --trajectories 1 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const PlanFile f = ReadPlanFile(out);
+  EXPECT_EQ(f.header.config_text, text);
+  EXPECT_EQ(f.header.method, "est");
+  EXPECT_EQ(f.header.seed, 3u);
+  EXPECT_EQ(f.header.max_iterations, 300);
+  EXPECT_EQ(f.header.time_budget_s, 0.0);
+  EXPECT_EQ(f.header.estimate_particles, 0);
+  EXPECT_EQ(f.plans.size(), 1u) << "--trajectories 1 on the command line overrides the config's 2";
+}
+
+}  // namespace
+}  // namespace rcap
