@@ -37,12 +37,18 @@ build: setup
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
+# Not under the sanitizers (docs/TESTING.md says why each): tests labelled `no_asan` (the pipelines,
+# which run the same binaries that the command-line tests check under ASan) and ASAN_EXCLUDE, long
+# repeats of physics and planning whose code faster tests cover under ASan.
+ASAN_EXCLUDE := ^(Methods/PuzzleBeliefPlanningTest\.|PegPlanningTest\.SameSeedSamePlanForOneAndTwoThreads$$|RobustPlanningTest\.MbestPlansBeatEstOnHeldOutDrawsAndTheirEstimatesAgree$$|FaultsTest\.AKilledEvaluationLeavesNothingAtOutAndResumesToTheSameFile$$)
+
 asan-test: setup
 	@cmake --preset asan > /dev/null
 	@cmake --build $(ASAN_BUILD) -j $(JOBS)
 	@cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan_suppressions.txt \
-	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS)
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS) \
+	  -LE no_asan -E '$(ASAN_EXCLUDE)'
 
 demo: build
 	@$(MAKE) --no-print-directory -f pipelines/study.mk PRESET=demo OUT=$(OUT) BIN=$(BUILD)

@@ -140,6 +140,6 @@ REPORT_INPUTS := $(CURVE_CSV) $(ABLATION_CSV) $(TABLE_MD) $(HEATMAP_CSV) $(PLANS
 
 $(OUT)/report.md: $(REPORT_INPUTS)
 	$(STAGE_JOB) /usr/bin/python3 reports/report.py --out $@ --curve $(CURVE_CSV) --parameter $(CURVE_PARAM) --rcap-stats $(STATS) \
-	  --plans $(PLANS) --outcomes $(OUTCOMES) --rcap-render $(RENDER) \
+	  --plans $(PLANS) --outcomes $(OUTCOMES) --rcap-render $(RENDER) $(if $(RENDER_FPS),--render-fps $(RENDER_FPS)) \
 	  $(if $(ABLATION_CSV),--ablation $(ABLATION_CSV) --ablation-plans $(ABLATION_PLANS)) \
 	  $(if $(TABLE_MD),--table $(TABLE_MD)) $(if $(HEATMAP_CSV),--heatmap $(HEATMAP_CSV))

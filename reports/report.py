@@ -244,7 +244,8 @@ def plot_heatmaps(path, figure):
 
 # --- executions (rcap-render) -------------------------------------------------------------------
 FILM_FRAMES = 6
-RENDER_ARGS = ["--fps", "8", "--size", "240x180", "--camera", "part"]
+RENDER_FPS = 8  # frames per second of the videos (--render-fps; the smoke preset renders fewer)
+RENDER_ARGS = ["--size", "240x180", "--camera", "part"]
 
 
 def read_render_info(path):
@@ -274,13 +275,13 @@ def pick_executions(outcomes_path):
     return picks
 
 
-def render_executions(rcap_render, outcomes_path, name, exec_dir):
+def render_executions(rcap_render, outcomes_path, name, exec_dir, fps=RENDER_FPS):
     """Renders the picked executions of one method; returns (band, verdict, row, dir, info) tuples."""
     done = []
     for band, verdict, row in pick_executions(outcomes_path):
         d = os.path.join(exec_dir, f"{name}_{band}_{verdict}")
         subprocess.run([rcap_render, "--outcomes", outcomes_path, "--execution", str(row), "--overwrite",
-                        "--out", d] + RENDER_ARGS, check=True, capture_output=True, text=True)
+                        "--out", d, "--fps", str(fps)] + RENDER_ARGS, check=True, capture_output=True, text=True)
         done.append((band, verdict, row, d, read_render_info(os.path.join(d, "render.txt"))))
     return done
 
@@ -380,7 +381,7 @@ def executions_section(args, out_dir, stem, rel, figures):
     for p, o in zip(args.plans, args.outcomes):
         name = label(p)
         try:
-            rendered = render_executions(render, o, name, exec_dir)
+            rendered = render_executions(render, o, name, exec_dir, args.render_fps)
         except subprocess.CalledProcessError as e:
             lines += [f"- {name}: rendering failed: {e.stderr.strip().splitlines()[-1] if e.stderr else e}"]
             continue
@@ -432,6 +433,8 @@ def main():
     ap.add_argument("--table", help="rcap-stats table Markdown (named conditions)")
     ap.add_argument("--heatmap", help="rcap-stats heatmap CSV")
     ap.add_argument("--rcap-render", help="rcap-render binary (executions and tip traces; optional)")
+    ap.add_argument("--render-fps", type=int, default=RENDER_FPS,
+                    help=f"frames per second of the rendered executions (default {RENDER_FPS})")
     args = ap.parse_args()
     if len(args.plans) != len(args.outcomes):
         raise SystemExit("report.py: --plans and --outcomes must pair up")

@@ -86,23 +86,28 @@ if(RCAP_HAVE_RENDER)
 endif()
 
 # The study pipeline at smoke scale: plan -> evaluate -> stats -> report, with a figure (and, when
-# rcap-render is built, the executions' filmstrips, their videos and the tip traces).
+# rcap-render is built, the executions' filmstrips, their videos and the tip traces). The report's
+# numbers (every method's row, Fisher p, ablation, named conditions) are recomputed from the outcomes
+# files by tests/pipelines/check_report_numbers.py, which also requires every plan solved and replayed.
 set(RCAP_SMOKE_RENDER_CHECKS "")
 if(RCAP_HAVE_RENDER)
   set(RCAP_SMOKE_RENDER_CHECKS " && grep -q '^## Executions' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && test -s '${CMAKE_BINARY_DIR}/pipeline_smoke/report_executions_mbest_N3.png' && test -s '${CMAKE_BINARY_DIR}/pipeline_smoke/report_traces.png' && grep -q '^## Part-tip traces' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && ls '${CMAKE_BINARY_DIR}/pipeline_smoke/executions/'*/video.mp4 > /dev/null && ! grep -q 'Rendering unavailable' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md'")
 endif()
 add_test(NAME pipeline.smoke_report
-  COMMAND bash -c "rm -rf '${CMAKE_BINARY_DIR}/pipeline_smoke' && make --no-print-directory -s -f pipelines/study.mk PRESET=smoke OUT='${CMAKE_BINARY_DIR}/pipeline_smoke' BIN='${CMAKE_BINARY_DIR}' && test -s '${CMAKE_BINARY_DIR}/pipeline_smoke/report_success_friction.png' && grep -q '^## Execution under model error' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^| est_N1 | 2 | 80 (40 per plan)' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^| best_N3 | 2 | 80 (40 per plan)' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^| mbest_N3 | 2 | 80 (40 per plan)' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^## Predicted vs measured robustness' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^| mbest_N3 | best_N3 | ' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && test -s '${CMAKE_BINARY_DIR}/pipeline_smoke/report_calibration.png' && test -s '${CMAKE_BINARY_DIR}/pipeline_smoke/report_planning.png' && test -s '${CMAKE_BINARY_DIR}/pipeline_smoke/report_ablation.png' && grep -q '^## Particle-count ablation' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^| lubricated_plastic | 0.1 | [0-9]*/6 ' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^| \\*\\*all\\*\\* |' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' ${RCAP_SMOKE_RENDER_CHECKS} && ! ls '${CMAKE_BINARY_DIR}/pipeline_smoke/'*.tmp 2>/dev/null"
+  COMMAND bash -c "rm -rf '${CMAKE_BINARY_DIR}/pipeline_smoke' && make --no-print-directory -s -f pipelines/study.mk PRESET=smoke OUT='${CMAKE_BINARY_DIR}/pipeline_smoke' BIN='${CMAKE_BINARY_DIR}' && test -s '${CMAKE_BINARY_DIR}/pipeline_smoke/report_success_friction.png' && grep -q '^## Execution under model error' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^| est_N1 | 2 | 80 (40 per plan)' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^| best_N3 | 2 | 80 (40 per plan)' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^| mbest_N3 | 2 | 80 (40 per plan)' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^## Predicted vs measured robustness' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^| mbest_N3 | best_N3 | ' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && test -s '${CMAKE_BINARY_DIR}/pipeline_smoke/report_calibration.png' && test -s '${CMAKE_BINARY_DIR}/pipeline_smoke/report_planning.png' && test -s '${CMAKE_BINARY_DIR}/pipeline_smoke/report_ablation.png' && grep -q '^## Particle-count ablation' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^| lubricated_plastic | 0.1 | [0-9]*/6 ' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' && grep -q '^| \\*\\*all\\*\\* |' '${CMAKE_BINARY_DIR}/pipeline_smoke/report.md' ${RCAP_SMOKE_RENDER_CHECKS} && /usr/bin/python3 tests/pipelines/check_report_numbers.py '${CMAKE_BINARY_DIR}/pipeline_smoke' && ! ls '${CMAKE_BINARY_DIR}/pipeline_smoke/'*.tmp 2>/dev/null"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 # The suite pipeline on ELASTIC at smoke scale: replays over stiffness x damping, the heat map figure
 # in the scenario's report, and the suite's index.
 add_test(NAME pipeline.suite_smoke_elastic
   COMMAND bash -c "rm -rf '${CMAKE_BINARY_DIR}/pipeline_suite' && make --no-print-directory -s -f pipelines/suite.mk PRESET=smoke SCENARIOS=elastic OUT='${CMAKE_BINARY_DIR}/pipeline_suite' BIN='${CMAKE_BINARY_DIR}' && test -s '${CMAKE_BINARY_DIR}/pipeline_suite/elastic/report_heatmap.png' && grep -q '^## Success over stiffness x damping' '${CMAKE_BINARY_DIR}/pipeline_suite/elastic/report.md' && test $(grep -c '^est_N1,' '${CMAKE_BINARY_DIR}/pipeline_suite/elastic/heatmap_stiffness_damping.csv') -eq 256 && grep -q '^| elastic | est | 1 | 2/2 |' '${CMAKE_BINARY_DIR}/pipeline_suite/index.md' && ! ls '${CMAKE_BINARY_DIR}/pipeline_suite/elastic/'*.tmp 2>/dev/null"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# Label no_asan: make asan-test skips them. They orchestrate rcap-plan, rcap-evaluate, rcap-stats,
+# rcap-merge and rcap-render, each of which its command-line tests run under ASan (docs/TESTING.md,
+# CI time).
 set_tests_properties(pipeline.suite_smoke_elastic PROPERTIES
-  ENVIRONMENT "RCAP_DATA_DIR=${RCAP_DATA_DIR};OMP_NUM_THREADS=2" TIMEOUT 900)
+  ENVIRONMENT "RCAP_DATA_DIR=${RCAP_DATA_DIR};OMP_NUM_THREADS=2" TIMEOUT 900 LABELS no_asan)
 set_tests_properties(pipeline.smoke_report PROPERTIES
-  ENVIRONMENT "RCAP_DATA_DIR=${RCAP_DATA_DIR};OMP_NUM_THREADS=2" TIMEOUT 900)
+  ENVIRONMENT "RCAP_DATA_DIR=${RCAP_DATA_DIR};OMP_NUM_THREADS=2" TIMEOUT 900 LABELS no_asan)
 
 # The study pipeline's prerequisites: an edited MJCF file (scenario or robot) or a rebuilt binary re-runs
 # what depends on it (make -q / -W on touched targets; nothing is planned).

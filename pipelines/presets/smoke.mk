@@ -16,6 +16,9 @@ ABLATION_PARTICLES := 1
 ABLATION_TRAJECTORIES := 1
 CONDITIONS := data/conditions/peg_materials.csv
 CONDITION_EXECUTIONS := 3
+# The report's execution videos at 2 frames per second (the default, 8, took about 40 s of the smoke
+# report's rendering); the filmstrips still show 6 frames of each execution.
+RENDER_FPS := 2
 # On Slurm (SCHEDULER=slurm, docs/SCALE.md): shards per stage and minutes per task, sized from the
 # measured costs (an MB-EST plan takes up to about 5 min on 2 cores; replays of long MB-EST plans
 # about 10 executions/s).
