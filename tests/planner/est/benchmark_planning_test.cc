@@ -51,13 +51,18 @@ INSTANTIATE_TEST_SUITE_P(Scenarios, BenchmarkPlanningTest, ::testing::Values("ge
 // planner's simulation did, more than gamma of them through all three joins.
 class PuzzleBeliefPlanningTest : public testing::MujocoTest, public ::testing::WithParamInterface<Method> {};
 
+// Budget (docs/TESTING.md, seed luck): this stream (seed 1, trajectory 0) needs 431 iterations for
+// B-EST and 1663 for MB-EST; 3000 is 1.8 x the larger. Other streams are not all this lucky: of
+// trajectories 1-4, B-EST solves three within 330 iterations and one not within 8000, MB-EST two
+// within 960 and two not within 2500. The test claims a solve from this stream, not a rate.
 TEST_P(PuzzleBeliefPlanningTest, SolvesAndEveryParticleReplaysToThePlannersOutcome) {
   const Scenario s = LoadScenario("puzzle");
-  PlanRequest req = EstRequest(2500);
+  PlanRequest req = EstRequest(3000);
   req.method = GetParam();
   req.particles = 3;
   req.scale = DrawScale::kLogUniform;
   const PlannedTrajectory t = PlanTrajectory(s, req, 0);
+  RecordProperty("iterations", std::to_string(t.result.metrics.iterations));
   ASSERT_EQ(t.result.status, PlannerStatus::kExactSolution) << MethodName(GetParam());
   ASSERT_EQ(t.particles.size(), 3u);
   ParticleSimulator sim(s);

@@ -97,9 +97,12 @@ TEST_F(PegPlanningTest, BestSolvesAndReplays) {
 TEST_F(PegPlanningTest, MbestSolvesAndReplays) {
   // Log-uniform draws (the evaluation's scale); with uniform draws on [1/16, 4] most particles have
   // mu > 1, which stick on PEG's sharp rim (docs/PLANNING.md).
-  PlanRequest req = Request(Method::kMbest, 3, 8, 2500);
+  // Budget: 1.5 x the most any of ten streams needed (seed 8, trajectories 0-9: 49-1759
+  // iterations; this test's stream, trajectory 0, needs 688; docs/TESTING.md, seed luck).
+  PlanRequest req = Request(Method::kMbest, 3, 8, 2700);
   req.scale = DrawScale::kLogUniform;
   const PlannedTrajectory t = PlanTrajectory(scenario_, req, 0);
+  RecordProperty("iterations", std::to_string(t.result.metrics.iterations));
   double spread = 0;
   for (const ModelParams& p : t.particles) spread = std::max(spread, std::abs(p.friction - t.particles[0].friction));
   EXPECT_GT(spread, 0.3) << "the particles' frictions must differ";
