@@ -10,7 +10,8 @@ namespace po = boost::program_options;
 int main(int argc, char** argv) {
   return rcap::cli::Run("rcap-export", argc, argv, [&] {
     std::string plans, out;
-    std::uint64_t trajectory = 0;
+    // Signed, so that a negative index is refused rather than wrapped to 2^64 - 1 by the parser.
+    std::int64_t trajectory = 0;
     bool allow_unsolved = false;
     po::options_description desc("Usage: rcap-export --plans PLANS.h5 [--trajectory K] --out REF.csv\nOptions");
     desc.add_options()("help,h", "show this help")("plans", po::value(&plans)->required(), "plans file from rcap-plan")(
@@ -19,10 +20,11 @@ int main(int argc, char** argv) {
         "allow-unsolved", po::bool_switch(&allow_unsolved), "export a trajectory that did not reach the goal");
     po::variables_map vm;
     if (!rcap::cli::ParseCommandLine(argc, argv, desc, &vm)) return rcap::cli::kExitOk;
+    if (trajectory < 0) throw po::error("--trajectory must be >= 0, got " + std::to_string(trajectory));
     rcap::cli::CheckOutputPath("--out", out, {{"--plans", plans}});
     const rcap::PlanFile file = rcap::ReadPlanFile(plans);
     for (const rcap::StoredPlan& p : file.plans) {
-      if (p.index != trajectory) continue;
+      if (p.index != static_cast<std::uint64_t>(trajectory)) continue;
       if (!p.solved() && !allow_unsolved) {
         throw std::runtime_error(plans + ": trajectory " + std::to_string(trajectory) + " is unsolved (" +
                                  rcap::StatusName(p.status) + "); pass --allow-unsolved to export it anyway");

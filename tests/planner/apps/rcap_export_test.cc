@@ -59,6 +59,7 @@ TEST(RcapExportTest, RefusalsNameTheCauseAndWriteNothing) {
       {kExport + " --plans " + in.plans + " --trajectory 2 --out ref.csv", 1, in.plans + ": no trajectory 2"},
       {kExport + " --plans " + in.plans + " --trajectory 123456789 --out ref.csv", 1, "no trajectory 123456789"},
       {kExport + " --plans " + in.plans + " --trajectory x --out ref.csv", 2, "trajectory"},
+      {kExport + " --plans " + in.plans + " --trajectory -1 --out ref.csv", 2, "--trajectory must be >= 0, got -1"},
       {kExport + " --plans " + in.mixed + " --trajectory 1 --out ref.csv", 1,
        in.mixed + ": trajectory 1 is unsolved (timeout); pass --allow-unsolved to export it anyway"},
       {kExport + " --plans " + in.plans + " --out " + in.plans, 2,
