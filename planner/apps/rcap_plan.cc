@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <tuple>
 
 #include "planner/base/atomic_file.h"
 #include "planner/base/benchmark_log.h"
@@ -62,6 +63,7 @@ int main(int argc, char** argv) {
     cli.add(opts);
     po::variables_map vm;
     po::store(po::parse_command_line(argc, argv, cli), vm);
+    const po::variables_map from_command_line = vm;  // what the config file cannot override
     if (vm.count("help")) {
       std::cout << cli << "\n";
       return rcap::cli::kExitOk;
@@ -82,54 +84,68 @@ int main(int argc, char** argv) {
         throw std::runtime_error(path + ": " + e.what());
       }
     }
-    po::notify(vm);
-    if (particles < 1 || particles > 10000) throw po::error("--particles must be in [1, 10000]");
-    if (trajectories < 1 || trajectories > 100000) throw po::error("--trajectories must be in [1, 100000]");
-    rcap::cli::RequireInRange("--time-budget", time_budget, 0, 1e7);
-    if (max_iterations < 0) throw po::error("--max-iterations must be >= 0");
-    rcap::cli::RequireThreads(threads);
-    rcap::cli::CheckOutputPath("--out", out, {{"--config", config}});
-    if (vm.count("benchmark-log")) {
-      rcap::cli::CheckOutputPath("--benchmark-log", benchmark_log, {{"--config", config}, {"--out", out}});
-    }
-    if (time_budget == 0 && max_iterations == 0) throw po::error("set --time-budget, --max-iterations or both");
+    // A bad value that came from the config file is named with the file and its key.
+    auto named = [&](const po::error& e) {
+      const std::string msg = e.what();
+      if (config.empty() || msg.rfind("--", 0) != 0) return po::error(msg);
+      const std::string key = msg.substr(2, msg.find_first_of(" :", 2) - 2);
+      const bool on_command_line = from_command_line.count(key) && !from_command_line[key].defaulted();
+      if (on_command_line || !vm.count(key) || vm[key].defaulted()) return po::error(msg);
+      return po::error(config + ": field '" + key + "': " + msg);
+    };
     rcap::Shard shard;
-    try {
-      shard = rcap::ParseShard(shard_text);
-    } catch (const std::invalid_argument& e) {
-      throw po::error(std::string("--shard: ") + e.what());
-    }
-    const auto [first, last] = rcap::ShardRange(trajectories, shard);
-
+    std::int64_t first = 0, last = 0;
     rcap::PlanRequest req;
-    req.method = rcap::ParseMethod(method);
-    req.particles = req.method == rcap::Method::kEst ? 1 : particles;
-    req.seed = seed;
-    req.time_budget_s = time_budget;
-    req.max_iterations = max_iterations;
-    req.threads = threads;
     try {
-      if (vm.count("draw-scale")) req.scale = rcap::ParseDrawScale(scale);
-      if (vm.count("design")) req.design = rcap::ParseDesign(design);
-      if (vm.count("validation-scale")) req.validation_scale = rcap::ParseDrawScale(validation_scale);
-    } catch (const std::invalid_argument& e) {
-      throw po::error(std::string("--design/--draw-scale/--validation-scale: ") + e.what());
-    }
-    if (vm.count("validation")) {
-      if (validation < 0 || validation > 100000) throw po::error("--validation must be in [0, 100000]");
-      req.validation_particles = validation;
-    }
-    if (vm.count("rounds")) {
-      if (rounds < 0 || rounds > 255) throw po::error("--rounds must be in [0, 255]");
-      req.validation_rounds = rounds;
-    }
-    if (vm.count("shorten")) {
-      if (shorten < 0 || shorten > 100000) throw po::error("--shorten must be in [0, 100000]");
-      req.shorten_checks = shorten;
-    }
-    if (vm.count("estimate")) {
-      if (estimate < 0 || estimate > 1000000) throw po::error("--estimate must be in [0, 1000000]");
-      req.estimate_particles = estimate;
+      po::notify(vm);
+      if (particles < 1 || particles > 10000) throw po::error("--particles must be in [1, 10000]");
+      if (trajectories < 1 || trajectories > 100000) throw po::error("--trajectories must be in [1, 100000]");
+      rcap::cli::RequireInRange("--time-budget", time_budget, 0, 1e7);
+      if (max_iterations < 0) throw po::error("--max-iterations must be >= 0");
+      rcap::cli::RequireThreads(threads);
+      rcap::cli::CheckOutputPath("--out", out, {{"--config", config}});
+      if (vm.count("benchmark-log")) {
+        rcap::cli::CheckOutputPath("--benchmark-log", benchmark_log, {{"--config", config}, {"--out", out}});
+      }
+      if (time_budget == 0 && max_iterations == 0) throw po::error("set --time-budget, --max-iterations or both");
+      try {
+        shard = rcap::ParseShard(shard_text);
+      } catch (const std::invalid_argument& e) {
+        throw po::error(std::string("--shard: ") + e.what());
+      }
+      std::tie(first, last) = rcap::ShardRange(trajectories, shard);
+
+      req.method = rcap::ParseMethod(method);
+      req.particles = req.method == rcap::Method::kEst ? 1 : particles;
+      req.seed = seed;
+      req.time_budget_s = time_budget;
+      req.max_iterations = max_iterations;
+      req.threads = threads;
+      try {
+        if (vm.count("draw-scale")) req.scale = rcap::ParseDrawScale(scale);
+        if (vm.count("design")) req.design = rcap::ParseDesign(design);
+        if (vm.count("validation-scale")) req.validation_scale = rcap::ParseDrawScale(validation_scale);
+      } catch (const std::invalid_argument& e) {
+        throw po::error(std::string("--design/--draw-scale/--validation-scale: ") + e.what());
+      }
+      if (vm.count("validation")) {
+        if (validation < 0 || validation > 100000) throw po::error("--validation must be in [0, 100000]");
+        req.validation_particles = validation;
+      }
+      if (vm.count("rounds")) {
+        if (rounds < 0 || rounds > 255) throw po::error("--rounds must be in [0, 255]");
+        req.validation_rounds = rounds;
+      }
+      if (vm.count("shorten")) {
+        if (shorten < 0 || shorten > 100000) throw po::error("--shorten must be in [0, 100000]");
+        req.shorten_checks = shorten;
+      }
+      if (vm.count("estimate")) {
+        if (estimate < 0 || estimate > 1000000) throw po::error("--estimate must be in [0, 1000000]");
+        req.estimate_particles = estimate;
+      }
+    } catch (const po::error& e) {
+      throw named(e);
     }
 
     const rcap::Scenario s = rcap::LoadScenario(scenario_name);

@@ -72,8 +72,10 @@ TEST(RcapPlanTest, BadConfigFilesAreRefusedNamingFileAndField) {
       {plan + bad_type, 1, bad_type + ": "},
       {plan + bad_type, 1, "particles"},
       {plan + bad_method, 1, "unknown method 'fastest'"},
-      {plan + out_of_range, 2, "--particles must be in [1, 10000]"},
-      {plan + rounds, 2, "--rounds must be in [0, 255]"},
+      {plan + out_of_range, 2, out_of_range + ": field 'particles': --particles must be in [1, 10000]"},
+      {plan + rounds, 2, rounds + ": field 'rounds': --rounds must be in [0, 255]"},
+      // The same bad value on the command line is the command line's, not the file's.
+      {plan + rounds + " --rounds 300", 2, "--rounds must be in [0, 255]"},
       {plan + not_utf8, 1, not_utf8},
       {kPlan + " --time-budget 0 --max-iterations 20 --config " + self + " --out " + self, 2,
        "is the same file as --config " + self + ": refusing to overwrite an input"},
