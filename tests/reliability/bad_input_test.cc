@@ -18,6 +18,7 @@
 
 #include "planner/base/hash.h"
 #include "planner/io/plan_file.h"
+#include "tests/support/refusal.h"
 #include "tests/support/shell.h"
 
 namespace rcap {
@@ -43,24 +44,12 @@ const std::string& PlansFile() {
   return path;
 }
 
-struct Case {
-  std::string command;  // run inside the test's own directory; OUT names the output there
-  int code;
-  std::string message;
-};
+using Case = testing::RefusalCase;
 
 // Runs every case in its own empty directory and checks code, message and that the directory is still
-// empty afterwards (nothing written, not even OUT.tmp).
+// empty afterwards (nothing written, not even OUT.tmp): tests/support/refusal.h.
 void ExpectRefused(const std::string& test, const std::vector<Case>& cases) {
-  for (std::size_t i = 0; i < cases.size(); ++i) {
-    const std::string dir = Dir(test + "_" + std::to_string(i));
-    const ShellResult r = Shell("cd " + dir + " && " + cases[i].command);
-    EXPECT_EQ(r.code, cases[i].code) << cases[i].command << "\n" << r.output;
-    EXPECT_NE(r.output.find(cases[i].message), std::string::npos)
-        << cases[i].command << "\nexpected: " << cases[i].message << "\ngot: " << r.output;
-    EXPECT_EQ(r.output.find("terminate called"), std::string::npos) << r.output;
-    EXPECT_TRUE(DirEntries(dir).empty()) << cases[i].command << " left files behind";
-  }
+  testing::ExpectRefusals("bad_input_test", test, cases);
 }
 
 const std::string kPlan = RCAP_PLAN_EXE;
