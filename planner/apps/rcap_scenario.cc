@@ -1,4 +1,5 @@
-// rcap-scenario: list the scenarios (the paper's Fig. 5) or validate one scenario file.
+// rcap-scenario: list the scenarios (the paper's Fig. 5), validate one scenario file, or dump its
+// every field (defaults included) as an INI file that reads back to the same scenario.
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -15,16 +16,23 @@ int main(int argc, char** argv) {
   return rcap::cli::Run("rcap-scenario", argc, argv, [&] {
     rcap::InstallMujocoHandlers();
     po::options_description desc(
-        "Usage: rcap-scenario --list | --check SCENARIO\n"
+        "Usage: rcap-scenario --list | --check SCENARIO | --dump SCENARIO\n"
         "SCENARIO is a name under data/scenarios/ (e.g. peg), a directory or an INI file.\nOptions");
     desc.add_options()("help,h", "show this help")("list", "table of every scenario: dimensions and parameters")(
-        "check", po::value<std::string>()->value_name("SCENARIO"), "validate a scenario and describe it");
+        "check", po::value<std::string>()->value_name("SCENARIO"), "validate a scenario and describe it")(
+        "dump", po::value<std::string>()->value_name("SCENARIO"),
+        "validate a scenario and print every field, defaults included, as an INI file (the MJCF path absolute)");
     po::variables_map vm;
     po::store(po::parse_command_line(argc, argv, desc), vm);
     po::notify(vm);
-    if (vm.count("help") || (!vm.count("list") && !vm.count("check"))) {
+    if (vm.count("help") || (!vm.count("list") && !vm.count("check") && !vm.count("dump"))) {
       std::cout << desc << "\n";
       return vm.count("help") ? rcap::cli::kExitOk : rcap::cli::kExitUsage;
+    }
+    if (vm.count("dump")) {
+      const rcap::Scenario s = rcap::LoadScenario(vm["dump"].as<std::string>());
+      std::cout << rcap::ScenarioConfigIni(s.config());
+      return rcap::cli::kExitOk;
     }
     if (vm.count("check")) {
       const rcap::Scenario s = rcap::LoadScenario(vm["check"].as<std::string>());

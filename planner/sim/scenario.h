@@ -254,6 +254,20 @@ class Scenario {
 /// Parses and validates an INI file (fields only; the model is checked by Scenario's constructor).
 ScenarioConfig LoadScenarioConfig(const std::string& ini_path);
 
+/// Checks every field of a config against its bounds, and the fields against each other, as the INI
+/// loader does: throws ScenarioError naming the config's file (ini_path, or "scenario config" for a
+/// config built in code) and the field. The Scenario constructor runs it, so an edited or hand-built
+/// config is checked like a loaded one.
+void ValidateScenarioConfig(const ScenarioConfig& c);
+
+/// The config as INI text, every field written (defaults included, the MJCF path absolute), which
+/// LoadScenarioConfig reads back to the same config. `rcap-scenario --dump` prints it.
+std::string ScenarioConfigIni(const ScenarioConfig& c);
+
+/// Every key of the scenario INI's fixed sections, "section.key", in the field list's order (the
+/// [move.NAME] sections are open-ended: docs/SCENARIOS.md).
+std::vector<std::string> ScenarioKeys();
+
 /// Loads a scenario by name (data/scenarios/NAME/NAME.ini), directory or INI path.
 Scenario LoadScenario(const std::string& name_or_path);
 

@@ -1,9 +1,14 @@
 #include "planner/sim/scenario.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -284,6 +289,179 @@ TEST_F(ScenarioTest, MissingFileAndBadMjcf) {
   }
   cli = RunCheck(ini);
   EXPECT_EQ(cli.code, 1) << cli.output;
+}
+
+// A config edited or built in code is checked like a loaded one: the Scenario constructor validates
+// it, naming the field (and the file it came from, or "scenario config").
+TEST_F(ScenarioTest, ConfigsEditedInCodeAreValidatedByTheScenario) {
+  const ScenarioConfig peg = LoadScenarioConfig(PegIni());
+  struct Edit {
+    const char* name;
+    std::function<void(ScenarioConfig&)> apply;
+    const char* field;
+    const char* problem;
+  };
+  const std::vector<Edit> edits = {
+      {"gamma", [](ScenarioConfig& c) { c.goal.gamma = 1.0; }, "goal.gamma", "must be in [0, 1)"},
+      {"threshold", [](ScenarioConfig& c) { c.goal.threshold_m = 0.0; }, "goal.threshold_m", "must be in [1e-06, 0.1]"},
+      {"stiffness", [](ScenarioConfig& c) { c.controller.stiffness_Nm_per_rad[3] = -1.0; },
+       "controller.stiffness_Nm_per_rad", "must be > 0, got -1"},
+      {"timestep_nan", [](ScenarioConfig& c) { c.timestep_s = std::nan(""); }, "model.timestep_s", "must be finite"},
+      {"pool", [](ScenarioConfig& c) { c.selection.progress_pool = 0; }, "selection.progress_pool", "must be in [1, 1e+06]"},
+      {"box", [](ScenarioConfig& c) { c.sampler.task_box_min_m.x() = 0.01; }, "sampler.task_box_min_m", "min > max"},
+      {"rounds", [](ScenarioConfig& c) { c.validation.particles = 0; }, "validation.rounds",
+       "augmentation rounds need validation.particles > 0"},
+      {"friction", [](ScenarioConfig& c) { c.friction.plan_min = 5.0; }, "friction.plan_min", "min 5 > max 4"},
+      {"no_moves", [](ScenarioConfig& c) { c.sampler.moves.clear(); }, "move", "no move primitives"},
+      {"move_tilt", [](ScenarioConfig& c) { c.sampler.moves[2].tilt_rad = 0.7; }, "move.search.tilt_rad",
+       "must be in [0, 0.5], got 0.7"},
+      {"move_press", [](ScenarioConfig& c) { c.sampler.moves[1].press_force_min_N = 3.0; }, "move.plunge.press_force_N",
+       "min > max"},
+      {"elastic_half", [](ScenarioConfig& c) { c.stiffness_Nm_per_rad = ParameterRange{}; }, "damping.nominal",
+       "needs both [stiffness] and [damping]"},
+      {"part", [](ScenarioConfig& c) { c.part_body.clear(); }, "part.body", "missing (required)"},
+  };
+  for (const Edit& e : edits) {
+    ScenarioConfig c = peg;
+    e.apply(c);
+    try {
+      Scenario s(c);
+      ADD_FAILURE() << e.name << ": constructed without error";
+    } catch (const ScenarioError& err) {
+      const std::string msg = err.what();
+      EXPECT_EQ(msg.rfind(PegIni() + ": field '" + e.field + "': ", 0), 0u) << e.name << ": " << msg;
+      EXPECT_NE(msg.find(e.problem), std::string::npos) << e.name << ": " << msg;
+    }
+  }
+  ScenarioConfig built = peg;  // without a file, the message says where the config came from
+  built.ini_path.clear();
+  built.goal.gamma = -0.5;
+  try {
+    ValidateScenarioConfig(built);
+    ADD_FAILURE() << "a negative gamma passed";
+  } catch (const ScenarioError& err) {
+    EXPECT_EQ(std::string(err.what()).rfind("scenario config: field 'goal.gamma': must be in [0, 1)", 0), 0u) << err.what();
+  }
+  ScenarioConfig fine = peg;  // a valid edit is used as given
+  fine.goal.gamma = 0.75;
+  fine.sampler.moves[0].weight = 2.0;
+  const Scenario s(fine);
+  EXPECT_EQ(s.config().goal.gamma, 0.75);
+  EXPECT_EQ(s.config().sampler.moves[0].weight, 2.0);
+}
+
+// The dump writes every field: read back, it is the same config (the dump of the reread config is
+// the same text), for every shipped scenario and for values edited in code.
+TEST_F(ScenarioTest, TheDumpReadsBackToTheSameConfig) {
+  const fs::path dir = fs::path(testing::TempPath("scenario_test", "dump"));
+  fs::create_directories(dir);
+  auto body = [](const std::string& ini) { return ini.substr(ini.find('\n') + 1); };  // past the header
+  std::vector<ScenarioConfig> configs;
+  for (const std::string& name : ListScenarioNames()) configs.push_back(LoadScenarioConfig(ResolveScenarioPath(name)));
+  ASSERT_EQ(configs.size(), 4u);
+  ScenarioConfig edited = configs[2];  // peg
+  ASSERT_EQ(edited.name, "peg");
+  edited.goal.gamma = 0.8;
+  edited.validity.keep_goal = true;
+  edited.belief.design = Design::kLatinHypercube;
+  edited.shorten.particles = 7;
+  edited.controller.stiffness_Nm_per_rad << 210, 220, 230, 240, 250, 260, 270.5;
+  edited.validation.scale = DrawScale::kUniform;
+  edited.selection.progress_entry_height_m = 0.0123;
+  edited.sampler.moves[1].press_force_min_N = 2.5;
+  edited.sampler.moves[1].press_force_max_N = 7.25;
+  edited.sampler.moves[2].boxes_m = {GoalFrameBox{Eigen::Vector3d(-1e-3, -2e-3, 0.0185), Eigen::Vector3d(1e-3, 2e-3, 0.019)}};
+  edited.sampler.moves[3].duration_min_s = 0.3;
+  edited.sampler.moves[3].duration_max_s = 0.9;
+  edited.friction.eval_max = 1.0 / 3.0;
+  configs.push_back(edited);
+  for (std::size_t i = 0; i < configs.size(); ++i) {
+    const std::string text = ScenarioConfigIni(configs[i]);
+    const std::string path = (dir / ("dump" + std::to_string(i) + ".ini")).string();
+    std::ofstream(path) << text;
+    const ScenarioConfig back = LoadScenarioConfig(path);
+    EXPECT_EQ(body(ScenarioConfigIni(back)), body(text)) << configs[i].name;
+    EXPECT_EQ(back.name, configs[i].name);
+    EXPECT_EQ(back.sampler.moves.size(), configs[i].sampler.moves.size());
+  }
+  const ScenarioConfig back = LoadScenarioConfig((dir / "dump4.ini").string());
+  EXPECT_EQ(back.goal.gamma, 0.8);
+  EXPECT_TRUE(back.validity.keep_goal);
+  EXPECT_EQ(back.belief.design, Design::kLatinHypercube);
+  EXPECT_EQ(back.shorten.particles, 7);
+  EXPECT_EQ(back.controller.stiffness_Nm_per_rad[6], 270.5);
+  EXPECT_EQ(back.validation.scale, DrawScale::kUniform);
+  EXPECT_EQ(back.selection.progress_entry_height_m, 0.0123);
+  EXPECT_EQ(back.sampler.moves[1].press_force_max_N, 7.25);
+  ASSERT_EQ(back.sampler.moves[2].boxes_m.size(), 1u);
+  EXPECT_EQ(back.sampler.moves[2].boxes_m[0].max_m.z(), 0.019);
+  EXPECT_EQ(back.sampler.moves[3].duration_max_s, 0.9);
+  EXPECT_EQ(back.friction.eval_max, 1.0 / 3.0);  // 17 digits where 15 do not read back
+  EXPECT_EQ(back.mjcf_path, configs[2].mjcf_path);
+  // The scenario built from the dump is the shipped one: same model, same nominal parameters.
+  const std::string peg_dump = (dir / "dump2.ini").string();
+  EXPECT_EQ(Scenario(LoadScenarioConfig(peg_dump)).model().nq, LoadScenario("peg").model().nq);
+  EXPECT_NE(ReadFile(peg_dump).find("\n[goal]\nsite = hole_goal\nthreshold_m = 0.002\n"), std::string::npos)
+      << ReadFile(peg_dump);
+}
+
+// The one field list and the INI reference agree: every key is documented in docs/SCENARIOS.md's
+// table, and every key the table names exists. (A cell lists keys in backticks; `task_box_max_m`
+// after `sampler.task_box_min_m` is in the same section, {x,y} expands, `stiffness.*` is every
+// range key.)
+TEST(ScenarioKeysTest, EveryKeyIsDocumentedAndEveryDocumentedKeyExists) {
+  const std::string doc = ReadFile(std::string(RCAP_SOURCE_DIR) + "/docs/SCENARIOS.md");
+  ASSERT_FALSE(doc.empty());
+  const std::vector<std::string> keys = ScenarioKeys();
+  std::set<std::string> documented;
+  std::function<void(const std::string&)> expand = [&](const std::string& k) {
+    const size_t open = k.find('{');
+    if (open == std::string::npos) {
+      documented.insert(k);
+      return;
+    }
+    const size_t close = k.find('}', open);
+    std::istringstream alts(k.substr(open + 1, close - open - 1));
+    for (std::string a; std::getline(alts, a, ',');) expand(k.substr(0, open) + a + k.substr(close + 1));
+  };
+  std::istringstream lines(doc);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("| `", 0) != 0) continue;
+    const std::string cell = line.substr(2, line.find(" |", 2) - 2);
+    std::string section;
+    for (size_t at = cell.find('`'); at != std::string::npos; at = cell.find('`', cell.find('`', at + 1) + 1)) {
+      std::string k = cell.substr(at + 1, cell.find('`', at + 1) - at - 1);
+      if (k.front() == '[') break;  // [move.NAME]
+      if (k.find('.') == std::string::npos) k = section + "." + k;
+      section = k.substr(0, k.find('.'));
+      if (k.substr(k.find('.') + 1) == "*") {
+        for (const char* r : {"nominal", "plan_min", "plan_max", "eval_min", "eval_max"}) documented.insert(section + "." + r);
+      } else {
+        expand(k);
+      }
+    }
+  }
+  for (const std::string& k : keys) EXPECT_TRUE(documented.count(k)) << k << " is not in docs/SCENARIOS.md's table";
+  const std::set<std::string> known(keys.begin(), keys.end());
+  for (const std::string& k : documented) EXPECT_TRUE(known.count(k)) << k << " is documented but not a key";
+  EXPECT_GT(keys.size(), 60u);
+}
+
+// `rcap-scenario --dump` prints the dump; the printed file checks as the same scenario.
+TEST_F(ScenarioTest, TheToolDumpsAFileThatChecks) {
+  const fs::path dir = fs::path(testing::TempPath("scenario_test", "tool_dump"));
+  fs::create_directories(dir);
+  const std::string out = (dir / "peg_dump.ini").string();
+  const testing::ShellResult dump =
+      testing::Shell(std::string(RCAP_SCENARIO_EXE) + " --dump peg > '" + out + "'");
+  ASSERT_EQ(dump.code, 0) << dump.output;
+  const std::string text = ReadFile(out);
+  EXPECT_EQ(text.substr(text.find('\n')), ScenarioConfigIni(LoadScenarioConfig(PegIni())).substr(text.find('\n')));
+  const testing::ShellResult check = RunCheck(out);
+  EXPECT_EQ(check.code, 0) << check.output;
+  const testing::ShellResult bad = testing::Shell(std::string(RCAP_SCENARIO_EXE) + " --dump " + (dir / "missing.ini").string());
+  EXPECT_EQ(bad.code, 1) << bad.output;
+  EXPECT_NE(bad.output.find("cannot open scenario file"), std::string::npos) << bad.output;
 }
 
 TEST_F(ScenarioTest, CheckAcceptsTheShippedScenario) {
