@@ -48,6 +48,7 @@ rcap_test_suite(rcap_sim_tests LIBS rcap_sim EXES rcap-scenario rcap-simulate SO
 rcap_test_suite(rcap_formats_tests LIBS rcap_planner EXES rcap-plan rcap-export rcap-evaluate rcap-merge SOURCES
   planner/apps/rcap_export_test.cc
   planner/apps/rcap_plan_benchmark_log_test.cc
+  planner/apps/rcap_plan_resume_test.cc
   planner/apps/rcap_plan_test.cc
   planner/io/format_version_test.cc
   planner/io/merge_test.cc

@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
     rcap::InstallMujocoHandlers();
     std::string scenario_name, method, out, config, scale, design, validation_scale, shard_text, benchmark_log;
     int particles = 0, trajectories = 0, threads = 0, validation = 0, rounds = 0, estimate = 0, shorten = 0;
+    int stop_after = 0;
+    bool resume = false;
     std::uint64_t seed = 0;
     double time_budget = 0;
     std::int64_t max_iterations = 0;
@@ -54,7 +56,13 @@ int main(int argc, char** argv) {
         "shard", po::value(&shard_text)->default_value("1/1"),
         "plan only shard I of N (1-based) of the K trajectories: a contiguous range, each trajectory with its own "
         "streams, so rcap-merge of all N shard files equals the unsharded run (docs/SCALE.md)")(
-        "out", po::value(&out)->default_value("plans.h5"), "output HDF5 file (written to OUT.tmp, then renamed)")(
+        "out", po::value(&out)->default_value("plans.h5"),
+        "output HDF5 file (written to OUT.tmp one trajectory at a time, renamed when complete)")(
+        "resume", po::bool_switch(&resume),
+        "continue an interrupted run from OUT.tmp: plans only the trajectories it lacks (refused if OUT.tmp was "
+        "made with other settings)")(
+        "stop-after", po::value(&stop_after)->default_value(0),
+        "stop after planning this many trajectories, leaving OUT.tmp (testing)")(
         "benchmark-log", po::value(&benchmark_log),
         "also write the runs as an OMPL benchmark log (the format ompl_benchmark_statistics.py reads; written to "
         "FILE.tmp, then renamed; docs/PERFORMANCE.md)");
@@ -102,6 +110,7 @@ int main(int argc, char** argv) {
       if (trajectories < 1 || trajectories > 100000) throw po::error("--trajectories must be in [1, 100000]");
       rcap::cli::RequireInRange("--time-budget", time_budget, 0, 1e7);
       if (max_iterations < 0) throw po::error("--max-iterations must be >= 0");
+      if (stop_after < 0) throw po::error("--stop-after must be >= 0");
       rcap::cli::RequireThreads(threads);
       rcap::cli::CheckOutputPath("--out", out, {{"--config", config}});
       if (vm.count("benchmark-log")) {
@@ -165,6 +174,7 @@ int main(int argc, char** argv) {
     h.validation_particles = *req.validation_particles;
     h.validation_rounds = *req.validation_rounds;
     h.estimate_particles = *req.estimate_particles;
+    h.shorten_checks = *req.shorten_checks;
     for (int i = 0; i < argc; ++i) h.provenance.command_line += (i ? " " : "") + rcap::SanitizeUtf8(argv[i]);
     h.config_text = config_text;
     h.shard = shard;
@@ -172,18 +182,40 @@ int main(int argc, char** argv) {
     h.provenance.rcap_version = std::string(RCAP_VERSION) + " (" + RCAP_GIT_DESCRIBE + ")";
     h.provenance.mujoco_version = mj_versionString();
 
+    // Each trajectory is written to OUT.tmp as it finishes; --resume reopens it (same run only) and
+    // plans the trajectories it lacks, which gives the same file (each trajectory has its own streams).
+    rcap::PlanWriter writer(out, h, resume);
+    if (!writer.damaged_tmp().empty()) {
+      std::fprintf(stderr, "rcap-plan: warning: %s (interrupted while it was written); starting over, which gives "
+                           "the same plans\n", writer.damaged_tmp().c_str());
+    } else if (writer.replaced_tmp()) {
+      std::fprintf(stderr, "rcap-plan: warning: %s.tmp is left from an unfinished run; starting over (--resume "
+                           "continues it)\n", out.c_str());
+    }
     rcap::cli::ProgressLine progress("rcap-plan");
-    std::vector<rcap::StoredPlan> plans;
     std::vector<rcap::RunMeasures> measures;
+    int solved = 0;
+    // Resumed trajectories: their search's wall time, their memory not measured.
+    for (const rcap::StoredPlan& p : writer.plans()) {
+      solved += p.solved();
+      measures.push_back(rcap::RunMeasures{p.metrics.wall_time_s, 0.0});
+    }
+    const int mine = static_cast<int>(last - first);
+    const int resumed = static_cast<int>(writer.resumed());
+    if (resume) {
+      progress.Print(rcap::cli::Format("%s %s: resumed %d of %d trajectories from %s.tmp (%d solved); planning the "
+                                       "other %d", s.name().c_str(), h.method.c_str(), resumed, mine, out.c_str(),
+                                       solved, mine - resumed), /*force=*/true);
+    }
     const std::string start_date = rcap::BenchmarkDate(std::chrono::system_clock::now());
     const auto t0 = std::chrono::steady_clock::now();
-    int solved = 0;
-    const int mine = static_cast<int>(last - first);
-    for (int k = static_cast<int>(first); k < last; ++k) {
+    for (int k = static_cast<int>(writer.next()); k < last; ++k) {
+      if (stop_after > 0 && k - static_cast<int>(first) - resumed >= stop_after) break;
       const int done = k - static_cast<int>(first);
+      const int planned = done - resumed;  // in this run
       auto report = [&](const rcap::SearchProgress& sp) {
         const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const double per_traj = time_budget > 0 ? time_budget : (done > 0 ? total / done : sp.elapsed_s * 2);
+        const double per_traj = time_budget > 0 ? time_budget : (planned > 0 ? total / planned : sp.elapsed_s * 2);
         progress.Print(rcap::cli::Format(
             "%s %s: trajectory %d/%d, %lld iterations (%.0f/s), %lld nodes, %d particles, round %d, lead %.0f %% in "
             "goal, %d solved, ETA %s",
@@ -194,11 +226,11 @@ int main(int argc, char** argv) {
       };
       const double memory_before_mb = rcap::ResidentMemoryMb();
       const auto trajectory_t0 = std::chrono::steady_clock::now();
-      plans.push_back(rcap::ToStoredPlan(rcap::PlanTrajectory(s, req, k, report)));
+      writer.Append(rcap::ToStoredPlan(rcap::PlanTrajectory(s, req, k, report)));
       measures.push_back(rcap::RunMeasures{
           std::chrono::duration<double>(std::chrono::steady_clock::now() - trajectory_t0).count(),
           std::max(0.0, rcap::ResidentMemoryMb() - memory_before_mb)});
-      const rcap::StoredPlan& p = plans.back();
+      const rcap::StoredPlan& p = writer.plans().back();
       solved += p.solved();
       std::string line = rcap::cli::Format("%s %s: trajectory %d/%d %s in %.1f s (%lld iterations, %lld nodes), %d solved",
                                            s.name().c_str(), h.method.c_str(), done + 1, mine,
@@ -226,17 +258,24 @@ int main(int argc, char** argv) {
       progress.Print(line, /*force=*/true);
     }
     progress.Done();
+    if (writer.next() < last) {
+      std::printf("stopped after %lld of %d trajectories; continue with --resume (%s.tmp)\n",
+                  static_cast<long long>(writer.next() - first), mine, out.c_str());
+      return rcap::cli::kExitOk;
+    }
+    const std::vector<rcap::StoredPlan>& plans = writer.plans();
     // The log's text is made first, so a field it cannot hold fails before any output is written.
     std::string log_text;
     if (vm.count("benchmark-log")) {
       const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       log_text = rcap::FormatBenchmarkLog(rcap::PlanBenchmarkExperiment(h, plans, measures, start_date, total));
     }
-    rcap::WritePlanFile(out, h, plans);
+    writer.Finish();
     if (vm.count("benchmark-log")) rcap::WriteFileAtomically(benchmark_log, log_text);
     if (shard.whole()) {
-      std::printf("%d/%d trajectories solved; wrote %s%s\n", solved, trajectories, out.c_str(),
-                  benchmark_log.empty() ? "" : (" and " + benchmark_log).c_str());
+      std::printf("%d/%d trajectories solved%s; wrote %s%s\n", solved, trajectories,
+                  resumed > 0 ? rcap::cli::Format(" (%d resumed from %s.tmp)", resumed, out.c_str()).c_str() : "",
+                  out.c_str(), benchmark_log.empty() ? "" : (" and " + benchmark_log).c_str());
     } else {
       std::printf("%d/%d trajectories solved (shard %s: trajectories %lld to %lld of %d); wrote %s\n", solved, mine,
                   shard.Name().c_str(), static_cast<long long>(first), static_cast<long long>(last - 1), trajectories,

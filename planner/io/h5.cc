@@ -236,6 +236,14 @@ void Node::SetAttr(const std::string& name, std::int64_t value) const {
 
 bool Node::HasAttr(const std::string& name) const { return H5Aexists(id(), name.c_str()) > 0; }
 
+void Node::RemoveAttr(const std::string& name) const {
+  if (H5Adelete(id(), name.c_str()) < 0) Fail("cannot remove attribute '" + name + "'");
+}
+
+void Node::Remove(const std::string& name) const {
+  if (H5Ldelete(id(), name.c_str(), H5P_DEFAULT) < 0) Fail("cannot remove '" + name + "'");
+}
+
 std::string Node::StringAttr(const std::string& name) const {
   if (!HasAttr(name)) Fail("missing attribute '" + name + "'");
   Handle attr(H5Aopen(id(), name.c_str(), H5P_DEFAULT), H5Aclose);

@@ -48,6 +48,8 @@ class Node {
   Node CreateGroup(const std::string& name) const;
   Node OpenGroup(const std::string& name) const;
   bool Has(const std::string& name) const;
+  /// Unlinks a child (group or dataset) of this node.
+  void Remove(const std::string& name) const;
   std::vector<std::string> Children() const;
 
   /// Datasets of shape {rows} or {rows, cols}; chunked + deflate when larger than 1024 elements.
@@ -74,6 +76,7 @@ class Node {
   void SetAttr(const std::string& name, double value) const;
   void SetAttr(const std::string& name, std::int64_t value) const;
   bool HasAttr(const std::string& name) const;
+  void RemoveAttr(const std::string& name) const;
   std::string StringAttr(const std::string& name) const;
   double DoubleAttr(const std::string& name) const;
   std::int64_t IntAttr(const std::string& name) const;

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <filesystem>
 #include <map>
 #include <stdexcept>
 
+#include "planner/base/atomic_file.h"
 #include "planner/io/h5.h"
 #include "planner/io/outcome_file.h"
 #include "planner/io/plan_file.h"
@@ -41,25 +41,7 @@ void AddProvenance(const Provenance& p, Fields* f) {
                        {"mujoco_version", p.mujoco_version}});
 }
 
-Fields RunFields(const PlanFileHeader& h) {
-  Fields f;
-  AddProvenance(h.provenance, &f);
-  f.insert(f.end(), {{"method", h.method},
-                     {"particles", std::to_string(h.particles)},
-                     {"seed", std::to_string(h.seed)},
-                     {"time_budget_s", Exact(h.time_budget_s)},
-                     {"max_iterations", std::to_string(h.max_iterations)},
-                     {"draw_scale", h.draw_scale},
-                     {"design", h.design},
-                     {"validation_particles", std::to_string(h.validation_particles)},
-                     {"validation_scale", h.validation_scale},
-                     {"validation_rounds", std::to_string(h.validation_rounds)},
-                     {"estimate_particles", std::to_string(h.estimate_particles)},
-                     {"config", h.config_text},
-                     {"trajectories_total", std::to_string(h.trajectories_total)},
-                     {"shard_count", std::to_string(h.shard.count)}});
-  return f;
-}
+Fields RunFields(const PlanFileHeader& h) { return PlanRunFields(h); }
 
 Fields RunFields(const OutcomeFileHeader& h) {
   Fields f;
@@ -170,8 +152,7 @@ MergeSummary MergeShardFiles(const std::vector<std::string>& inputs, const std::
     for (std::size_t i : order) writer.Append(ReadOutcomeFile(inputs[i]).rows);
     writer.Finish();
   } catch (...) {  // a shard that cannot be read after all: leave nothing behind
-    std::error_code ignored;
-    std::filesystem::remove(out + ".tmp", ignored);
+    AtomicOutput(out).Discard();
     throw;
   }
   summary.kind = "outcomes";

@@ -174,15 +174,15 @@ const EvalInterval& OutcomeFileHeader::Interval(const std::string& parameter, co
 }
 
 OutcomeWriter::OutcomeWriter(const std::string& path, const OutcomeFileHeader& h, bool resume)
-    : path_(path), tmp_(path + ".tmp"), total_(h.total) {
-  if (resume && std::filesystem::exists(tmp_)) {
+    : output_(path), total_(h.total) {
+  if (resume && output_.TmpExists()) {
     // A .tmp that HDF5 cannot open was cut off while being created or flushed (a kill at that moment):
     // it is started over, which gives the same outcomes (draws are keyed by execution index).
     try {
-      file_ = std::make_unique<h5::Node>(h5::OpenFile(tmp_, /*writable=*/true));
+      file_ = std::make_unique<h5::Node>(h5::OpenFile(output_.tmp(), /*writable=*/true));
     } catch (const std::runtime_error& e) {
       damaged_ = e.what();
-      std::filesystem::remove(tmp_);
+      output_.Discard();
     }
   }
   if (file_) {
@@ -218,8 +218,7 @@ OutcomeWriter::OutcomeWriter(const std::string& path, const OutcomeFileHeader& h
     ForEachColumn([&](const auto& c) { outcomes_->Truncate(c.name, completed_); });
     return;
   }
-  if (std::filesystem::path(path).has_parent_path()) std::filesystem::create_directories(std::filesystem::path(path).parent_path());
-  file_ = std::make_unique<h5::Node>(h5::CreateFile(tmp_));
+  file_ = std::make_unique<h5::Node>(h5::CreateFile(output_.tmp()));
   WriteHeader(*file_, h);
   file_->SetAttr("completed", std::int64_t{0});
   outcomes_ = std::make_unique<h5::Node>(file_->CreateGroup("outcomes"));
@@ -242,8 +241,8 @@ void OutcomeWriter::Abandon(const std::runtime_error& e) {
   // damaged file behind on a full disk.
   outcomes_.reset();
   file_.reset();
-  std::remove(tmp_.c_str());
-  throw std::runtime_error(std::string(e.what()) + "; " + tmp_ +
+  output_.Discard();
+  throw std::runtime_error(std::string(e.what()) + "; " + output_.tmp() +
                            " cannot be continued and was removed: free space and run again");
 }
 
@@ -271,7 +270,7 @@ void OutcomeWriter::Finish() {
     Abandon(e);
   }
   file_.reset();
-  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) throw std::runtime_error(path_ + ": cannot rename " + tmp_);
+  output_.Commit();
 }
 
 OutcomeTable ReadOutcomeFile(const std::string& path) {

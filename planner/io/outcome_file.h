@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "planner/base/atomic_file.h"
 #include "planner/base/model_params.h"
 #include "planner/base/shard.h"
 #include "planner/base/verdict.h"
@@ -100,8 +101,7 @@ class OutcomeWriter {
   void AppendUnchecked(const std::vector<ExecutionOutcome>& block);
   [[noreturn]] void Abandon(const std::runtime_error& e);
 
-  std::string path_;
-  std::string tmp_;
+  AtomicOutput output_;
   std::int64_t total_;
   std::int64_t completed_ = 0;
   std::string damaged_;

@@ -2,8 +2,12 @@
 // rcap's plans file (HDF5): what rcap-plan writes and the evaluator reads. Layout in docs/FORMATS.md.
 
 #include <cstdint>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "planner/base/atomic_file.h"
 
 #include "planner/base/model_params.h"
 #include "planner/base/reference.h"
@@ -12,6 +16,9 @@
 #include "planner/io/provenance.h"
 
 namespace rcap {
+namespace h5 {
+class Node;
+}
 
 inline constexpr const char* kPlansFormat = "rcap-plans";
 /// Version 2 added the particle design and validation settings, each trajectory's validation
@@ -34,6 +41,9 @@ struct PlanFileHeader {
   std::string validation_scale;          ///< "" before version 2
   std::int64_t validation_rounds = 0;
   std::int64_t estimate_particles = 0;
+  /// Shortening candidates tried on each solved plan, as resolved (-1: not recorded, files written
+  /// before the attribute existed).
+  std::int64_t shorten_checks = -1;
   std::string config_text;  ///< rcap-plan's config file text, if any
   /// Which share of the run this file holds (docs/SCALE.md): shard I/N plans the trajectories
   /// ShardRange(trajectories_total, shard); 1/1 for an unsharded (or merged) file. Files without
@@ -60,7 +70,63 @@ struct StoredPlan {
   bool solved() const { return status == PlannerStatus::kExactSolution; }
 };
 
-/// Writes the file atomically (PATH.tmp, then rename).
+/// The settings that identify a run, as (root attribute, value) pairs: provenance (scenario, its INI,
+/// the model fingerprint, versions), the request (method, particles, seed, budgets, design, scales,
+/// validation, estimate, shortening, the config text) and the run's size and split (K, shard count).
+/// Two files with the same fields hold trajectories of one run (rcap-merge); a resumed run must also
+/// have the same shard_index (PlanWriter). The command line is not among them.
+std::vector<std::pair<std::string, std::string>> PlanRunFields(const PlanFileHeader& h);
+
+/// Writes a plans file one trajectory at a time to PATH.tmp, so that a killed run keeps the trajectories
+/// it finished, and renames it to PATH when every trajectory of the file's shard is in it. In PATH.tmp,
+/// the root attribute `completed` counts the trajectories written (flushed before it is raised); Finish
+/// writes /summary and `trajectories`, removes `completed` and renames: a finished file is the same as
+/// one written at once.
+class PlanWriter {
+ public:
+  /// Creates PATH.tmp with the header. With `resume`, reopens an existing PATH.tmp instead after
+  /// checking that it belongs to the same run (every PlanRunFields entry and shard_index; else throws
+  /// "PATH.tmp: cannot resume: 'FIELD' differs ..."), reads the trajectories it completed and removes
+  /// one that was being written when the run stopped. A PATH.tmp that HDF5 cannot open (a kill while it
+  /// was created or flushed) is removed and started over (damaged_tmp() says why); without `resume`
+  /// an existing PATH.tmp is replaced (replaced_tmp()).
+  PlanWriter(const std::string& path, const PlanFileHeader& header, bool resume);
+  ~PlanWriter();
+  PlanWriter(const PlanWriter&) = delete;
+  PlanWriter& operator=(const PlanWriter&) = delete;
+
+  /// The trajectories in the file so far (those resumed first), in index order.
+  const std::vector<StoredPlan>& plans() const { return plans_; }
+  /// How many trajectories came from a resumed PATH.tmp.
+  std::int64_t resumed() const { return resumed_; }
+  /// The trajectory index to plan next (end() when every one is written).
+  std::int64_t next() const { return begin_ + static_cast<std::int64_t>(plans_.size()); }
+  std::int64_t begin() const { return begin_; }
+  std::int64_t end() const { return end_; }
+  const std::string& damaged_tmp() const { return damaged_; }
+  bool replaced_tmp() const { return replaced_; }
+
+  /// Writes trajectory next() and flushes it to disk. A failed write (a full disk) removes PATH.tmp,
+  /// which HDF5 could not reopen, and throws saying so.
+  void Append(const StoredPlan& plan);
+  /// Writes the summary, closes and renames PATH.tmp to PATH; requires every trajectory.
+  void Finish();
+
+ private:
+  [[noreturn]] void Abandon(const std::runtime_error& e);
+  void OpenForResume(const PlanFileHeader& h);
+
+  AtomicOutput output_;
+  std::int64_t begin_ = 0;
+  std::int64_t end_ = 0;
+  std::int64_t resumed_ = 0;
+  std::string damaged_;
+  bool replaced_ = false;
+  std::vector<StoredPlan> plans_;
+  std::unique_ptr<h5::Node> file_;
+};
+
+/// Writes a whole file atomically (a PlanWriter: PATH.tmp, then rename).
 void WritePlanFile(const std::string& path, const PlanFileHeader& header, const std::vector<StoredPlan>& plans);
 
 struct PlanFile {

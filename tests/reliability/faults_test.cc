@@ -118,21 +118,23 @@ TEST(FaultsTest, AKilledEvaluationLeavesNothingAtOutAndResumesToTheSameFile) {
   }
 }
 
-// rcap-plan killed mid-search leaves the previous file at --out untouched and no .tmp.
+// rcap-plan killed mid-search leaves the previous file at --out untouched; what it leaves is its
+// OUT.tmp (the trajectories it finished, for --resume: RcapPlanResumeTest), nothing else.
 TEST(FaultsTest, AKilledPlanningRunKeepsThePreviousFile) {
   const std::string dir = Dir("plan_signals");
   const std::string out = dir + "/plans.h5";
   ASSERT_EQ(Shell(kPlan + " --out " + out).code, 0);
   const std::string before = FileHash(out);
   for (const std::string signal : {"KILL", "TERM", "INT"}) {
-    // A search of a few minutes, killed after one second (if a signal failed to stop it, it would end
-    // by itself, exit 0, and fail the test).
+    fs::remove(out + ".tmp");
+    // A search of a few minutes, killed once its .tmp exists (if a signal failed to stop it, it would
+    // end by itself, exit 0, and fail the test).
     const ShellResult r = Shell(KillWhen("exec " + std::string(RCAP_PLAN_EXE) +
                                          " --method mbest --particles 10 --time-budget 0 --max-iterations 3000 --out " +
-                                         out, "sleep 1", signal));
+                                         out, "[ -e " + out + ".tmp ]", signal));
     EXPECT_EQ(r.output.find("exit=0"), std::string::npos) << signal << "\n" << r.output;
     EXPECT_EQ(FileHash(out), before) << signal;
-    EXPECT_EQ(DirEntries(dir), std::set<std::string>{"plans.h5"}) << signal;
+    EXPECT_EQ(DirEntries(dir), (std::set<std::string>{"plans.h5", "plans.h5.tmp"})) << signal;
   }
 }
 

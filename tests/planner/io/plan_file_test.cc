@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "planner/base/hash.h"
 #include "planner/io/h5.h"
 #include "planner/sim/model_source.h"
 #include "tests/planner/io/sample_provenance.h"
@@ -187,6 +188,7 @@ TEST(PlanFileTest, RoundTripsEveryHeaderFieldMetricAndParticle) {
   h.validation_scale = "uniform";
   h.validation_rounds = 5;
   h.estimate_particles = 123;
+  h.shorten_checks = 9;
   h.config_text = "[planner]\nmax_iterations = 3456\n";
   h.shard = Shard{2, 3};
   h.trajectories_total = 6;
@@ -219,6 +221,7 @@ TEST(PlanFileTest, RoundTripsEveryHeaderFieldMetricAndParticle) {
   EXPECT_EQ(g.validation_scale, h.validation_scale);
   EXPECT_EQ(g.validation_rounds, h.validation_rounds);
   EXPECT_EQ(g.estimate_particles, h.estimate_particles);
+  EXPECT_EQ(g.shorten_checks, 9);
   EXPECT_EQ(g.config_text, h.config_text);
   EXPECT_EQ(g.shard, h.shard);
   EXPECT_EQ(g.trajectories_total, h.trajectories_total);
@@ -248,6 +251,161 @@ TEST(PlanFileTest, RoundTripsEveryHeaderFieldMetricAndParticle) {
       EXPECT_EQ(b.particles[k].damping_Nms_per_rad, a.particles[k].damping_Nms_per_rad) << "particle " << k;
     }
     EXPECT_EQ(b.final_goal_distance_m, a.final_goal_distance_m);
+  }
+}
+
+// A header for the PlanWriter tests: shard 2/3 of 9 trajectories (indices 3 to 5).
+PlanFileHeader WriterHeader() {
+  PlanFileHeader h;
+  h.provenance = SampleProvenance();
+  h.method = "mbest";
+  h.particles = 4;
+  h.seed = 11;
+  h.time_budget_s = 0;
+  h.max_iterations = 500;
+  h.draw_scale = "log-uniform";
+  h.design = "lhs";
+  h.validation_particles = 40;
+  h.validation_scale = "uniform";
+  h.validation_rounds = 2;
+  h.estimate_particles = 100;
+  h.shorten_checks = 3;
+  h.config_text = "particles = 4\n";
+  h.shard = Shard{2, 3};
+  h.trajectories_total = 9;
+  return h;
+}
+
+// A run stopped after one trajectory, with the next one half written: the .tmp is no plans file yet,
+// --resume gets the finished trajectory back, drops the half-written one, and the finished file equals
+// one written at once (every dataset and attribute, reports/h5_compare.py).
+TEST(PlanWriterTest, AStoppedFileResumesToTheFileWrittenAtOnce) {
+  const PlanFileHeader h = WriterHeader();
+  const std::vector<StoredPlan> plans = {SamplePlan(3, 3, 5), SamplePlan(4, 2, 4), SamplePlan(5, 1, 3)};
+  const std::string whole = Temp("writer_whole.h5"), path = Temp("writer_resumed.h5");
+  WritePlanFile(whole, h, plans);
+  {
+    PlanWriter w(path, h, /*resume=*/false);
+    EXPECT_EQ(w.begin(), 3);
+    EXPECT_EQ(w.end(), 6);
+    EXPECT_THROW(w.Append(plans[1]), std::logic_error);  // not the next trajectory
+    w.Append(plans[0]);
+    EXPECT_THROW(w.Finish(), std::logic_error);
+  }  // stopped: PATH.tmp stays
+  EXPECT_FALSE(fs::exists(path));
+  ASSERT_TRUE(fs::exists(path + ".tmp"));
+  try {
+    ReadPlanFile(path + ".tmp");
+    ADD_FAILURE() << "an unfinished file was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ".tmp: /: an unfinished plans file"), std::string::npos) << e.what();
+  }
+  {  // a kill while trajectory 4 was written: its group is there, the count is not raised
+    const h5::Node f = h5::OpenFile(path + ".tmp", /*writable=*/true);
+    const h5::Node g = f.OpenGroup("trajectories").CreateGroup("000004");
+    g.Write("junk", std::vector<double>{1, 2, 3}, {3});
+  }
+  PlanWriter w(path, h, /*resume=*/true);
+  EXPECT_EQ(w.resumed(), 1);
+  EXPECT_EQ(w.next(), 4);
+  ASSERT_EQ(w.plans().size(), 1u);
+  EXPECT_EQ(w.plans()[0].reference.points.size(), plans[0].reference.points.size());
+  EXPECT_EQ(w.plans()[0].particles.size(), plans[0].particles.size());
+  w.Append(plans[1]);
+  w.Append(plans[2]);
+  w.Finish();
+  EXPECT_FALSE(fs::exists(path + ".tmp"));
+  const ShellResult r = Shell("/usr/bin/python3 " + std::string(RCAP_SOURCE_DIR) + "/reports/h5_compare.py " + whole +
+                              " " + path);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(ReadPlanFile(path).plans.size(), 3u);
+  // Negative control: the comparison sees a trajectory planned differently.
+  std::vector<StoredPlan> other = plans;
+  other[1].reference.points[2].q(3) += 1e-12;
+  const std::string changed = Temp("writer_changed.h5");
+  WritePlanFile(changed, h, other);
+  EXPECT_EQ(Shell("/usr/bin/python3 " + std::string(RCAP_SOURCE_DIR) + "/reports/h5_compare.py " + whole + " " +
+                  changed).code, 1);
+}
+
+// Resuming a .tmp made by another run is refused for every setting that changes results, naming the
+// .tmp and the attribute; the .tmp is left as it was.
+TEST(PlanWriterTest, ResumeRefusesATmpOfAnotherRunNamingTheAttribute) {
+  const PlanFileHeader h = WriterHeader();
+  const std::string path = Temp("writer_other_run.h5");
+  {
+    PlanWriter w(path, h, /*resume=*/false);
+    w.Append(SamplePlan(3, 3, 5));
+  }
+  using Edit = void (*)(PlanFileHeader&);
+  const std::vector<std::pair<std::string, Edit>> cases = {
+      {"scenario", [](PlanFileHeader& x) { x.provenance.scenario = "gear"; }},
+      {"scenario_ini", [](PlanFileHeader& x) { x.provenance.scenario_ini += "# edited\n"; }},
+      {"model_fingerprint_fnv1a64", [](PlanFileHeader& x) { x.provenance.model.fingerprint = "fedcba9876543210"; }},
+      {"rcap_version", [](PlanFileHeader& x) { x.provenance.rcap_version = "0.2.0 (other)"; }},
+      {"mujoco_version", [](PlanFileHeader& x) { x.provenance.mujoco_version = "2.3.0"; }},
+      {"method", [](PlanFileHeader& x) { x.method = "best"; }},
+      {"particles", [](PlanFileHeader& x) { x.particles = 5; }},
+      {"seed", [](PlanFileHeader& x) { x.seed = 12; }},
+      {"time_budget_s", [](PlanFileHeader& x) { x.time_budget_s = 1e-9; }},
+      {"max_iterations", [](PlanFileHeader& x) { x.max_iterations = 501; }},
+      {"draw_scale", [](PlanFileHeader& x) { x.draw_scale = "uniform"; }},
+      {"design", [](PlanFileHeader& x) { x.design = "random"; }},
+      {"validation_particles", [](PlanFileHeader& x) { x.validation_particles = 41; }},
+      {"validation_scale", [](PlanFileHeader& x) { x.validation_scale = "log-uniform"; }},
+      {"validation_rounds", [](PlanFileHeader& x) { x.validation_rounds = 3; }},
+      {"estimate_particles", [](PlanFileHeader& x) { x.estimate_particles = 99; }},
+      {"shorten_checks", [](PlanFileHeader& x) { x.shorten_checks = 0; }},
+      {"config", [](PlanFileHeader& x) { x.config_text = "particles = 5\n"; }},
+      {"trajectories_total", [](PlanFileHeader& x) { x.trajectories_total = 10; }},
+      {"shard_count", [](PlanFileHeader& x) { x.shard = Shard{2, 4}; }},
+      {"shard_index", [](PlanFileHeader& x) { x.shard = Shard{3, 3}; }},
+  };
+  const std::string before = FileHash(path + ".tmp");
+  for (const auto& [attribute, edit] : cases) {
+    PlanFileHeader other = h;
+    edit(other);
+    try {
+      PlanWriter w(path, other, /*resume=*/true);
+      ADD_FAILURE() << attribute << ": resumed";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(path + ".tmp: /: cannot resume: '" + attribute + "' differs"),
+                std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(path));
+    EXPECT_EQ(FileHash(path + ".tmp"), before) << attribute;
+  }
+  // The command line is no setting: a resumed run is typed with --resume.
+  PlanFileHeader typed = h;
+  typed.provenance.command_line += " --resume";
+  EXPECT_EQ(PlanWriter(path, typed, /*resume=*/true).resumed(), 1);
+}
+
+// A .tmp HDF5 cannot open is started over with --resume (damaged_tmp() says why); one that opens but
+// is no unfinished plans file (a finished plans file, an outcomes file) is refused naming it.
+TEST(PlanWriterTest, ADamagedTmpIsStartedOverAForeignOneRefused) {
+  const PlanFileHeader h = WriterHeader();
+  const std::string path = Temp("writer_damaged.h5");
+  std::ofstream(path + ".tmp") << "not an HDF5 file";
+  {
+    PlanWriter w(path, h, /*resume=*/true);
+    EXPECT_NE(w.damaged_tmp().find(path + ".tmp: not an HDF5 file"), std::string::npos) << w.damaged_tmp();
+    EXPECT_EQ(w.resumed(), 0);
+    EXPECT_EQ(w.next(), 3);
+  }
+  WritePlanFile(path + ".tmp", h, {SamplePlan(3, 3, 5), SamplePlan(4, 2, 4), SamplePlan(5, 1, 3)});
+  ASSERT_TRUE(fs::exists(path + ".tmp"));
+  try {
+    PlanWriter w(path, h, /*resume=*/true);
+    ADD_FAILURE() << "a finished file was resumed";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ".tmp: /: cannot resume: not the .tmp of an unfinished run"),
+              std::string::npos) << e.what();
+  }
+  {  // without --resume, an existing .tmp is replaced
+    PlanWriter w(path, h, /*resume=*/false);
+    EXPECT_TRUE(w.replaced_tmp());
+    EXPECT_EQ(w.resumed(), 0);
   }
 }
 
