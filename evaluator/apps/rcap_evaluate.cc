@@ -16,7 +16,7 @@ namespace po = boost::program_options;
 int main(int argc, char** argv) {
   return rcap::cli::Run("rcap-evaluate", argc, argv, [&] {
     rcap::InstallMujocoHandlers();
-    std::string plans_path, scenario_name, vary, out, conditions_path, shard_text;
+    std::string plans_path, scenario_name, vary, out, conditions_path, shard_text, execution;
     std::int64_t executions = 0, block = 0, stop_after = 0;
     std::uint64_t seed = 0;
     int threads = 0;
@@ -33,6 +33,9 @@ int main(int argc, char** argv) {
         "fixed to the condition's (e.g. data/conditions/peg_materials.csv; --vary then defaults to none)")(
         "seed", po::value(&seed)->default_value(1), "seed of the draw stream (same seed: same worlds for every plan)")(
         "settle-time", po::value(&settle), "hold after the plan before success is judged, s (default: goal.settle_time_s)")(
+        "execution", po::value(&execution),
+        "open-loop (every execution runs the whole plan) | goal-held (an execution holds once its part is in the "
+        "goal: docs/PLANNING.md); default: the scenario's goal.hold")(
         "include-unsolved", po::bool_switch(&include_unsolved), "also replay plans that did not reach the goal")(
         "allow-model-mismatch", po::bool_switch(&allow_model_mismatch),
         "replay plans made on a different model (their file's model fingerprint differs from the scenario's); "
@@ -51,6 +54,9 @@ int main(int argc, char** argv) {
     if (block < 1 || block > 10000000) throw po::error("--block must be in [1, 1e7]");
     if (stop_after < 0) throw po::error("--stop-after must be >= 0");
     if (vm.count("settle-time")) rcap::cli::RequireInRange("--settle-time", settle, 0, 3600);
+    if (vm.count("execution") && execution != "open-loop" && execution != "goal-held") {
+      throw po::error("--execution must be open-loop or goal-held, got '" + execution + "'");
+    }
     rcap::cli::RequireThreads(threads);
     rcap::cli::CheckOutputPath("--out", out, {{"--plans", plans_path}, {"--conditions", conditions_path}});
     rcap::Shard shard;
@@ -63,7 +69,12 @@ int main(int argc, char** argv) {
     const rcap::PlanFile file = rcap::ReadPlanFile(plans_path);
     const rcap::Provenance& made = file.header.provenance;
     const bool explicit_scenario = vm.count("scenario") > 0;
-    const rcap::Scenario s = rcap::LoadScenario(explicit_scenario ? scenario_name : made.scenario);
+    const rcap::Scenario s = [&] {
+      rcap::ScenarioConfig c = rcap::LoadScenarioConfig(
+          rcap::ResolveScenarioPath(explicit_scenario ? scenario_name : made.scenario));
+      if (vm.count("execution")) c.goal.hold = execution == "goal-held";  // the INI text stays the scenario's
+      return rcap::Scenario(std::move(c));
+    }();
     if (!explicit_scenario && s.config().ini_text != made.scenario_ini) {
       throw std::runtime_error(plans_path + ": the plans were made with a different version of scenario '" +
                                made.scenario + "' (its INI text differs); pass --scenario to evaluate anyway");
@@ -124,6 +135,7 @@ int main(int argc, char** argv) {
       h.executions_per_condition = executions;
     }
     h.settle_time_s = config.settle_time_s;
+    h.execution = s.config().goal.hold ? "goal-held" : "open-loop";
     const auto [first, last] = rcap::ShardRange(evaluator.total(), shard);
     h.shard = shard;
     h.first_execution = first;

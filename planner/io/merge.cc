@@ -60,6 +60,7 @@ Fields RunFields(const OutcomeFileHeader& h) {
                      {"conditions", h.conditions},
                      {"executions_per_condition", std::to_string(h.executions_per_condition)},
                      {"settle_time_s", Exact(h.settle_time_s)},
+                     {"execution", h.execution},
                      {"parameters", intervals},
                      {"executions_total", std::to_string(h.executions_total)},
                      {"shard_count", std::to_string(h.shard.count)}});

@@ -87,6 +87,7 @@ void WriteHeader(const h5::Node& f, const OutcomeFileHeader& h) {
   f.SetAttr("conditions", h.conditions);
   f.SetAttr("executions_per_condition", h.executions_per_condition);
   f.SetAttr("settle_time_s", h.settle_time_s);
+  f.SetAttr("execution", h.execution);
   f.SetAttr("total", h.total);
   f.SetAttr("shard_index", h.shard.index);
   f.SetAttr("shard_count", h.shard.count);
@@ -132,6 +133,12 @@ OutcomeFileHeader ReadHeader(const h5::Node& f) {
   h.conditions = f.StringAttr("conditions");
   h.executions_per_condition = f.IntAttr("executions_per_condition");
   h.settle_time_s = f.DoubleAttr("settle_time_s");
+  if (f.HasAttr("execution")) {  // optional: files before goal-held execution are open loop
+    h.execution = f.StringAttr("execution");
+    if (h.execution != "open-loop" && h.execution != "goal-held") {
+      f.Fail("attribute 'execution' must be 'open-loop' or 'goal-held', got '" + h.execution + "'");
+    }
+  }
   h.total = f.IntAttr("total");
   h.executions_total = h.total;
   if (f.HasAttr("shard_count")) {  // optional: files without them are whole runs
@@ -198,6 +205,7 @@ OutcomeWriter::OutcomeWriter(const std::string& path, const OutcomeFileHeader& h
     same(old.executions_per_plan == h.executions_per_plan, "executions_per_plan");
     same(old.conditions == h.conditions, "conditions");
     same(old.settle_time_s == h.settle_time_s, "settle_time_s");
+    same(old.execution == h.execution, "execution");
     same(old.total == h.total, "total");
     same(old.shard == h.shard, "shard_index");
     same(old.first_execution == h.first_execution, "first_execution");

@@ -66,6 +66,9 @@ struct OutcomeFileHeader {
   std::string conditions;                ///< CSV text of the named conditions (FormatConditions), or ""
   std::int64_t executions_per_condition = 0;  ///< per plan and condition, 0 without conditions
   double settle_time_s = 0.0;
+  /// How the plans were executed: "open-loop" (to the end) or "goal-held" (each execution holds once
+  /// its part is in the goal; scenario key goal.hold). Files without the attribute: "open-loop".
+  std::string execution = "open-loop";
   std::int64_t total = 0;  ///< executions (rows) in the finished file
   /// Which share of the run this file holds (docs/SCALE.md): shard I/N replays the executions
   /// [first_execution, first_execution + total) of executions_total = ShardRange(executions_total,

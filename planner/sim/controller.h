@@ -25,6 +25,10 @@ struct ImpedanceState {
   Matrix7 damping_Nms_per_rad = Matrix7::Zero();
   /// Steps until D is redesigned; 0 redesigns at the next step.
   int steps_until_design = 0;
+  /// Goal-held execution (goal.hold): set once the part reached the goal; from then on the
+  /// controller holds `hold_q_rad`, the reference position commanded at that step, at rest.
+  bool holding = false;
+  Vector7 hold_q_rad = Vector7::Zero();
 };
 
 /// Immutable controller description; per-particle state lives in ImpedanceState.

@@ -70,7 +70,9 @@ bool BitwiseEqual(const SimState& a, const SimState& b) {
          std::memcmp(a.mj.data(), b.mj.data(), sizeof(double) * a.mj.size()) == 0 &&
          std::memcmp(a.controller.damping_Nms_per_rad.data(), b.controller.damping_Nms_per_rad.data(),
                      sizeof(double) * kArmDof * kArmDof) == 0 &&
-         a.controller.steps_until_design == b.controller.steps_until_design;
+         a.controller.steps_until_design == b.controller.steps_until_design &&
+         a.controller.holding == b.controller.holding &&
+         std::memcmp(a.controller.hold_q_rad.data(), b.controller.hold_q_rad.data(), sizeof(double) * kArmDof) == 0;
 }
 
 SimState InitialState(const Scenario& scenario) {
@@ -105,11 +107,14 @@ PropagationResult ParticleSimulator::Simulate(const Particle& particle, const Re
 
   const ImpedanceController& controller = scenario_.controller();
   const double threshold = scenario_.config().goal.threshold_m;
+  const bool hold = scenario_.config().goal.hold;
+  ReferencePoint held;  // the setpoint of a holding particle: hold_q_rad at rest
+  held.q = ctrl.hold_q_rad;
   PropagationResult r;
   for (const ReferencePoint& point : ref.points) {
     const double t = d->time;
     mj_step1(&m, d);
-    const double ratio = controller.Apply(m, d, point, &ctrl);
+    const double ratio = controller.Apply(m, d, ctrl.holding ? held : point, &ctrl);
     if (!(ratio <= r.peak_torque_ratio)) r.peak_torque_ratio = std::isnan(ratio) ? INFINITY : ratio;
     mj_step2(&m, d);
     ++r.steps;
@@ -124,7 +129,16 @@ PropagationResult ParticleSimulator::Simulate(const Particle& particle, const Re
       mj_contactForce(&m, d, i, f);
       r.peak_contact_force_N = std::max(r.peak_contact_force_N, f[0]);
     }
-    if (std::isnan(r.first_goal_time_s) && scenario_.GoalDistance(*d) < threshold) r.first_goal_time_s = t;
+    if (std::isnan(r.first_goal_time_s) || (hold && !ctrl.holding)) {
+      if (scenario_.GoalDistance(*d) < threshold) {
+        if (std::isnan(r.first_goal_time_s)) r.first_goal_time_s = t;
+        if (hold && !ctrl.holding) {  // the goal was sensed at the start of this step: hold from the next
+          ctrl.holding = true;
+          ctrl.hold_q_rad = point.q;
+          held.q = point.q;
+        }
+      }
+    }
     r.instability = CheckWarnings(*d);
     if (!std::isfinite(r.peak_torque_ratio)) r.instability |= kNonFinite;
     if (r.instability != kStable) break;

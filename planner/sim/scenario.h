@@ -43,6 +43,10 @@ struct GoalConfig {
   double lateral_tolerance_m = 0.002;  ///< lateral slack of the tip around the goal axis
   double gamma = 0.9;                  ///< a belief is in the goal when > gamma of its particles are
   double settle_time_s = 0.5;          ///< hold time after a plan before success is judged (replays)
+  /// Goal-held execution: once a particle's part is in the goal (dist < d*), its controller holds
+  /// the reference position of that step at rest for the rest of the plan, in planning, validation,
+  /// shortening and replays alike (a cell that senses the insertion and stops). Off: open loop.
+  bool hold = false;
 };
 
 struct ValidityConfig {

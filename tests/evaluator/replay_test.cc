@@ -9,6 +9,7 @@
 
 #include "planner/est/assembly.h"
 #include "planner/sim/mujoco_handle.h"
+#include "planner/sim/nominal_insertion.h"
 #include "tests/support/peg_fixture.h"
 
 namespace rcap {
@@ -213,6 +214,42 @@ TEST_F(ReplayTest, RecordedExecutionsEqualADirectSimulation) {
   EXPECT_EQ(differs_nominal, 6) << "the friction draws must matter for this check to mean anything";
   EXPECT_EQ(differs_unheld, 6) << "the settle hold must matter for this check to mean anything";
   EXPECT_GT(successes, 0);
+}
+
+// Goal-held execution in the evaluator: a plan that inserts and then backs out fails every open-loop
+// execution that inserted, and succeeds under goal.hold for the same draws. Grasp offsets within
+// +-0.2 mm, so that the hand-written insertion inserts.
+TEST_F(ReplayTest, GoalHeldExecutionKeepsWhatThePlanInserted) {
+  ScenarioConfig c = scenario_.config();
+  c.grasp_offset.x_min_m = c.grasp_offset.y_min_m = -0.0002;
+  c.grasp_offset.x_max_m = c.grasp_offset.y_max_m = 0.0002;
+  const Scenario open_loop(c);
+  c.goal.hold = true;
+  const Scenario held(c);
+  const double dt = scenario_.config().timestep_s;
+  StoredPlan plan;
+  plan.status = PlannerStatus::kExactSolution;
+  plan.reference = MakeNominalInsertion(scenario_, 0.02);
+  plan.reference.Append(MakeSegment(plan.reference.points.back().q, scenario_.config().initial_q_rad, 2.0,
+                                    scenario_.config().joint_limits, dt));
+  EvaluationConfig config;
+  config.executions_per_plan = 8;
+  config.seed = 3;
+  config.vary = ParseVary("none", scenario_);  // nominal friction; the offsets vary
+  const std::vector<ExecutionOutcome> open = Evaluator(open_loop, {plan}, config, 2).Run(0, 8);
+  const std::vector<ExecutionOutcome> hold = Evaluator(held, {plan}, config, 2).Run(0, 8);
+  int inserted = 0;
+  for (std::size_t e = 0; e < open.size(); ++e) {
+    SCOPED_TRACE("draw " + std::to_string(e));
+    EXPECT_EQ(open[e].params.offset_x_m, hold[e].params.offset_x_m);
+    EXPECT_FALSE(open[e].success) << "the retreat pulls every part out open loop";
+    if (std::isnan(open[e].first_goal_time_s)) continue;
+    ++inserted;
+    EXPECT_EQ(open[e].failure, Failure::kNotInserted);
+    EXPECT_TRUE(hold[e].success) << "held at the goal, the part stays in";
+    EXPECT_EQ(hold[e].first_goal_time_s, open[e].first_goal_time_s);
+  }
+  EXPECT_EQ(inserted, 8) << "the check needs executions that inserted";
 }
 
 TEST_F(ReplayTest, OutcomesDoNotDependOnThreadsOrBlocks) {

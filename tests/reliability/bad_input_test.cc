@@ -64,6 +64,8 @@ TEST(BadInputTest, NonFiniteAndOutOfRangeOptionsAreRefusedNamingTheOption) {
       {kEvaluate + plans + " --out out.h5 --settle-time nan", 2, "--settle-time must be a finite number in [0, 3600], got nan"},
       {kEvaluate + plans + " --out out.h5 --settle-time 1e9", 2, "--settle-time must be a finite number in [0, 3600], got 1e+09"},
       {kEvaluate + plans + " --out out.h5 --executions 0", 2, "--executions must be in [1, 1e9]"},
+      {kEvaluate + plans + " --out out.h5 --execution closed-loop", 2,
+       "--execution must be open-loop or goal-held, got 'closed-loop'"},
       {kEvaluate + plans + " --out out.h5 --executions 10000000000", 2, "--executions must be in [1, 1e9]"},
       {kEvaluate + plans + " --out out.h5 --block 0", 2, "--block must be in [1, 1e7]"},
       {kEvaluate + plans + " --out out.h5 --threads 100000", 2, "--threads must be in [0, 256], got 100000"},

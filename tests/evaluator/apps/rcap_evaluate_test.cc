@@ -1,4 +1,5 @@
 // rcap-evaluate: resume equals a clean run, pandas reads its output, named conditions, bad inputs.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -70,6 +71,31 @@ TEST_F(EvaluateCliTest, ResumeAfterAnInterruptionEqualsACleanRun) {
   }
   EXPECT_EQ(a.header.plans_hash, FileHash(plans));
   EXPECT_EQ(a.header.vary, "friction");
+  EXPECT_EQ(a.header.execution, "open-loop") << "peg.ini runs its plans open loop";
+
+  // --execution goal-held replays the same plans held at the goal and says so in the file; the
+  // recorded scenario INI stays the plans' own.
+  const std::string held = Temp("held.h5");
+  fs::remove(held);
+  r = Shell(Evaluate("--plans " + plans + " --vary friction --executions 23 --seed 3 --execution goal-held --out " + held));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const OutcomeTable g = ReadOutcomeFile(held);
+  EXPECT_EQ(g.header.execution, "goal-held");
+  EXPECT_EQ(g.header.provenance.scenario_ini, a.header.provenance.scenario_ini);
+  ASSERT_EQ(g.rows.size(), a.rows.size());
+  int same_until_goal = 0;
+  for (size_t i = 0; i < a.rows.size(); ++i) {
+    // Identical up to the first goal contact, so the first goal time is the same; held, no execution
+    // that reached the goal can end out of it unless the hold itself fails.
+    if (std::isnan(a.rows[i].first_goal_time_s)) {
+      EXPECT_TRUE(std::isnan(g.rows[i].first_goal_time_s)) << i;
+      EXPECT_EQ(g.rows[i].goal_distance_m, a.rows[i].goal_distance_m) << i;
+    } else {
+      EXPECT_EQ(g.rows[i].first_goal_time_s, a.rows[i].first_goal_time_s) << i;
+      ++same_until_goal;
+    }
+  }
+  EXPECT_GT(same_until_goal, 0);
 
   // h5py and pandas read it without custom code.
   const ShellResult py = Shell(

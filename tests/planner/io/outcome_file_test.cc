@@ -108,6 +108,7 @@ TEST(OutcomeFileTest, RoundTripsEveryHeaderFieldAndColumn) {
   h.conditions = "condition,friction,note\nwet,0.1,oil\ndry,0.5,\n";
   h.executions_per_condition = 3;
   h.settle_time_s = 0.75;
+  h.execution = "goal-held";
   h.total = 7;
   h.shard = Shard{2, 3};
   h.first_execution = 7;
@@ -144,6 +145,7 @@ TEST(OutcomeFileTest, RoundTripsEveryHeaderFieldAndColumn) {
   EXPECT_EQ(g.conditions, h.conditions);
   EXPECT_EQ(g.executions_per_condition, h.executions_per_condition);
   EXPECT_EQ(g.settle_time_s, h.settle_time_s);
+  EXPECT_EQ(g.execution, h.execution);
   EXPECT_EQ(g.total, h.total);
   EXPECT_EQ(g.shard, h.shard);
   EXPECT_EQ(g.first_execution, h.first_execution);
@@ -276,6 +278,53 @@ TEST(OutcomeFileTest, VersionThreeIsReadWithoutAModel) {
   EXPECT_EQ(t.header.Interval("friction", path).max, 4.0);
   ASSERT_EQ(t.rows.size(), 1u);
   EXPECT_EQ(t.rows[0].peak_contact_force_N, Row(0).peak_contact_force_N);
+}
+
+// The execution mode: files from before goal-held execution read as open loop; an unknown mode is
+// refused naming the attribute; a resume under another mode is refused.
+TEST(OutcomeFileTest, TheExecutionModeIsReadCheckedAndDefaultsToOpenLoop) {
+  OutcomeFileHeader h;
+  h.provenance = SampleProvenance();
+  h.plans_model_fingerprint = h.provenance.model.fingerprint;
+  h.total = 2;
+  h.execution = "goal-held";
+  h.intervals = {{"friction", 0.5, 0.0625, 4.0}};
+  const std::string path = Temp("execution.h5");
+  fs::remove(path);
+  {
+    OutcomeWriter w(path, h, false);
+    w.Append({Row(0)});  // interrupted: OUT.tmp stays
+  }
+  OutcomeFileHeader other = h;
+  other.execution = "open-loop";
+  try {
+    OutcomeWriter resumed(path, other, /*resume=*/true);
+    ADD_FAILURE() << "a resume under another execution mode must be refused";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("'execution'"), std::string::npos) << e.what();
+  }
+  {
+    OutcomeWriter resumed(path, h, /*resume=*/true);
+    resumed.Append({Row(1)});
+    resumed.Finish();
+  }
+  EXPECT_EQ(ReadOutcomeFile(path).header.execution, "goal-held");
+  {
+    const h5::Node f = h5::OpenFile(path, /*writable=*/true);
+    f.SetAttr("execution", std::string("closed-loop"));
+  }
+  try {
+    ReadOutcomeFile(path);
+    ADD_FAILURE() << "an unknown execution mode must be refused";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("attribute 'execution'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+  {
+    const h5::Node f = h5::OpenFile(path, /*writable=*/true);
+    ASSERT_GE(H5Adelete(f.id(), "execution"), 0);
+  }
+  EXPECT_EQ(ReadOutcomeFile(path).header.execution, "open-loop");
 }
 
 // docs/FORMATS.md lists every dataset the outcomes file writes.

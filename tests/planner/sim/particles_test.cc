@@ -1,5 +1,6 @@
 #include "planner/sim/particles.h"
 
+#include <cmath>
 #include <cstring>
 
 #include <gtest/gtest.h>
@@ -61,6 +62,58 @@ TEST_F(ParticlesTest, RestoreAndResimulateIsBitwiseIdentical) {
   EXPECT_TRUE(BitwiseEqual(whole.end_state, tail.end_state));
   // Re-running the same particle on a used simulator gives the same result again.
   ExpectBitwiseEqual(whole, a.Simulate(start, insertion_), "rerun");
+}
+
+// goal.hold: a particle that reached the goal holds the setpoint of that step; the plan's later
+// moves no longer take it out. Open loop, the same plan pulls the part back out.
+TEST_F(ParticlesTest, AHeldParticleStaysInTheGoalWhenThePlanMovesOn) {
+  ScenarioConfig c = scenario_.config();
+  c.goal.hold = true;
+  const Scenario held(c);
+  const double dt = scenario_.config().timestep_s;
+  // The insertion, then back up to the start pose: the retreat pulls an unheld peg out.
+  Reference plan = insertion_;
+  plan.Append(MakeSegment(insertion_.points.back().q, scenario_.config().initial_q_rad, 2.0,
+                          scenario_.config().joint_limits, dt));
+  const Particle start{InitialState(scenario_), scenario_.NominalParams()};
+  ParticleSimulator open_loop(scenario_), holding(held);
+  const PropagationResult inserted = open_loop.Simulate(start, insertion_);
+  ASSERT_LT(inserted.goal_distance_m, scenario_.config().goal.threshold_m) << "the insertion must insert";
+  EXPECT_FALSE(inserted.end_state.controller.holding);
+
+  const PropagationResult out = open_loop.Simulate(start, plan);
+  EXPECT_GT(out.goal_distance_m, 0.01) << "open loop, the retreat lifts the peg out of the hole";
+  EXPECT_FALSE(out.end_state.controller.holding);
+  const PropagationResult in = holding.Simulate(start, plan);
+  EXPECT_LT(in.goal_distance_m, scenario_.config().goal.threshold_m);
+  EXPECT_TRUE(in.end_state.controller.holding);
+  // Both reached the goal at the same step: the runs are identical until the goal is sensed.
+  EXPECT_EQ(in.first_goal_time_s, out.first_goal_time_s);
+  // The held setpoint is the plan's reference at that step, i.e. on the way into the hole.
+  const size_t k = static_cast<size_t>(std::llround(in.first_goal_time_s / dt));
+  ASSERT_LT(k, insertion_.points.size());
+  EXPECT_TRUE(in.end_state.controller.hold_q_rad.isApprox(plan.points[k].q, 0.0));
+
+  // The hold travels with the particle's state: a plan split in two segments, the second started
+  // from the first's end state, ends bitwise where the whole plan does.
+  Reference head = plan, tail = plan;
+  const size_t split = insertion_.points.size() + 100;
+  head.points.resize(split);
+  tail.points.erase(tail.points.begin(), tail.points.begin() + split);
+  const PropagationResult first = holding.Simulate(start, head);
+  ASSERT_TRUE(first.end_state.controller.holding);
+  ParticleSimulator fresh(held);
+  const PropagationResult second = fresh.Simulate(Particle{first.end_state, start.params}, tail);
+  EXPECT_TRUE(BitwiseEqual(second.end_state, in.end_state));
+  EXPECT_TRUE(std::isnan(second.first_goal_time_s) || second.first_goal_time_s >= first.end_state.time_s());
+
+  // BitwiseEqual sees the hold state.
+  SimState changed = in.end_state;
+  changed.controller.holding = false;
+  EXPECT_FALSE(BitwiseEqual(changed, in.end_state));
+  changed = in.end_state;
+  changed.controller.hold_q_rad[3] += 1e-12;
+  EXPECT_FALSE(BitwiseEqual(changed, in.end_state));
 }
 
 TEST_F(ParticlesTest, OneAndTwoThreadsGiveBitwiseIdenticalResults) {
