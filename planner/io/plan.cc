@@ -1,19 +1,25 @@
 #include "planner/io/plan.h"
 
+#include <cstddef>
+
 namespace rcap {
 
-const char* RejectionName(Rejection r) {
-  switch (r) {
-    case Rejection::kNone: return "none";
-    case Rejection::kTorque: return "torque";
-    case Rejection::kInstability: return "instability";
-    case Rejection::kPenetration: return "penetration";
-    case Rejection::kContactForce: return "contact_force";
-    case Rejection::kIkFailure: return "ik_failure";
-    case Rejection::kLeftGoal: return "left_goal";
-    case Rejection::kCount: break;
+namespace {
+
+constexpr bool InEnumOrder() {
+  for (std::size_t i = 0; i < kRejectionReasons.size(); ++i) {
+    if (static_cast<std::size_t>(kRejectionReasons[i].reason) != i + 1) return false;
   }
-  return "?";
+  return true;
+}
+static_assert(InEnumOrder(), "kRejectionReasons must list every reason after kNone once, in enum order");
+
+}  // namespace
+
+const char* RejectionName(Rejection r) {
+  if (r == Rejection::kNone) return "none";
+  const int i = static_cast<int>(r) - 1;
+  return i >= 0 && i < static_cast<int>(kRejectionReasons.size()) ? kRejectionReasons[i].name : "?";
 }
 
 const char* StatusName(PlannerStatus s) {

@@ -34,6 +34,24 @@ enum class Rejection : int {
   kLeftGoal,      ///< a particle in the goal at the segment's start was out of it at its end (keep_goal)
   kCount
 };
+
+/// A rejection reason that counts (every one but kNone) and its name.
+struct RejectionReason {
+  Rejection reason;
+  const char* name;
+};
+/// The counted rejection reasons in enum order, with their names: the one place the names live.
+/// RejectionName, the plans file's `rejected_NAME` columns and the benchmark logs' "rejected NAME"
+/// properties derive from it.
+inline constexpr std::array<RejectionReason, static_cast<int>(Rejection::kCount) - 1> kRejectionReasons = {{
+    {Rejection::kTorque, "torque"},
+    {Rejection::kInstability, "instability"},
+    {Rejection::kPenetration, "penetration"},
+    {Rejection::kContactForce, "contact_force"},
+    {Rejection::kIkFailure, "ik_failure"},
+    {Rejection::kLeftGoal, "left_goal"},
+}};
+/// "none" for kNone, else the name in kRejectionReasons.
 const char* RejectionName(Rejection r);
 
 enum class PlannerStatus { kExactSolution, kTimeout, kInvalidStart };

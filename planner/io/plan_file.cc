@@ -3,18 +3,19 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
+#include <type_traits>
+#include <variant>
 
 #include "planner/io/h5.h"
 
 namespace rcap {
 namespace {
-
-using Rows = std::vector<double>;
 
 // Root attribute of an unfinished file (PATH.tmp): the trajectories written so far.
 const char* const kCompletedAttr = "completed";
@@ -32,43 +33,11 @@ std::string TrajectoryName(std::uint64_t k) {
   return buf;
 }
 
-const char* const kRejectionColumns[] = {"", "rejected_torque", "rejected_instability", "rejected_penetration",
-                                         "rejected_contact_force", "rejected_ik_failure",
-                                         "rejected_left_goal"};
-
 PlannerStatus ParseStatus(const h5::Node& g, const std::string& s) {
   if (s == "exact") return PlannerStatus::kExactSolution;
   if (s == "timeout") return PlannerStatus::kTimeout;
   if (s == "invalid_start") return PlannerStatus::kInvalidStart;
   g.Fail("unknown status '" + s + "'");
-}
-
-Rows ReadMatrix(const h5::Node& g, const std::string& name, std::size_t rows, std::size_t cols) {
-  std::vector<hsize_t> dims;
-  Rows v = g.ReadDoubles(name, &dims);
-  if (dims.size() != 2 || dims[0] != rows || dims[1] != cols) {
-    g.Fail("dataset '" + name + "' has the wrong shape (expected " + std::to_string(rows) + " x " +
-           std::to_string(cols) + ")");
-  }
-  return v;
-}
-
-Rows ReadVector(const h5::Node& g, const std::string& name, std::size_t n) {
-  std::vector<hsize_t> dims;
-  Rows v = g.ReadDoubles(name, &dims);
-  if (dims.size() != 1 || dims[0] != n) g.Fail("dataset '" + name + "' must have " + std::to_string(n) + " rows");
-  return v;
-}
-
-// A plan's numbers are replayed as they are: a NaN or infinity in them is a damaged file, named here
-// rather than replayed as thousands of "unstable" executions.
-void RequireFinite(const h5::Node& g, const std::string& name, const Rows& v, std::size_t cols) {
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    if (!std::isfinite(v[i])) {
-      g.Fail("dataset '" + name + "' holds a non-finite value at row " + std::to_string(i / cols) +
-             (cols > 1 ? ", column " + std::to_string(i % cols) : std::string()));
-    }
-  }
 }
 
 // Root attributes of the request and provenance; `trajectories` is written when the file is finished.
@@ -94,182 +63,242 @@ void WriteHeader(const h5::Node& f, const PlanFileHeader& h) {
   f.SetAttr("trajectories_total", h.trajectories_total);
 }
 
+// ---- The schema: one table per kind of row drives writing, reading and the listing docs/FORMATS.md
+// is checked against (PlanSummaryColumns and friends).
+
+// A column's values (float64, int64 or uint8) and how to reach them: get(row, j) is the row's j-th
+// value (j < the column's width), set(row, j, v) stores it; `set` is empty for a value derived from
+// other fields (written, not read back).
+template <typename Row, typename T>
+struct Access {
+  using Value = T;
+  std::function<T(const Row&, int)> get;
+  std::function<void(Row&, int, T)> set;
+};
+template <typename Row>
+using AnyAccess = std::variant<Access<Row, double>, Access<Row, std::int64_t>, Access<Row, std::uint8_t>>;
+template <typename A>
+using ValueOf = typename std::decay_t<A>::Value;
+
+// A dataset of a trajectory's group (controls, reference, particles, validation, progress): one row
+// per element of the vector the group stores.
+template <typename Row>
+struct Column {
+  std::string name;
+  AnyAccess<Row> access;
+  int width = 1;        // 1: a dataset of n rows; else n x width
+  bool finite = false;  // replayed as it is: a NaN or infinity is a damaged file, named on reading
+};
+template <typename Row>
+using Table = std::vector<Column<Row>>;
+
+// A value per trajectory: a dataset of /summary, an attribute of /trajectories/NNNNNN, or both.
+enum Where : unsigned { kSummary = 1, kAttribute = 2, kBoth = 3 };
+struct PlanField {
+  std::string name;
+  AnyAccess<StoredPlan> access;
+  unsigned where = kBoth;
+  std::int64_t since_version = 1;  // files of older versions lack the attribute: it reads as the default
+  bool optional = false;           // it may be absent (added without a version step): the default
+};
+
+// A member stored as it is; ELEMENT: component j of a vector member; DERIVED: written, not read.
+#define RCAP_FIELD(Row, T, member)                                                          \
+  AnyAccess<Row>(Access<Row, T>{[](const Row& r, int) { return static_cast<T>(r.member); }, \
+                                [](Row& r, int, T v) { r.member = static_cast<decltype(r.member)>(v); }})
+#define RCAP_ELEMENT(Row, member)                                                         \
+  AnyAccess<Row>(Access<Row, double>{[](const Row& r, int j) { return r.member[j]; }, \
+                                     [](Row& r, int j, double v) { r.member[j] = v; }})
+#define RCAP_DERIVED(T, expression) \
+  AnyAccess<StoredPlan>(             \
+      Access<StoredPlan, T>{[](const StoredPlan& r, int) { return static_cast<T>(expression); }, {}})
+#define RCAP_PLAN(T, member) RCAP_FIELD(StoredPlan, T, member)
+
+// In /summary's column order; the trajectory attributes are those with kAttribute (and `status` as text).
+const std::vector<PlanField> kPlanFields = [] {
+  using I = std::int64_t;
+  std::vector<PlanField> f = {
+      {"trajectory", RCAP_DERIVED(I, r.index), kSummary},
+      {"index", RCAP_PLAN(I, index), kAttribute},
+      {"status", RCAP_DERIVED(I, r.status), kSummary},  // the attribute `status` holds it as text
+      {"solved", RCAP_DERIVED(std::uint8_t, r.solved()), kSummary},
+      {"wall_time_s", RCAP_PLAN(double, metrics.wall_time_s)},
+      {"iterations", RCAP_PLAN(I, metrics.iterations)},
+      {"nodes", RCAP_PLAN(I, metrics.nodes)},
+      {"grid_cells", RCAP_PLAN(I, metrics.grid_cells)},
+      {"simulated_steps", RCAP_PLAN(I, metrics.simulated_steps)},
+      {"goal_fraction", RCAP_PLAN(double, metrics.goal_fraction)},
+      {"controls", RCAP_DERIVED(I, r.controls.size()), kSummary},
+      {"duration_s", RCAP_DERIVED(double, r.reference.duration_s())},
+      {"searched_duration_s",  // before shortening
+       RCAP_DERIVED(double, r.metrics.shorten.checks > 0 ? r.metrics.shorten.duration_before_s
+                                                         : r.reference.duration_s()),
+       kSummary},
+      {"particles", RCAP_DERIVED(I, r.particles.size()), kSummary},
+      {"particles_added", RCAP_PLAN(I, metrics.particles_added), kBoth, 2},
+      {"validations", RCAP_DERIVED(I, r.metrics.validation.size()), kSummary},
+      {"estimate_successes", RCAP_PLAN(I, estimate.successes), kBoth, 2},
+      {"estimate_trials", RCAP_PLAN(I, estimate.trials), kBoth, 2},
+      {"estimate_rate", RCAP_DERIVED(double, r.estimate.rate()), kSummary},
+      {"estimate_lower", RCAP_PLAN(double, estimate.lower), kBoth, 2},
+      {"estimate_upper", RCAP_PLAN(double, estimate.upper), kBoth, 2},
+      {"nodes_pruned", RCAP_PLAN(I, metrics.nodes_pruned), kAttribute, 2},
+      {"solution_validation", RCAP_PLAN(I, metrics.solution_validation), kAttribute, 2, true},
+      {"shorten_checks", RCAP_PLAN(I, metrics.shorten.checks), kAttribute, 2, true},
+      {"shorten_accepted", RCAP_PLAN(I, metrics.shorten.accepted), kAttribute, 2, true},
+      {"shorten_duration_before_s", RCAP_PLAN(double, metrics.shorten.duration_before_s), kAttribute, 2, true},
+      {"shorten_check_trials", RCAP_PLAN(I, metrics.shorten.check_trials), kAttribute, 2, true},
+      {"shorten_check_successes_before", RCAP_PLAN(I, metrics.shorten.check_successes_before), kAttribute, 2, true},
+      {"shorten_check_successes_after", RCAP_PLAN(I, metrics.shorten.check_successes_after), kAttribute, 2, true},
+  };
+  // One count per reason; files written before a reason existed lack it: none were counted.
+  for (const RejectionReason& reason : kRejectionReasons) {
+    const int i = static_cast<int>(reason.reason);
+    f.push_back({std::string("rejected_") + reason.name,
+                 Access<StoredPlan, I>{[i](const StoredPlan& p, int) { return p.metrics.rejected[i]; },
+                                       [i](StoredPlan& p, int, I v) { p.metrics.rejected[i] = v; }},
+                 kBoth, 1, /*optional=*/true});
+  }
+  return f;
+}();
+
+// The groups of a trajectory; the first column of each gives the row count.
+const Table<Control> kControls = {
+    {"target_position_m", RCAP_ELEMENT(Control, target_position_m), 3},
+    {"target_rotation_vector_rad", RCAP_ELEMENT(Control, target_rotation_vector), 3},
+    {"q_target_rad", RCAP_ELEMENT(Control, q_target_rad), kArmDof},
+    {"duration_s", RCAP_FIELD(Control, double, duration_s)},
+    {"goal_biased", RCAP_FIELD(Control, std::uint8_t, goal_biased)},
+    {"settle", RCAP_FIELD(Control, std::uint8_t, settle)},
+};
+const Table<ReferencePoint> kReference = {  // the group's attribute dt_s is written and checked apart
+    {"q_rad", RCAP_ELEMENT(ReferencePoint, q), kArmDof, true},
+    {"qd_rad_per_s", RCAP_ELEMENT(ReferencePoint, qd), kArmDof, true},
+    {"qdd_rad_per_s2", RCAP_ELEMENT(ReferencePoint, qdd), kArmDof, true},
+};
+const Table<ModelParams> kParticles = {
+    {"offset_x_m", RCAP_FIELD(ModelParams, double, offset_x_m), 1, true},
+    {"offset_y_m", RCAP_FIELD(ModelParams, double, offset_y_m), 1, true},
+    {"friction", RCAP_FIELD(ModelParams, double, friction), 1, true},
+    {"stiffness_Nm_per_rad", RCAP_FIELD(ModelParams, double, stiffness_Nm_per_rad), 1, true},
+    {"damping_Nms_per_rad", RCAP_FIELD(ModelParams, double, damping_Nms_per_rad), 1, true},
+};
+// Per particle too, but not of ModelParams: the planner's final dist(q) (of its own length, read
+// without a check, as before) and the round each particle joined in (derived, not read back).
+const char* const kParticleExtras[] = {"final_goal_distance_m", "added_in_round"};
+const Table<ValidationRecord> kValidation = {
+    {"iteration", RCAP_FIELD(ValidationRecord, std::int64_t, iteration)},
+    {"round", RCAP_FIELD(ValidationRecord, std::int64_t, round)},
+    {"particles", RCAP_FIELD(ValidationRecord, std::int64_t, particles)},
+    {"successes", RCAP_FIELD(ValidationRecord, std::int64_t, successes)},
+    {"trials", RCAP_FIELD(ValidationRecord, std::int64_t, trials)},
+    {"passed", RCAP_FIELD(ValidationRecord, std::uint8_t, passed)},
+};
+const Table<ProgressRecord> kProgress = {
+    {"iteration", RCAP_FIELD(ProgressRecord, std::int64_t, iteration)},
+    {"elapsed_s", RCAP_FIELD(ProgressRecord, double, elapsed_s)},
+    {"node", RCAP_FIELD(ProgressRecord, std::int64_t, node)},
+    {"entered_count", RCAP_FIELD(ProgressRecord, std::int64_t, entered_count)},
+    {"near_count", RCAP_FIELD(ProgressRecord, std::int64_t, near_count)},
+    {"goal_fraction", RCAP_FIELD(ProgressRecord, double, goal_fraction)},
+    {"mean_goal_distance_m", RCAP_FIELD(ProgressRecord, double, mean_goal_distance_m)},
+};
+#undef RCAP_FIELD
+#undef RCAP_ELEMENT
+#undef RCAP_DERIVED
+#undef RCAP_PLAN
+
+// ---- Writing and reading by the tables.
+
+template <typename Row>
+void WriteTable(const h5::Node& g, const Table<Row>& table, const std::vector<Row>& rows) {
+  for (const Column<Row>& c : table) {
+    std::visit([&](const auto& a) {
+      std::vector<ValueOf<decltype(a)>> v;
+      for (const Row& r : rows) {
+        for (int j = 0; j < c.width; ++j) v.push_back(a.get(r, j));
+      }
+      const hsize_t n = rows.size(), w = c.width;
+      g.Write(c.name, v, w == 1 ? std::vector<hsize_t>{n} : std::vector<hsize_t>{n, w});
+    }, c.access);
+  }
+}
+
+// Every column must have the first one's row count and its own width.
+template <typename Row>
+std::vector<Row> ReadTable(const h5::Node& g, const Table<Row>& table) {
+  std::vector<Row> rows;
+  for (const Column<Row>& c : table) {
+    std::visit([&](const auto& a) {
+      using T = ValueOf<decltype(a)>;
+      std::vector<hsize_t> dims;
+      std::vector<T> v;
+      if constexpr (std::is_same_v<T, double>) {
+        v = g.ReadDoubles(c.name, &dims);
+      } else {
+        const std::vector<std::int64_t> ints = g.ReadInts(c.name, &dims);
+        v.assign(ints.begin(), ints.end());
+      }
+      if (&c == &table.front()) rows.resize(dims.empty() ? 0 : dims[0]);
+      const std::string n = std::to_string(rows.size()), w = std::to_string(c.width);
+      if (c.width == 1 && dims != std::vector<hsize_t>{rows.size()}) {
+        g.Fail("dataset '" + c.name + "' must have " + n + " rows");
+      }
+      if (c.width > 1 && dims != std::vector<hsize_t>{rows.size(), hsize_t(c.width)}) {
+        g.Fail("dataset '" + c.name + "' has the wrong shape (expected " + n + " x " + w + ")");
+      }
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        if constexpr (std::is_same_v<T, double>) {
+          if (c.finite && !std::isfinite(v[i])) {
+            g.Fail("dataset '" + c.name + "' holds a non-finite value at row " + std::to_string(i / c.width) +
+                   (c.width > 1 ? ", column " + std::to_string(i % c.width) : std::string()));
+          }
+        }
+        a.set(rows[i / c.width], static_cast<int>(i % c.width), v[i]);
+      }
+    }, c.access);
+  }
+  return rows;
+}
+
 void WriteSummary(const h5::Node& f, const std::vector<StoredPlan>& plans) {
   // A flat table, one row per trajectory (pandas: pd.DataFrame({k: f["summary"][k][:] ...})).
   const h5::Node summary = f.CreateGroup("summary");
-  const hsize_t n = plans.size();
-  std::vector<std::int64_t> index, status, iterations, nodes, steps, controls, cells, nparticles, added, est_k, est_n,
-      validations;
-  std::vector<std::uint8_t> solved;
-  Rows wall, frac, duration, est_rate, est_lo, est_hi, searched;
-  std::vector<std::vector<std::int64_t>> rejected(static_cast<int>(Rejection::kCount));
-  for (const StoredPlan& p : plans) {
-    index.push_back(static_cast<std::int64_t>(p.index));
-    status.push_back(static_cast<std::int64_t>(p.status));
-    solved.push_back(p.solved());
-    iterations.push_back(p.metrics.iterations);
-    nodes.push_back(p.metrics.nodes);
-    steps.push_back(p.metrics.simulated_steps);
-    cells.push_back(p.metrics.grid_cells);
-    controls.push_back(static_cast<std::int64_t>(p.controls.size()));
-    wall.push_back(p.metrics.wall_time_s);
-    frac.push_back(p.metrics.goal_fraction);
-    duration.push_back(p.reference.duration_s());
-    nparticles.push_back(static_cast<std::int64_t>(p.particles.size()));
-    searched.push_back(p.metrics.shorten.checks > 0 ? p.metrics.shorten.duration_before_s : p.reference.duration_s());
-    added.push_back(p.metrics.particles_added);
-    validations.push_back(static_cast<std::int64_t>(p.metrics.validation.size()));
-    est_k.push_back(p.estimate.successes);
-    est_n.push_back(p.estimate.trials);
-    est_rate.push_back(p.estimate.rate());
-    est_lo.push_back(p.estimate.lower);
-    est_hi.push_back(p.estimate.upper);
-    for (int r = 1; r < static_cast<int>(Rejection::kCount); ++r) rejected[r].push_back(p.metrics.rejected[r]);
+  for (const PlanField& c : kPlanFields) {
+    if (!(c.where & kSummary)) continue;
+    std::visit([&](const auto& a) {
+      std::vector<ValueOf<decltype(a)>> v;
+      for (const StoredPlan& p : plans) v.push_back(a.get(p, 0));
+      summary.Write(c.name, v, {plans.size()});
+    }, c.access);
   }
-  summary.Write("trajectory", index, {n});
-  summary.Write("status", status, {n});
   summary.SetAttr("status_codes", std::string("0 exact, 1 timeout, 2 invalid_start"));
-  summary.Write("solved", solved, {n});
-  summary.Write("wall_time_s", wall, {n});
-  summary.Write("iterations", iterations, {n});
-  summary.Write("nodes", nodes, {n});
-  summary.Write("grid_cells", cells, {n});
-  summary.Write("simulated_steps", steps, {n});
-  summary.Write("goal_fraction", frac, {n});
-  summary.Write("controls", controls, {n});
-  summary.Write("duration_s", duration, {n});
-  summary.Write("searched_duration_s", searched, {n});
-  summary.Write("particles", nparticles, {n});
-  summary.Write("particles_added", added, {n});
-  summary.Write("validations", validations, {n});
-  summary.Write("estimate_successes", est_k, {n});
-  summary.Write("estimate_trials", est_n, {n});
-  summary.Write("estimate_rate", est_rate, {n});
-  summary.Write("estimate_lower", est_lo, {n});
-  summary.Write("estimate_upper", est_hi, {n});
-  for (int r = 1; r < static_cast<int>(Rejection::kCount); ++r) summary.Write(kRejectionColumns[r], rejected[r], {n});
-
 }
 
 void WriteTrajectory(const h5::Node& all, const StoredPlan& p) {
   const h5::Node g = all.CreateGroup(TrajectoryName(p.index));
-  g.SetAttr("index", static_cast<std::int64_t>(p.index));
   g.SetAttr("status", std::string(StatusName(p.status)));
-  g.SetAttr("wall_time_s", p.metrics.wall_time_s);
-  g.SetAttr("iterations", p.metrics.iterations);
-  g.SetAttr("nodes", p.metrics.nodes);
-  g.SetAttr("simulated_steps", p.metrics.simulated_steps);
-  g.SetAttr("goal_fraction", p.metrics.goal_fraction);
-  g.SetAttr("grid_cells", p.metrics.grid_cells);
-  for (int r = 1; r < static_cast<int>(Rejection::kCount); ++r) g.SetAttr(kRejectionColumns[r], p.metrics.rejected[r]);
-  g.SetAttr("duration_s", p.reference.duration_s());
-  g.SetAttr("particles_added", p.metrics.particles_added);
-  g.SetAttr("solution_validation", static_cast<std::int64_t>(p.metrics.solution_validation));
-  g.SetAttr("nodes_pruned", p.metrics.nodes_pruned);
-  g.SetAttr("estimate_successes", static_cast<std::int64_t>(p.estimate.successes));
-  g.SetAttr("estimate_trials", static_cast<std::int64_t>(p.estimate.trials));
-  g.SetAttr("estimate_lower", p.estimate.lower);
-  g.SetAttr("estimate_upper", p.estimate.upper);
-  g.SetAttr("shorten_checks", static_cast<std::int64_t>(p.metrics.shorten.checks));
-  g.SetAttr("shorten_accepted", static_cast<std::int64_t>(p.metrics.shorten.accepted));
-  g.SetAttr("shorten_duration_before_s", p.metrics.shorten.duration_before_s);
-  g.SetAttr("shorten_check_trials", static_cast<std::int64_t>(p.metrics.shorten.check_trials));
-  g.SetAttr("shorten_check_successes_before", static_cast<std::int64_t>(p.metrics.shorten.check_successes_before));
-  g.SetAttr("shorten_check_successes_after", static_cast<std::int64_t>(p.metrics.shorten.check_successes_after));
-
-  const h5::Node vg = g.CreateGroup("validation");
-  {
-    std::vector<std::int64_t> it, round, particles, succ, trials;
-    std::vector<std::uint8_t> passed;
-    for (const ValidationRecord& v : p.metrics.validation) {
-      it.push_back(v.iteration);
-      round.push_back(v.round);
-      particles.push_back(v.particles);
-      succ.push_back(v.successes);
-      trials.push_back(v.trials);
-      passed.push_back(v.passed);
-    }
-    const hsize_t nv = p.metrics.validation.size();
-    vg.Write("iteration", it, {nv});
-    vg.Write("round", round, {nv});
-    vg.Write("particles", particles, {nv});
-    vg.Write("successes", succ, {nv});
-    vg.Write("trials", trials, {nv});
-    vg.Write("passed", passed, {nv});
+  for (const PlanField& c : kPlanFields) {
+    if (!(c.where & kAttribute)) continue;
+    std::visit([&](const auto& a) {
+      if constexpr (std::is_same_v<ValueOf<decltype(a)>, double>) {
+        g.SetAttr(c.name, a.get(p, 0));
+      } else {
+        g.SetAttr(c.name, static_cast<std::int64_t>(a.get(p, 0)));
+      }
+    }, c.access);
   }
-
-  const h5::Node pg = g.CreateGroup("progress");
-  std::vector<std::int64_t> it, node, entered, near;
-  Rows elapsed, frac_p, dist;
-  for (const ProgressRecord& r : p.metrics.progress) {
-    it.push_back(r.iteration);
-    elapsed.push_back(r.elapsed_s);
-    node.push_back(r.node);
-    entered.push_back(r.entered_count);
-    near.push_back(r.near_count);
-    frac_p.push_back(r.goal_fraction);
-    dist.push_back(r.mean_goal_distance_m);
-  }
-  const hsize_t np_rec = p.metrics.progress.size();
-  pg.Write("iteration", it, {np_rec});
-  pg.Write("elapsed_s", elapsed, {np_rec});
-  pg.Write("node", node, {np_rec});
-  pg.Write("entered_count", entered, {np_rec});
-  pg.Write("near_count", near, {np_rec});
-  pg.Write("goal_fraction", frac_p, {np_rec});
-  pg.Write("mean_goal_distance_m", dist, {np_rec});
-
-  const h5::Node c = g.CreateGroup("controls");
-  Rows pos, rot, q, dur;
-  std::vector<std::uint8_t> biased, settle;
-  for (const Control& u : p.controls) {
-    pos.insert(pos.end(), u.target_position_m.data(), u.target_position_m.data() + 3);
-    rot.insert(rot.end(), u.target_rotation_vector.data(), u.target_rotation_vector.data() + 3);
-    q.insert(q.end(), u.q_target_rad.data(), u.q_target_rad.data() + kArmDof);
-    dur.push_back(u.duration_s);
-    biased.push_back(u.goal_biased);
-    settle.push_back(u.settle);
-  }
-  const hsize_t nc = p.controls.size();
-  c.Write("target_position_m", pos, {nc, 3});
-  c.Write("target_rotation_vector_rad", rot, {nc, 3});
-  c.Write("q_target_rad", q, {nc, kArmDof});
-  c.Write("duration_s", dur, {nc});
-  c.Write("goal_biased", biased, {nc});
-  c.Write("settle", settle, {nc});
-
+  WriteTable(g.CreateGroup("validation"), kValidation, p.metrics.validation);
+  WriteTable(g.CreateGroup("progress"), kProgress, p.metrics.progress);
+  WriteTable(g.CreateGroup("controls"), kControls, p.controls);
   const h5::Node ref = g.CreateGroup("reference");
   ref.SetAttr("dt_s", p.reference.dt_s);
-  Rows rq, rqd, rqdd;
-  for (const ReferencePoint& pt : p.reference.points) {
-    rq.insert(rq.end(), pt.q.data(), pt.q.data() + kArmDof);
-    rqd.insert(rqd.end(), pt.qd.data(), pt.qd.data() + kArmDof);
-    rqdd.insert(rqdd.end(), pt.qdd.data(), pt.qdd.data() + kArmDof);
-  }
-  const hsize_t nt = p.reference.points.size();
-  ref.Write("q_rad", rq, {nt, kArmDof});
-  ref.Write("qd_rad_per_s", rqd, {nt, kArmDof});
-  ref.Write("qdd_rad_per_s2", rqdd, {nt, kArmDof});
-
+  WriteTable(ref, kReference, p.reference.points);
   const h5::Node parts = g.CreateGroup("particles");
-  Rows ox, oy, mu, k, d;
-  for (const ModelParams& m : p.particles) {
-    ox.push_back(m.offset_x_m);
-    oy.push_back(m.offset_y_m);
-    mu.push_back(m.friction);
-    k.push_back(m.stiffness_Nm_per_rad);
-    d.push_back(m.damping_Nms_per_rad);
-  }
-  const hsize_t np = p.particles.size();
-  parts.Write("offset_x_m", ox, {np});
-  parts.Write("offset_y_m", oy, {np});
-  parts.Write("friction", mu, {np});
-  parts.Write("stiffness_Nm_per_rad", k, {np});
-  parts.Write("damping_Nms_per_rad", d, {np});
-  parts.Write("final_goal_distance_m", p.final_goal_distance_m, {p.final_goal_distance_m.size()});
-  std::vector<std::int64_t> round_added;
-  for (int r : p.AddedInRound()) round_added.push_back(r);
-  parts.Write("added_in_round", round_added, {np});
+  WriteTable(parts, kParticles, p.particles);
+  parts.Write(kParticleExtras[0], p.final_goal_distance_m, {p.final_goal_distance_m.size()});
+  const std::vector<int> round = p.AddedInRound();
+  parts.Write(kParticleExtras[1], std::vector<std::int64_t>(round.begin(), round.end()), {round.size()});
 }
 
 // The root attributes (format, version, provenance, request, shard). `trajectories_total` is -1 in
@@ -319,117 +348,63 @@ PlanFileHeader ReadHeader(const h5::Node& f) {
 // One /trajectories/NNNNNN group of a file of format `version`.
 StoredPlan ReadTrajectory(const h5::Node& g, std::int64_t version) {
   StoredPlan p;
-  p.index = static_cast<std::uint64_t>(g.IntAttr("index"));
   p.status = ParseStatus(g, g.StringAttr("status"));
-  p.metrics.wall_time_s = g.DoubleAttr("wall_time_s");
-  p.metrics.iterations = g.IntAttr("iterations");
-  p.metrics.nodes = g.IntAttr("nodes");
-  p.metrics.simulated_steps = g.IntAttr("simulated_steps");
-  p.metrics.goal_fraction = g.DoubleAttr("goal_fraction");
-  p.metrics.grid_cells = g.IntAttr("grid_cells");
-  for (int r = 1; r < static_cast<int>(Rejection::kCount); ++r) {
-    // Files written before a reason existed have no attribute for it: none were counted.
-    p.metrics.rejected[r] = g.HasAttr(kRejectionColumns[r]) ? g.IntAttr(kRejectionColumns[r]) : 0;
+  for (const PlanField& c : kPlanFields) {
+    if (!(c.where & kAttribute) || version < c.since_version || (c.optional && !g.HasAttr(c.name))) continue;
+    std::visit([&](const auto& a) {
+      using T = ValueOf<decltype(a)>;
+      if (!a.set) return;  // derived
+      if constexpr (std::is_same_v<T, double>) {
+        a.set(p, 0, g.DoubleAttr(c.name));
+      } else {
+        a.set(p, 0, static_cast<T>(g.IntAttr(c.name)));
+      }
+    }, c.access);
   }
-  if (version >= 2) {
-    p.metrics.particles_added = g.IntAttr("particles_added");
-    p.metrics.solution_validation = g.HasAttr("solution_validation") ? static_cast<int>(g.IntAttr("solution_validation")) : -1;
-    p.metrics.nodes_pruned = g.IntAttr("nodes_pruned");
-    p.estimate.successes = static_cast<int>(g.IntAttr("estimate_successes"));
-    p.estimate.trials = static_cast<int>(g.IntAttr("estimate_trials"));
-    p.estimate.lower = g.DoubleAttr("estimate_lower");
-    p.estimate.upper = g.DoubleAttr("estimate_upper");
-    ShortenRecord& sr = p.metrics.shorten;
-    if (g.HasAttr("shorten_checks")) {
-      sr.checks = static_cast<int>(g.IntAttr("shorten_checks"));
-      sr.accepted = static_cast<int>(g.IntAttr("shorten_accepted"));
-      sr.duration_before_s = g.DoubleAttr("shorten_duration_before_s");
-      sr.check_trials = static_cast<int>(g.IntAttr("shorten_check_trials"));
-      sr.check_successes_before = static_cast<int>(g.IntAttr("shorten_check_successes_before"));
-      sr.check_successes_after = static_cast<int>(g.IntAttr("shorten_check_successes_after"));
-    }
-    const h5::Node vg = g.OpenGroup("validation");
-    const std::vector<std::int64_t> it = vg.ReadInts("iteration"), round = vg.ReadInts("round"),
-                                    particles = vg.ReadInts("particles"), succ = vg.ReadInts("successes"),
-                                    trials = vg.ReadInts("trials"), passed = vg.ReadInts("passed");
-    const std::size_t nv = it.size();
-    if (round.size() != nv || particles.size() != nv || succ.size() != nv || trials.size() != nv ||
-        passed.size() != nv) {
-      vg.Fail("validation datasets differ in length");
-    }
-    for (std::size_t i = 0; i < nv; ++i) {
-      p.metrics.validation.push_back(ValidationRecord{it[i], static_cast<int>(round[i]), static_cast<int>(particles[i]),
-                                                      static_cast<int>(succ[i]), static_cast<int>(trials[i]),
-                                                      passed[i] != 0});
-    }
-  }
-
-  if (g.Has("progress")) {  // files before the progress history lack it
-    const h5::Node pg = g.OpenGroup("progress");
-    const std::vector<std::int64_t> it = pg.ReadInts("iteration");
-    const std::size_t nr = it.size();
-    const Rows elapsed = ReadVector(pg, "elapsed_s", nr), frac = ReadVector(pg, "goal_fraction", nr);
-    const Rows dist = ReadVector(pg, "mean_goal_distance_m", nr);
-    const std::vector<std::int64_t> node = pg.ReadInts("node"), entered = pg.ReadInts("entered_count"),
-                                    near = pg.ReadInts("near_count");
-    if (node.size() != nr || entered.size() != nr || near.size() != nr) pg.Fail("progress datasets differ in length");
-    for (std::size_t i = 0; i < nr; ++i) {
-      p.metrics.progress.push_back(ProgressRecord{it[i], elapsed[i], node[i], static_cast<int>(entered[i]),
-                                                  static_cast<int>(near[i]), frac[i], dist[i]});
-    }
-  }
-
-  const h5::Node c = g.OpenGroup("controls");
-  std::vector<hsize_t> dims;
-  const Rows dur = c.ReadDoubles("duration_s", &dims);
-  const std::size_t nc = dur.size();
-  const Rows pos = ReadMatrix(c, "target_position_m", nc, 3), rot = ReadMatrix(c, "target_rotation_vector_rad", nc, 3);
-  const Rows q = ReadMatrix(c, "q_target_rad", nc, kArmDof);
-  const std::vector<std::int64_t> biased = c.ReadInts("goal_biased"), settle = c.ReadInts("settle");
-  if (biased.size() != nc || settle.size() != nc) c.Fail("control datasets differ in length");
-  for (std::size_t i = 0; i < nc; ++i) {
-    Control u;
-    u.target_position_m = Eigen::Map<const Eigen::Vector3d>(&pos[3 * i]);
-    u.target_rotation_vector = Eigen::Map<const Eigen::Vector3d>(&rot[3 * i]);
-    u.q_target_rad = Eigen::Map<const Vector7>(&q[kArmDof * i]);
-    u.duration_s = dur[i];
-    u.goal_biased = biased[i] != 0;
-    u.settle = settle[i] != 0;
-    p.controls.push_back(u);
-  }
-
+  if (version >= 2) p.metrics.validation = ReadTable(g.OpenGroup("validation"), kValidation);
+  if (g.Has("progress")) p.metrics.progress = ReadTable(g.OpenGroup("progress"), kProgress);  // not before it existed
+  p.controls = ReadTable(g.OpenGroup("controls"), kControls);
   const h5::Node ref = g.OpenGroup("reference");
   p.reference.dt_s = ref.DoubleAttr("dt_s");
-  const Rows rq = ref.ReadDoubles("q_rad", &dims);
-  if (dims.size() != 2 || dims[1] != static_cast<hsize_t>(kArmDof)) ref.Fail("dataset 'q_rad' must be T x 7");
-  const std::size_t nt = dims[0];
-  const Rows rqd = ReadMatrix(ref, "qd_rad_per_s", nt, kArmDof), rqdd = ReadMatrix(ref, "qdd_rad_per_s2", nt, kArmDof);
   if (!(p.reference.dt_s > 0 && p.reference.dt_s < 1)) ref.Fail("attribute 'dt_s' must be in (0, 1) s");
-  RequireFinite(ref, "q_rad", rq, kArmDof);
-  RequireFinite(ref, "qd_rad_per_s", rqd, kArmDof);
-  RequireFinite(ref, "qdd_rad_per_s2", rqdd, kArmDof);
-  p.reference.points.resize(nt);
-  for (std::size_t t = 0; t < nt; ++t) {
-    p.reference.points[t].q = Eigen::Map<const Vector7>(&rq[kArmDof * t]);
-    p.reference.points[t].qd = Eigen::Map<const Vector7>(&rqd[kArmDof * t]);
-    p.reference.points[t].qdd = Eigen::Map<const Vector7>(&rqdd[kArmDof * t]);
-  }
-
+  p.reference.points = ReadTable(ref, kReference);
   const h5::Node parts = g.OpenGroup("particles");
-  const Rows ox = parts.ReadDoubles("offset_x_m");
-  const std::size_t np = ox.size();
-  const Rows oy = ReadVector(parts, "offset_y_m", np), mu = ReadVector(parts, "friction", np);
-  const Rows k = ReadVector(parts, "stiffness_Nm_per_rad", np), d = ReadVector(parts, "damping_Nms_per_rad", np);
-  for (const auto& [column, v] : {std::pair<const char*, const Rows*>{"offset_x_m", &ox}, {"offset_y_m", &oy},
-                                {"friction", &mu}, {"stiffness_Nm_per_rad", &k}, {"damping_Nms_per_rad", &d}}) {
-    RequireFinite(parts, column, *v, 1);
-  }
-  for (std::size_t i = 0; i < np; ++i) p.particles.push_back(ModelParams{ox[i], oy[i], mu[i], k[i], d[i]});
-  p.final_goal_distance_m = parts.ReadDoubles("final_goal_distance_m");
+  p.particles = ReadTable(parts, kParticles);
+  p.final_goal_distance_m = parts.ReadDoubles(kParticleExtras[0]);
   return p;
 }
 
 }  // namespace
+
+std::vector<std::string> PlanSummaryColumns() {
+  std::vector<std::string> names;
+  for (const PlanField& c : kPlanFields) {
+    if (c.where & kSummary) names.push_back(c.name);
+  }
+  return names;
+}
+
+std::vector<std::string> PlanTrajectoryAttributes() {
+  std::vector<std::string> names = {"status"};
+  for (const PlanField& c : kPlanFields) {
+    if (c.where & kAttribute) names.push_back(c.name);
+  }
+  return names;
+}
+
+std::vector<std::string> PlanTrajectoryDatasets() {
+  std::vector<std::string> names;
+  auto add = [&](const std::string& group, const auto& table) {
+    for (const auto& c : table) names.push_back(group + "/" + c.name);
+  };
+  add("controls", kControls);
+  add("reference", kReference);
+  add("particles", kParticles);
+  for (const char* extra : kParticleExtras) names.push_back(std::string("particles/") + extra);
+  add("validation", kValidation);
+  add("progress", kProgress);
+  return names;
+}
 
 std::vector<int> StoredPlan::AddedInRound() const {
   std::vector<int> out(particles.size(), -1);

@@ -137,6 +137,14 @@ struct PlanFile {
 /// Reads a plans file; throws std::runtime_error naming the file and what is wrong.
 PlanFile ReadPlanFile(const std::string& path);
 
+/// The plans file's schema, from the tables that write and read it (docs/FORMATS.md lists them; a test
+/// checks it): the datasets of /summary, the attributes of each /trajectories/NNNNNN group, and the
+/// datasets of that group's subgroups as "group/name" (controls, reference, particles, validation,
+/// progress).
+std::vector<std::string> PlanSummaryColumns();
+std::vector<std::string> PlanTrajectoryAttributes();
+std::vector<std::string> PlanTrajectoryDatasets();
+
 /// One plan's reference as CSV at the control rate, units in the header.
 std::string ReferenceCsv(const StoredPlan& plan);
 

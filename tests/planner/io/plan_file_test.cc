@@ -1,10 +1,13 @@
 // Plans file: round trip, bad files, and the rcap-plan / rcap-export command lines.
 #include "planner/io/plan_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -406,6 +409,123 @@ TEST(PlanWriterTest, ADamagedTmpIsStartedOverAForeignOneRefused) {
     PlanWriter w(path, h, /*resume=*/false);
     EXPECT_TRUE(w.replaced_tmp());
     EXPECT_EQ(w.resumed(), 0);
+  }
+}
+
+// The rejection reasons' names live in one table: RejectionName and the plans file's columns derive
+// from it, one `rejected_NAME` summary column and trajectory attribute per counted reason.
+TEST(PlanFileTest, RejectionNamesComeFromOneTable) {
+  EXPECT_STREQ(RejectionName(Rejection::kNone), "none");
+  ASSERT_EQ(kRejectionReasons.size(), static_cast<std::size_t>(Rejection::kCount) - 1);
+  const std::vector<std::string> summary = PlanSummaryColumns(), attributes = PlanTrajectoryAttributes();
+  std::set<std::string> names;
+  for (const RejectionReason& r : kRejectionReasons) {
+    EXPECT_STREQ(RejectionName(r.reason), r.name);
+    EXPECT_TRUE(names.insert(r.name).second) << r.name << " twice";
+    const std::string column = std::string("rejected_") + r.name;
+    EXPECT_EQ(std::count(summary.begin(), summary.end(), column), 1) << column;
+    EXPECT_EQ(std::count(attributes.begin(), attributes.end(), column), 1) << column;
+  }
+  EXPECT_STREQ(RejectionName(Rejection::kContactForce), "contact_force");
+  EXPECT_STREQ(RejectionName(Rejection::kIkFailure), "ik_failure");
+}
+
+herr_t CollectAttribute(hid_t, const char* name, const H5A_info_t*, void* out) {
+  static_cast<std::vector<std::string>*>(out)->push_back(name);
+  return 0;
+}
+std::vector<std::string> Sorted(std::vector<std::string> v) {
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+// The file holds exactly what the tables list (so the listing the doc is checked against is the
+// file's): /summary's datasets, a trajectory's attributes and its groups' datasets.
+TEST(PlanFileTest, TheFileHoldsExactlyTheTablesColumns) {
+  PlanFileHeader h;
+  h.provenance = SampleProvenance();
+  h.method = "mbest";
+  const std::string path = Temp("schema.h5");
+  WritePlanFile(path, h, {SamplePlan(0, 3, 5), SamplePlan(1, 2, 4)});
+  const h5::Node f = h5::OpenFile(path);
+  EXPECT_EQ(Sorted(f.OpenGroup("summary").Children()), Sorted(PlanSummaryColumns()));
+  const h5::Node all = f.OpenGroup("trajectories");
+  for (const std::string& name : all.Children()) {
+    const h5::Node g = all.OpenGroup(name);
+    std::vector<std::string> attributes;
+    hsize_t at = 0;
+    ASSERT_GE(H5Aiterate2(g.id(), H5_INDEX_NAME, H5_ITER_INC, &at, CollectAttribute, &attributes), 0);
+    EXPECT_EQ(Sorted(attributes), Sorted(PlanTrajectoryAttributes())) << name;
+    std::vector<std::string> datasets;
+    for (const std::string& group : g.Children()) {
+      for (const std::string& d : g.OpenGroup(group).Children()) datasets.push_back(group + "/" + d);
+    }
+    EXPECT_EQ(Sorted(datasets), Sorted(PlanTrajectoryDatasets())) << name;
+  }
+}
+
+// Every column round-trips: a file read and written again equals the file (every dataset and
+// attribute, reports/h5_compare.py; derived columns are recomputed from what was read).
+TEST(PlanFileTest, AFileReadAndWrittenAgainIsTheSame) {
+  PlanFileHeader h;
+  h.provenance = SampleProvenance();
+  h.method = "mbest";
+  h.shorten_checks = 4;
+  h.shard = Shard{2, 2};
+  h.trajectories_total = 4;
+  std::vector<StoredPlan> plans = {SamplePlan(2, 3, 2500), SamplePlan(3, 1, 7)};
+  for (StoredPlan& p : plans) {
+    for (int r = 1; r < static_cast<int>(Rejection::kCount); ++r) p.metrics.rejected[r] = 7 * r + p.index;
+    p.metrics.shorten = ShortenRecord{4, 2, 3.75, 40, 37, 38};
+  }
+  plans[1].estimate = RobustnessEstimate{};  // trials 0: NaN bounds
+  const std::string first = Temp("again_1.h5"), second = Temp("again_2.h5");
+  WritePlanFile(first, h, plans);
+  const PlanFile f = ReadPlanFile(first);
+  WritePlanFile(second, f.header, f.plans);
+  const ShellResult r = Shell("/usr/bin/python3 " + std::string(RCAP_SOURCE_DIR) + "/reports/h5_compare.py " + first +
+                              " " + second);
+  EXPECT_EQ(r.code, 0) << r.output;
+  for (std::size_t i = 0; i < plans.size(); ++i) {  // the timings h5_compare skips
+    EXPECT_EQ(f.plans[i].metrics.wall_time_s, plans[i].metrics.wall_time_s);
+    ASSERT_EQ(f.plans[i].metrics.progress.size(), plans[i].metrics.progress.size());
+    for (std::size_t k = 0; k < plans[i].metrics.progress.size(); ++k) {
+      EXPECT_EQ(f.plans[i].metrics.progress[k].elapsed_s, plans[i].metrics.progress[k].elapsed_s);
+    }
+  }
+}
+
+// docs/FORMATS.md lists every dataset and trajectory attribute the plans file writes.
+TEST(PlanFileTest, FormatsDocListsEveryColumn) {
+  std::ifstream in(std::string(RCAP_SOURCE_DIR) + "/docs/FORMATS.md");
+  const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(doc.empty());
+  const std::size_t summary_at = doc.find("`/summary/`"), trajectories_at = doc.find("`/trajectories/NNNNNN/`");
+  const std::size_t table_at = doc.find("| dataset | shape |", trajectories_at), end = doc.find("## Provenance");
+  ASSERT_TRUE(summary_at < trajectories_at && trajectories_at < table_at && table_at < end);
+  const std::string summary = doc.substr(summary_at, trajectories_at - summary_at);
+  const std::string attributes = doc.substr(trajectories_at, table_at - trajectories_at);
+  const std::string groups = doc.substr(table_at, end - table_at);
+  const std::vector<std::string> columns = PlanSummaryColumns();
+  for (const std::string& name : columns) {
+    EXPECT_NE(summary.find("`" + name + "`"), std::string::npos) << "summary/" << name << " is not documented";
+  }
+  // A trajectory's attributes repeat the summary row; the others are listed with the group.
+  for (const std::string& name : PlanTrajectoryAttributes()) {
+    if (std::count(columns.begin(), columns.end(), name)) continue;
+    EXPECT_NE(attributes.find("`" + name + "`"), std::string::npos) << "attribute " << name << " is not documented";
+  }
+  // A group's datasets: in the table rows of the group, as `group/name` or `name`.
+  for (const std::string& path : PlanTrajectoryDatasets()) {
+    const std::string group = path.substr(0, path.find('/')), name = path.substr(path.find('/') + 1);
+    bool found = false;
+    std::istringstream lines(groups);
+    for (std::string line; std::getline(lines, line);) {
+      if (line.rfind("| `" + group + "/", 0) != 0) continue;
+      found = found || line.find("`" + path + "`") != std::string::npos ||
+              line.find("`" + name + "`") != std::string::npos;
+    }
+    EXPECT_TRUE(found) << path << " is not documented";
   }
 }
 
