@@ -44,6 +44,10 @@ HEATMAP_BINS ?= 16
 MBEST_DRAW_SCALE ?=
 ROUNDS ?=
 PLAN_FLAGS ?=
+# How every method's plans are made to be executed and are replayed: open-loop or goal-held (held once
+# the part is in the goal, docs/PLANNING.md); empty: the scenario's goal.hold. The replays follow the
+# plans file.
+EXECUTION ?=
 # Where the stages run (docs/SCALE.md): local (the default), or slurm: planning and replays as job
 # arrays of PLAN_SHARDS and EVAL_SHARDS shards (rcap-plan/rcap-evaluate --shard) merged by a dependent
 # rcap-merge job, statistics and the report as jobs; every recipe waits for its jobs, so make's logic
@@ -67,7 +71,7 @@ $(error SCHEDULER must be local or slurm, not '$(SCHEDULER)')
 endif
 
 PLAN = $(BIN)/planner/rcap-plan --scenario $(SCENARIO) --seed $(SEED) --time-budget $(TIME_BUDGET_S) \
-  --max-iterations $(MAX_ITERATIONS) $(PLAN_FLAGS)
+  --max-iterations $(MAX_ITERATIONS) $(if $(EXECUTION),--execution $(EXECUTION)) $(PLAN_FLAGS)
 MBEST_SCALE_FLAG = $(if $(MBEST_DRAW_SCALE),--draw-scale $(MBEST_DRAW_SCALE))
 EVALUATE = $(BIN)/evaluator/rcap-evaluate --seed $(SEED)
 STATS = $(BIN)/stats/rcap-stats

@@ -7,6 +7,7 @@
 #include "evaluator/replay.h"
 #include "planner/base/hash.h"
 #include "planner/base/cli.h"
+#include "planner/base/execution.h"
 #include "planner/base/progress.h"
 #include "planner/base/utf8.h"
 #include "planner/sim/model_source.h"
@@ -35,7 +36,7 @@ int main(int argc, char** argv) {
         "settle-time", po::value(&settle), "hold after the plan before success is judged, s (default: goal.settle_time_s)")(
         "execution", po::value(&execution),
         "open-loop (every execution runs the whole plan) | goal-held (an execution holds once its part is in the "
-        "goal: docs/PLANNING.md); default: the scenario's goal.hold")(
+        "goal: docs/PLANNING.md); default: as the plans file says they were planned")(
         "include-unsolved", po::bool_switch(&include_unsolved), "also replay plans that did not reach the goal")(
         "allow-model-mismatch", po::bool_switch(&allow_model_mismatch),
         "replay plans made on a different model (their file's model fingerprint differs from the scenario's); "
@@ -54,8 +55,12 @@ int main(int argc, char** argv) {
     if (block < 1 || block > 10000000) throw po::error("--block must be in [1, 1e7]");
     if (stop_after < 0) throw po::error("--stop-after must be >= 0");
     if (vm.count("settle-time")) rcap::cli::RequireInRange("--settle-time", settle, 0, 3600);
-    if (vm.count("execution") && execution != "open-loop" && execution != "goal-held") {
-      throw po::error("--execution must be open-loop or goal-held, got '" + execution + "'");
+    if (vm.count("execution")) {
+      try {
+        rcap::ParseExecution(execution);
+      } catch (const std::invalid_argument& e) {
+        throw po::error(std::string("--execution ") + e.what());
+      }
     }
     rcap::cli::RequireThreads(threads);
     rcap::cli::CheckOutputPath("--out", out, {{"--plans", plans_path}, {"--conditions", conditions_path}});
@@ -69,10 +74,13 @@ int main(int argc, char** argv) {
     const rcap::PlanFile file = rcap::ReadPlanFile(plans_path);
     const rcap::Provenance& made = file.header.provenance;
     const bool explicit_scenario = vm.count("scenario") > 0;
+    const std::string made_execution = file.header.execution;
     const rcap::Scenario s = [&] {
       rcap::ScenarioConfig c = rcap::LoadScenarioConfig(
           rcap::ResolveScenarioPath(explicit_scenario ? scenario_name : made.scenario));
-      if (vm.count("execution")) c.goal.hold = execution == "goal-held";  // the INI text stays the scenario's
+      // As the plans were made to be executed, unless asked otherwise; the INI text stays the scenario's.
+      c.goal.hold = rcap::ParseExecution(vm.count("execution") ? execution : made_execution) ==
+                    rcap::Execution::kGoalHeld;
       return rcap::Scenario(std::move(c));
     }();
     if (!explicit_scenario && s.config().ini_text != made.scenario_ini) {
@@ -135,7 +143,7 @@ int main(int argc, char** argv) {
       h.executions_per_condition = executions;
     }
     h.settle_time_s = config.settle_time_s;
-    h.execution = s.config().goal.hold ? "goal-held" : "open-loop";
+    h.execution = rcap::ExecutionName(rcap::ExecutionOf(s.config().goal.hold));
     const auto [first, last] = rcap::ShardRange(evaluator.total(), shard);
     h.shard = shard;
     h.first_execution = first;

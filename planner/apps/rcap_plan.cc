@@ -10,6 +10,7 @@
 #include "planner/base/atomic_file.h"
 #include "planner/base/benchmark_log.h"
 #include "planner/base/cli.h"
+#include "planner/base/execution.h"
 #include "planner/base/progress.h"
 #include "planner/base/utf8.h"
 #include "planner/est/assembly.h"
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   return rcap::cli::Run("rcap-plan", argc, argv, [&] {
     rcap::InstallMujocoHandlers();
     std::string scenario_name, method, out, config, scale, design, validation_scale, shard_text, benchmark_log;
+    std::string execution;
     int particles = 0, trajectories = 0, threads = 0, validation = 0, rounds = 0, estimate = 0, shorten = 0;
     int stop_after = 0;
     bool resume = false;
@@ -52,6 +54,9 @@ int main(int argc, char** argv) {
         "none (default: validation.estimate_particles)")(
         "shorten", po::value(&shorten), "candidate changes the shortening pass tries on each solved plan, 0: none "
         "(default: shorten.checks)")(
+        "execution", po::value(&execution),
+        "how the plans will be executed, and so how every particle is simulated: open-loop | goal-held (held once "
+        "its part is in the goal: docs/PLANNING.md); default: the scenario's goal.hold")(
         "threads", po::value(&threads)->default_value(0), "OpenMP threads (0: default)")(
         "shard", po::value(&shard_text)->default_value("1/1"),
         "plan only shard I of N (1-based) of the K trajectories: a contiguous range, each trajectory with its own "
@@ -137,6 +142,13 @@ int main(int argc, char** argv) {
       } catch (const std::invalid_argument& e) {
         throw po::error(std::string("--design/--draw-scale/--validation-scale: ") + e.what());
       }
+      if (vm.count("execution")) {
+        try {
+          rcap::ParseExecution(execution);
+        } catch (const std::invalid_argument& e) {
+          throw po::error(std::string("--execution ") + e.what());
+        }
+      }
       if (vm.count("validation")) {
         if (validation < 0 || validation > 100000) throw po::error("--validation must be in [0, 100000]");
         req.validation_particles = validation;
@@ -157,7 +169,12 @@ int main(int argc, char** argv) {
       throw named(e);
     }
 
-    const rcap::Scenario s = rcap::LoadScenario(scenario_name);
+    const rcap::Scenario s = [&] {
+      rcap::ScenarioConfig c = rcap::LoadScenarioConfig(rcap::ResolveScenarioPath(scenario_name));
+      // The INI text stays the scenario's; the plans file records the execution apart.
+      if (vm.count("execution")) c.goal.hold = rcap::ParseExecution(execution) == rcap::Execution::kGoalHeld;
+      return rcap::Scenario(std::move(c));
+    }();
     req = rcap::ResolveRequest(s, req);
     rcap::PlanFileHeader h;
     h.provenance.scenario = s.name();
@@ -175,6 +192,7 @@ int main(int argc, char** argv) {
     h.validation_rounds = *req.validation_rounds;
     h.estimate_particles = *req.estimate_particles;
     h.shorten_checks = *req.shorten_checks;
+    h.execution = rcap::ExecutionName(rcap::ExecutionOf(s.config().goal.hold));
     for (int i = 0; i < argc; ++i) h.provenance.command_line += (i ? " " : "") + rcap::SanitizeUtf8(argv[i]);
     h.config_text = config_text;
     h.shard = shard;

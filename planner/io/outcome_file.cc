@@ -1,5 +1,7 @@
 #include "planner/io/outcome_file.h"
 
+#include "planner/base/execution.h"
+
 #include <cstdio>
 #include <filesystem>
 #include <limits>
@@ -135,8 +137,10 @@ OutcomeFileHeader ReadHeader(const h5::Node& f) {
   h.settle_time_s = f.DoubleAttr("settle_time_s");
   if (f.HasAttr("execution")) {  // optional: files before goal-held execution are open loop
     h.execution = f.StringAttr("execution");
-    if (h.execution != "open-loop" && h.execution != "goal-held") {
-      f.Fail("attribute 'execution' must be 'open-loop' or 'goal-held', got '" + h.execution + "'");
+    try {
+      ParseExecution(h.execution);
+    } catch (const std::invalid_argument& e) {
+      f.Fail(std::string("attribute 'execution' ") + e.what());
     }
   }
   h.total = f.IntAttr("total");

@@ -12,6 +12,7 @@
 #include <type_traits>
 #include <variant>
 
+#include "planner/base/execution.h"
 #include "planner/io/h5.h"
 
 namespace rcap {
@@ -58,6 +59,7 @@ void WriteHeader(const h5::Node& f, const PlanFileHeader& h) {
   f.SetAttr("estimate_particles", h.estimate_particles);
   if (h.shorten_checks >= 0) f.SetAttr("shorten_checks", h.shorten_checks);
   f.SetAttr("config", h.config_text);
+  f.SetAttr("execution", h.execution);
   f.SetAttr("shard_index", h.shard.index);
   f.SetAttr("shard_count", h.shard.count);
   f.SetAttr("trajectories_total", h.trajectories_total);
@@ -331,6 +333,14 @@ PlanFileHeader ReadHeader(const h5::Node& f) {
   }
   if (f.HasAttr("shorten_checks")) h.shorten_checks = f.IntAttr("shorten_checks");
   h.config_text = f.StringAttr("config");
+  if (f.HasAttr("execution")) {  // optional: files before goal-held execution are open loop
+    h.execution = f.StringAttr("execution");
+    try {
+      ParseExecution(h.execution);
+    } catch (const std::invalid_argument& e) {
+      f.Fail(std::string("attribute 'execution' ") + e.what());
+    }
+  }
 
   h.trajectories_total = -1;
   if (f.HasAttr("shard_count")) {  // optional: files without them are whole runs
@@ -469,6 +479,7 @@ std::vector<std::pair<std::string, std::string>> PlanRunFields(const PlanFileHea
           {"estimate_particles", std::to_string(h.estimate_particles)},
           {"shorten_checks", std::to_string(h.shorten_checks)},
           {"config", h.config_text},
+          {"execution", h.execution},
           {"trajectories_total", std::to_string(h.trajectories_total)},
           {"shard_count", std::to_string(h.shard.count)}};
 }

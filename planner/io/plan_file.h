@@ -45,6 +45,9 @@ struct PlanFileHeader {
   /// before the attribute existed).
   std::int64_t shorten_checks = -1;
   std::string config_text;  ///< rcap-plan's config file text, if any
+  /// How the plans were made to be executed (ExecutionName: "open-loop" or "goal-held"; the particles
+  /// were simulated so). Files without the attribute: "open-loop".
+  std::string execution = "open-loop";
   /// Which share of the run this file holds (docs/SCALE.md): shard I/N plans the trajectories
   /// ShardRange(trajectories_total, shard); 1/1 for an unsharded (or merged) file. Files without
   /// these attributes are whole runs.

@@ -50,5 +50,18 @@ expect STALE report.md "$bin/stats/rcap-stats"
 # Another scenario's model is not this study's input.
 expect FRESH plans_est.h5 "$data/scenarios/gear/gear.xml"
 
+# EXECUTION reaches every plan set (main and ablation), and nothing else; empty: no flag.
+dry=$(make_study -n -B EXECUTION=goal-held ABLATION_PARTICLES=1 all 2>/dev/null | grep -E '^[^ ]*rcap-(plan|evaluate) ')
+plans=$(grep -c 'rcap-plan ' <<< "$dry"); held=$(grep 'rcap-plan ' <<< "$dry" | grep -c -- '--execution goal-held')
+if [ "$plans" -lt 4 ] || [ "$held" -ne "$plans" ]; then
+  echo "FAIL: EXECUTION=goal-held reached $held of $plans rcap-plan commands"; failures=$((failures + 1))
+fi
+if grep 'rcap-evaluate ' <<< "$dry" | grep -q -- '--execution '; then
+  echo "FAIL: the replays must follow the plans file, not get --execution"; failures=$((failures + 1))
+fi
+if make_study -n -B all 2>/dev/null | grep -q -- '--execution '; then
+  echo "FAIL: without EXECUTION no command may get --execution"; failures=$((failures + 1))
+fi
+
 if [ $failures -ne 0 ]; then echo "$failures failed"; exit 1; fi
 echo "pipeline dependencies: ok"

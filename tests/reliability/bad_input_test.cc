@@ -75,6 +75,7 @@ TEST(BadInputTest, NonFiniteAndOutOfRangeOptionsAreRefusedNamingTheOption) {
       {plan + "--time-budget -1", 2, "--time-budget must be a finite number in [0, 1e+07], got -1"},
       {plan + "--threads 100000", 2, "--threads must be in [0, 256]"},
       {plan + "--particles 0", 2, "--particles must be in [1, 10000]"},
+      {plan + "--execution held", 2, "--execution must be open-loop or goal-held, got 'held'"},
       {kPlan + " --method est --max-iterations -5 --out out.h5", 2, "--max-iterations must be >= 0"},
       {kStats + " curve --param friction --bins 10000000 --out c.csv x.h5", 2, "--bins must be in [1, 100000]"},
       {kStats + " curve --param friction --bootstrap -1 --out c.csv x.h5", 2, "--bootstrap must be in [0, 1e6]"},

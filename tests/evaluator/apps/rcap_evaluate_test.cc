@@ -10,6 +10,7 @@
 
 #include "planner/base/hash.h"
 #include "planner/io/outcome_file.h"
+#include "planner/io/plan_file.h"
 #include "planner/sim/model_source.h"
 #include "tests/support/peg_fixture.h"
 #include "tests/support/shell.h"
@@ -96,6 +97,25 @@ TEST_F(EvaluateCliTest, ResumeAfterAnInterruptionEqualsACleanRun) {
     }
   }
   EXPECT_GT(same_until_goal, 0);
+
+  // Plans made for goal-held execution say so, and are replayed so unless asked otherwise.
+  const std::string held_plans = Temp("plans_held.h5"), default_held = Temp("default_held.h5"),
+                    forced_open = Temp("forced_open.h5");
+  for (const std::string& p : {held_plans, default_held, forced_open}) fs::remove(p);
+  r = Shell(std::string(RCAP_PLAN_EXE) + " --method est --seed 8 --validation 0 --estimate 0 --shorten 0 "
+            "--time-budget 0 --max-iterations 300 --execution goal-held --out " + held_plans);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const PlanFile made_held = ReadPlanFile(held_plans);
+  EXPECT_EQ(made_held.header.execution, "goal-held");
+  EXPECT_EQ(ReadPlanFile(plans).header.execution, "open-loop");
+  EXPECT_EQ(made_held.header.provenance.scenario_ini, ReadPlanFile(plans).header.provenance.scenario_ini);
+  r = Shell(Evaluate("--plans " + held_plans + " --include-unsolved --executions 3 --out " + default_held));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(ReadOutcomeHeader(default_held).execution, "goal-held");
+  r = Shell(Evaluate("--plans " + held_plans + " --include-unsolved --executions 3 --execution open-loop --out " +
+                     forced_open));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(ReadOutcomeHeader(forced_open).execution, "open-loop");
 
   // h5py and pandas read it without custom code.
   const ShellResult py = Shell(

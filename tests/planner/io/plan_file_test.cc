@@ -193,6 +193,7 @@ TEST(PlanFileTest, RoundTripsEveryHeaderFieldMetricAndParticle) {
   h.estimate_particles = 123;
   h.shorten_checks = 9;
   h.config_text = "[planner]\nmax_iterations = 3456\n";
+  h.execution = "goal-held";
   h.shard = Shard{2, 3};
   h.trajectories_total = 6;
   std::vector<StoredPlan> plans = {SamplePlan(2, 3, 5), SamplePlan(3, 2, 4)};
@@ -226,6 +227,7 @@ TEST(PlanFileTest, RoundTripsEveryHeaderFieldMetricAndParticle) {
   EXPECT_EQ(g.estimate_particles, h.estimate_particles);
   EXPECT_EQ(g.shorten_checks, 9);
   EXPECT_EQ(g.config_text, h.config_text);
+  EXPECT_EQ(g.execution, "goal-held");
   EXPECT_EQ(g.shard, h.shard);
   EXPECT_EQ(g.trajectories_total, h.trajectories_total);
   EXPECT_EQ(g.format_version, kPlansFormatVersion);
@@ -360,6 +362,7 @@ TEST(PlanWriterTest, ResumeRefusesATmpOfAnotherRunNamingTheAttribute) {
       {"estimate_particles", [](PlanFileHeader& x) { x.estimate_particles = 99; }},
       {"shorten_checks", [](PlanFileHeader& x) { x.shorten_checks = 0; }},
       {"config", [](PlanFileHeader& x) { x.config_text = "particles = 5\n"; }},
+      {"execution", [](PlanFileHeader& x) { x.execution = "goal-held"; }},
       {"trajectories_total", [](PlanFileHeader& x) { x.trajectories_total = 10; }},
       {"shard_count", [](PlanFileHeader& x) { x.shard = Shard{2, 4}; }},
       {"shard_index", [](PlanFileHeader& x) { x.shard = Shard{3, 3}; }},
