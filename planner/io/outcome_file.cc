@@ -1,7 +1,5 @@
 #include "planner/io/outcome_file.h"
 
-#include "planner/base/execution.h"
-
 #include <cstdio>
 #include <filesystem>
 #include <limits>
@@ -135,14 +133,7 @@ OutcomeFileHeader ReadHeader(const h5::Node& f) {
   h.conditions = f.StringAttr("conditions");
   h.executions_per_condition = f.IntAttr("executions_per_condition");
   h.settle_time_s = f.DoubleAttr("settle_time_s");
-  if (f.HasAttr("execution")) {  // optional: files before goal-held execution are open loop
-    h.execution = f.StringAttr("execution");
-    try {
-      ParseExecution(h.execution);
-    } catch (const std::invalid_argument& e) {
-      f.Fail(std::string("attribute 'execution' ") + e.what());
-    }
-  }
+  h.execution = ReadExecution(f);
   h.total = f.IntAttr("total");
   h.executions_total = h.total;
   if (f.HasAttr("shard_count")) {  // optional: files without them are whole runs

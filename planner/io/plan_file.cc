@@ -12,7 +12,6 @@
 #include <type_traits>
 #include <variant>
 
-#include "planner/base/execution.h"
 #include "planner/io/h5.h"
 
 namespace rcap {
@@ -333,14 +332,7 @@ PlanFileHeader ReadHeader(const h5::Node& f) {
   }
   if (f.HasAttr("shorten_checks")) h.shorten_checks = f.IntAttr("shorten_checks");
   h.config_text = f.StringAttr("config");
-  if (f.HasAttr("execution")) {  // optional: files before goal-held execution are open loop
-    h.execution = f.StringAttr("execution");
-    try {
-      ParseExecution(h.execution);
-    } catch (const std::invalid_argument& e) {
-      f.Fail(std::string("attribute 'execution' ") + e.what());
-    }
-  }
+  h.execution = ReadExecution(f);
 
   h.trajectories_total = -1;
   if (f.HasAttr("shard_count")) {  // optional: files without them are whole runs

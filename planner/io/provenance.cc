@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "planner/base/execution.h"
+
 namespace rcap {
 namespace {
 
@@ -64,6 +66,17 @@ Provenance ReadProvenance(const h5::Node& root, bool with_model) {
     p.model.files.push_back(MjcfFile{g.StringAttr("path"), g.ReadString("text")});
   }
   return p;
+}
+
+std::string ReadExecution(const h5::Node& root) {
+  if (!root.HasAttr("execution")) return ExecutionName(Execution::kOpenLoop);
+  const std::string e = root.StringAttr("execution");
+  try {
+    ParseExecution(e);
+  } catch (const std::invalid_argument& err) {
+    root.Fail(std::string("attribute 'execution' ") + err.what());
+  }
+  return e;
 }
 
 }  // namespace rcap

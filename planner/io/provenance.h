@@ -37,4 +37,8 @@ Provenance ReadProvenance(const h5::Node& root, bool with_model);
 /// Whether `s` is a fingerprint as rcap writes it (16 lower-case hex digits).
 bool IsModelFingerprint(const std::string& s);
 
+/// The root attribute `execution` both files record (ExecutionName), checked; "open-loop" when it is
+/// absent (files from before goal-held execution). Throws naming the file and attribute.
+std::string ReadExecution(const h5::Node& root);
+
 }  // namespace rcap
