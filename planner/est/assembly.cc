@@ -227,6 +227,10 @@ MoveProposal CartesianControlSampler::Propose(const BeliefNode& from, std::size_
       p.local_m = Eigen::Vector3d(0, 0, -m.depth_m);
       p.goal_biased = true;
       break;
+    case MoveConfig::Type::kDescend:  // straight down where the reference's tip is, upright
+      p.local_m = Eigen::Vector3d(here.x(), here.y(), -m.depth_m);
+      p.goal_biased = true;
+      break;
     case MoveConfig::Type::kLocal: {
       Eigen::Vector3d step, turn;
       for (int i = 0; i < 3; ++i) step[i] = d.Uniform(-m.step_m[i], m.step_m[i]);

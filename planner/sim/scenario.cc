@@ -134,6 +134,7 @@ std::set<std::string> MoveKeys(MoveConfig::Type t) {
     case Type::kLocal: return {"step_m", "rotation_rad"};
     case Type::kSearch: return {"height_m", "boxes_m", "tilt_rad", "press_force_N"};
     case Type::kAlign: return {"height_m", "tilt_rad", "max_outside", "jitter_m", "press_force_N"};
+    case Type::kDescend: return {"depth_m", "press_force_N"};
   }
   return {};
 }
@@ -381,10 +382,10 @@ const char* MovedKey(const std::string& key) {
 
 MoveConfig::Type ParseMoveType(const std::string& s) {
   using Type = MoveConfig::Type;
-  for (Type t : {Type::kUniform, Type::kPlunge, Type::kLocal, Type::kSearch, Type::kAlign}) {
+  for (Type t : {Type::kUniform, Type::kPlunge, Type::kLocal, Type::kSearch, Type::kAlign, Type::kDescend}) {
     if (s == MoveTypeName(t)) return t;
   }
-  throw std::invalid_argument("unknown move type '" + s + "' (uniform, plunge, local, search, align)");
+  throw std::invalid_argument("unknown move type '" + s + "' (uniform, plunge, local, search, align, descend)");
 }
 
 // The move sections as written (syntax, counts, keys of the type); bounds are ValidateMoves'.
@@ -597,6 +598,7 @@ const char* MoveTypeName(MoveConfig::Type t) {
     case MoveConfig::Type::kLocal: return "local";
     case MoveConfig::Type::kSearch: return "search";
     case MoveConfig::Type::kAlign: return "align";
+    case MoveConfig::Type::kDescend: return "descend";
   }
   return "?";
 }

@@ -76,11 +76,12 @@ struct MoveConfig {
     kLocal,    ///< the node's reference displaced by up to step_m, turned by up to rotation_rad
     kSearch,   ///< in one of boxes_m (or over the task box's lateral extent at height_m), tilted
     kAlign,    ///< aimed so that a particle outside the goal comes over the opening (endgame)
+    kDescend,  ///< straight down from the node's reference tip to depth_m below the goal site
   };
   std::string name;
   Type type = Type::kUniform;
   double weight = 0.0;
-  double depth_m = 0.003;                                      ///< plunge
+  double depth_m = 0.003;                                      ///< plunge, descend
   Eigen::Vector3d step_m = Eigen::Vector3d(0.001, 0.001, 0.002);  ///< local
   double rotation_rad = 0.01;                                  ///< local
   double height_m = 0.0;                                       ///< search (without boxes), align
@@ -90,7 +91,7 @@ struct MoveConfig {
   double tilt_rad = 0.0;
   int max_outside = 1;       ///< align: at nodes with 1..max_outside particles outside the goal
   double jitter_m = 0.0005;  ///< align: lateral jitter per axis
-  /// plunge, search, align: press with a pure force along the goal frame's -z instead of pulling the
+  /// plunge, descend, search, align: press with a pure force along the goal frame's -z instead of pulling the
   /// flange to the target: the target is then where the tip touches, and the joint reference is set
   /// so that the impedance balances this force, with no sideways force or moment, at that pose
   /// (rcap::PressTarget). Uniform in [min, max] N; 0 (the default) moves to the target itself.
@@ -100,7 +101,7 @@ struct MoveConfig {
   double duration_min_s = std::numeric_limits<double>::quiet_NaN();
   double duration_max_s = std::numeric_limits<double>::quiet_NaN();
 };
-const char* MoveTypeName(MoveConfig::Type t);  ///< "uniform", "plunge", "local", "search", "align"
+const char* MoveTypeName(MoveConfig::Type t);  ///< "uniform", "plunge", "local", "search", "align", "descend"
 
 /// How the planners sample controls in this scenario (docs/PLANNING.md).
 struct SamplerConfig {

@@ -329,6 +329,46 @@ TEST_F(AssemblySamplerTest, PressingMovesKeepTheirDrawsAndBalanceTheirForceAtThe
   EXPECT_GT(highest, 6.5);
 }
 
+// A descend move goes straight down where the node's reference puts the tip: the same lateral
+// position in the goal frame, depth_m below the goal site, the start orientation, whatever the
+// node's own orientation; its duration respects the tip speed limit.
+TEST_F(AssemblySamplerTest, DescendMovesGoStraightDownFromTheReferencesTip) {
+  const Scenario s = LoadScenario(Variant("peg", {{"[move.align]", "[move.descend]\nweight = 0.2\ndepth_m = 0.006\n\n[move.align]"}}));
+  const MoveConfig& c = s.config().sampler.moves[MoveIndex(s, "descend")];
+  ASSERT_EQ(c.type, MoveConfig::Type::kDescend);
+  ASSERT_EQ(c.depth_m, 0.006);
+  const Pose goal = SitePoseAt(s.model(), s.goal_site(), s.config().initial_q_rad);
+  IkSolver ik(s.model(), s.tip_site());
+  const Eigen::Matrix3d start = ik.Forward(s.config().initial_q_rad).rotation;
+  CartesianControlSampler sampler(s);
+  BeliefNode node = MakeRootNode(s, {ModelParams{}});
+  // Nodes whose references hold the tip at several lateral positions and heights, tilted.
+  const std::vector<Eigen::Vector3d> above = {{0.0013, -0.0007, 0.025}, {-0.003, 0.002, 0.0185}, {0.0, 0.0, 0.03}};
+  for (const Eigen::Vector3d& local : above) {
+    Pose at;
+    at.position_m = goal.position_m + goal.rotation * local;
+    at.rotation = Eigen::AngleAxisd(0.04, Eigen::Vector3d::UnitX()).toRotationMatrix() * start;
+    const IkResult r = ik.Solve(at, s.config().initial_q_rad);
+    ASSERT_TRUE(r.converged);
+    node.q_reference_rad = r.q;
+    const Eigen::Vector3d here = goal.rotation.transpose() * (ik.Forward(r.q).position_m - goal.position_m);
+    for (std::uint64_t key = 1; key <= 5; ++key) {
+      const MoveProposal p = sampler.Propose(node, MoveIndex(s, "descend"), key * 0x9e3779b97f4a7c15ULL);
+      EXPECT_EQ(p.local_m.x(), here.x());
+      EXPECT_EQ(p.local_m.y(), here.y());
+      EXPECT_EQ(p.local_m.z(), -c.depth_m);
+      EXPECT_EQ(p.rotation_vector, Eigen::Vector3d::Zero()) << "upright: the start orientation";
+      EXPECT_TRUE(p.goal_biased);
+      Control u;
+      ASSERT_TRUE(sampler.Solve(node, p, &u));
+      const Pose reached = ik.Forward(u.q_target_rad);
+      EXPECT_LT((reached.position_m - (goal.position_m + goal.rotation * p.local_m)).norm(), 1e-5) << "within the IK tolerance";
+      EXPECT_LT((reached.rotation - start).norm(), 1e-5);
+      EXPECT_GE(u.duration_s, (here.z() + c.depth_m) / s.config().sampler.max_tip_speed_m_per_s - 1e-9);
+    }
+  }
+}
+
 TEST_F(AssemblySamplerTest, EntryPlaneOfThePuzzleIsAboveTheChannelAndBelowTheTopSurface) {
   const Scenario s = LoadScenario("puzzle");
   const BeliefNode root = MakeRootNode(s, {ModelParams{}, ModelParams{}});

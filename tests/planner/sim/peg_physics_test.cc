@@ -166,5 +166,50 @@ TEST_F(PegPhysicsTest, PressedWithAPureForceThePegStaysPutOnTheSurfaceAtEveryFri
               n_pulled_stick);
 }
 
+TEST_F(PegPhysicsTest, ASearchThenADescentInsertsAStickyPegThatAPlungeToTheAxisJams) {
+  // The peg, really (-1.2, 2) mm off in the grasp frame, is brought over the opening by a search
+  // target 1.5 mm below the surface at the aim that cancels its offset. From there a plunge to the
+  // hole axis (28 mm below the surface) drags it sideways while it is in the opening: at mu = 4 and
+  // mu = 1.5 it jams on the wall about 14 mm short of the goal, at mu = 1/16 it slides along and
+  // goes in. A descent (the move type `descend`) goes straight down where the search left it and
+  // inserts the peg at every friction.
+  const Vector7 q0 = scenario_.config().initial_q_rad;
+  const Eigen::Vector3d aim = top_ + Eigen::Vector3d(-0.0012, -0.002, 0.0);
+  const Vector7 q_over = TipAt(scenario_, top_ + Eigen::Vector3d(0, 0, 0.005));
+  const Vector7 q_aim_over = TipAt(scenario_, aim + Eigen::Vector3d(0, 0, 0.005));
+  const Vector7 q_search = TipAt(scenario_, aim - Eigen::Vector3d(0, 0, 0.0015));
+  const Vector7 q_plunge = TipAt(scenario_, top_ - Eigen::Vector3d(0, 0, 0.028));
+  const Vector7 q_descend = TipAt(scenario_, aim - Eigen::Vector3d(0, 0, 0.028));
+  auto insert = [&](const Vector7& q_last, double friction) {
+    Reference ref = MakeSegment(q0, q_over, 1.0, limits_, dt_);
+    ref.Append(MakeSegment(q_over, q_aim_over, 0.5, limits_, dt_));
+    ref.Append(MakeSegment(q_aim_over, q_search, 1.0, limits_, dt_));
+    ref.Append(MakeSegment(q_search, q_last, 2.0, limits_, dt_));
+    ref.Append(MakeHold(q_last, 0.5, dt_));
+    ModelParams p = scenario_.NominalParams();
+    p.offset_x_m = -0.0012;
+    p.offset_y_m = 0.002;
+    p.friction = friction;
+    ParticleSimulator sim(scenario_);
+    const PropagationResult r = sim.Simulate(Particle{InitialState(scenario_), p}, ref);
+    EXPECT_TRUE(r.stable());
+    EXPECT_LT(r.peak_contact_force_N, scenario_.config().validity.contact_force_max_N);
+    return r.goal_distance_m;
+  };
+  const double d_star = scenario_.config().goal.threshold_m;
+  for (double friction : {0.0625, 1.5, 4.0}) {
+    const double descended = insert(q_descend, friction);
+    EXPECT_LT(descended, d_star) << "the descent inserts the peg at mu = " << friction;
+    const double plunged = insert(q_plunge, friction);
+    if (friction > 1.0) {
+      EXPECT_GT(plunged, 0.005) << "the plunge to the axis should jam at mu = " << friction;
+    } else {
+      EXPECT_LT(plunged, d_star) << "a slippery peg slides along with the plunge";
+    }
+    std::printf("mu %.4f: descent %.2f mm, plunge to the axis %.2f mm from the goal\n", friction, 1e3 * descended,
+                1e3 * plunged);
+  }
+}
+
 }  // namespace
 }  // namespace rcap
