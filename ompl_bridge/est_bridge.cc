@@ -210,7 +210,7 @@ BeliefNode Codec::Node(const ob::State* state) const {
   node.depth = static_cast<int>(x[kDepth]);
   node.time_s = x[kTime];
   const PropagationResult r = Result(state);
-  SummarizeParticles(AssemblyPlannerConfig(scenario_), {r.tip_position_m}, {r.goal_distance_m}, &node);
+  SummarizeParticles({r.tip_position_m}, {r.goal_distance_m}, &node);
   node.in_goal = {static_cast<std::uint8_t>(InGoal(r, scenario_.config().goal))};
   node.goal_fraction = node.in_goal[0];
   return node;

@@ -44,7 +44,7 @@ add_library(rcap::formats ALIAS rcap_formats)
 target_link_libraries(rcap_formats PUBLIC rcap_base hdf5::hdf5)
 
 # The search engine and its assembly components: EST, B-EST, MB-EST.
-add_library(rcap_planner est/planner.cc est/assembly.cc est/shorten.cc)
+add_library(rcap_planner est/planner.cc est/assembly.cc est/assembly_progress.cc est/shorten.cc)
 add_library(rcap::planner ALIAS rcap_planner)
 target_link_libraries(rcap_planner PUBLIC rcap_sim rcap_formats)
 

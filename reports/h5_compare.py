@@ -1,7 +1,10 @@
 """Compares two rcap HDF5 files dataset by dataset and attribute by attribute (bitwise for numbers,
 NaN equal to NaN). Wall times, elapsed times and provenance (command line, version, input paths and
 hashes) are skipped; attributes present in only the newer file are reported but do not count as a
-difference (a format may gain attributes without changing a result).
+difference (a format may gain attributes without changing a result). A plans file's progress group of
+format 3 or before (one column per key) against one of format 4 (the key matrix `keys` and its
+`key_names`) is compared by content: each named key against the old column of its name, and every old
+key column the new file does not name (a key the ranking did not use) must be zero throughout.
 
     /usr/bin/python3 reports/h5_compare.py OLD.h5 NEW.h5     # exit 0: same, 1: different
 """
@@ -28,8 +31,32 @@ def same_value(a, b):
     return a == b
 
 
+LEGACY_PROGRESS_KEYS = ("entered_count", "near_count", "goal_fraction", "mean_goal_distance_m")
+
+
+def text(v):
+    return v.decode() if isinstance(v, bytes) else str(v)
+
+
 def compare(old, new):
     problems, notes = [], []
+
+    def legacy_progress(path, x, y):
+        for k in ("iteration", "node"):
+            if not same_value(x[k][()], y[k][()]):
+                problems.append(f"{path}/{k}: values differ")
+        names = [k for k in text(y.attrs["key_names"]).split(",") if k]
+        keys = y["keys"][()]
+        if keys.shape != (x["iteration"].shape[0], len(names)):
+            problems.append(f"{path}/keys: shape {keys.shape}, old file has {x['iteration'].shape[0]} rows")
+            return
+        for j, k in enumerate(names):
+            if k not in x or not same_value(x[k][()].astype(np.float64), keys[:, j]):
+                problems.append(f"{path}/keys: key {k} differs from the old column")
+        for k in LEGACY_PROGRESS_KEYS:
+            if k in x and k not in names and np.any(x[k][()] != 0):
+                problems.append(f"{path}/{k}: not a key of the new file, but not zero in the old")
+        notes.append(f"{path}: old progress columns compared with the new key matrix by name")
 
     def attrs(path, x, y):
         for k in x.attrs:
@@ -51,6 +78,8 @@ def compare(old, new):
             p = f"{path}/{k}"
             if k not in y:
                 problems.append(f"{p}: missing in the new file")
+            elif k == "progress" and isinstance(x[k], h5py.Group) and "keys" in y[k] and "keys" not in x[k]:
+                legacy_progress(p, x[k], y[k])
             elif isinstance(x[k], h5py.Group):
                 walk(p, x[k], y[k])
             elif not same_value(x[k][()], y[k][()]):

@@ -343,12 +343,18 @@ PlannerConfig AssemblyPlannerConfig(const Scenario& s) {
   config.progress_bias = sm.progress_bias;
   config.progress_pool = sm.progress_pool;
   config.keep_goal = s.config().validity.keep_goal;
-  config.progress_distance_m = sm.progress_distance_m;
+  return config;
+}
+
+AssemblyProgressConfig MakeAssemblyProgressConfig(const Scenario& s) {
+  const SelectionConfig& sm = s.config().selection;
+  AssemblyProgressConfig config;
+  config.near_distance_m = sm.progress_distance_m;
   if (!std::isnan(sm.progress_entry_height_m)) {  // the goal frame's xy plane at the entry height
     const Pose goal = SitePoseAt(s.model(), s.goal_site(), s.config().initial_q_rad);
-    config.progress_entry = true;
-    config.progress_entry_normal = goal.rotation.col(2);
-    config.progress_entry_point_m = goal.position_m + sm.progress_entry_height_m * goal.rotation.col(2);
+    config.entry = true;
+    config.entry_normal = goal.rotation.col(2);
+    config.entry_point_m = goal.position_m + sm.progress_entry_height_m * goal.rotation.col(2);
   }
   return config;
 }
@@ -363,7 +369,7 @@ std::unique_ptr<ExpansiveTreePlanner> MakeAssemblyPlanner(const Scenario& s, int
   return std::make_unique<ExpansiveTreePlanner>(
       std::make_unique<CartesianControlSampler>(s), std::make_unique<ParticleStatePropagator>(s, threads),
       std::make_unique<AssemblyValidityChecker>(s.config().validity), std::make_unique<AssemblyGoal>(s.config().goal),
-      config, std::move(validator));
+      std::make_unique<AssemblyProgressEvaluator>(MakeAssemblyProgressConfig(s)), config, std::move(validator));
 }
 
 namespace {
@@ -394,7 +400,7 @@ BeliefNode MakeRootNode(const Scenario& s, const std::vector<ModelParams>& param
     tips.emplace_back(Eigen::Map<const Eigen::Vector3d>(d.site_xpos + 3 * s.tip_site()));
     distances.push_back(s.GoalDistance(d));
   });
-  SummarizeParticles(AssemblyPlannerConfig(s), tips, distances, &root);
+  SummarizeParticles(tips, distances, &root);
   int in = 0;
   for (double d : distances) {
     root.in_goal.push_back(d < s.config().goal.threshold_m);

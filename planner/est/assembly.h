@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "planner/est/assembly_progress.h"
 #include "planner/est/planner.h"
 #include "planner/est/shorten.h"
 #include "planner/io/plan_file.h"
@@ -184,12 +185,16 @@ class AssemblyGoal final : public Goal {
   GoalConfig config_;
 };
 
-/// The search settings of a scenario: grid, settle hold, progress bias and ranking keys (the entry
-/// plane in world coordinates).
+/// The search settings of a scenario: grid, settle hold, progress bias.
 PlannerConfig AssemblyPlannerConfig(const Scenario& s);
 
-/// The planner for a scenario, wired with the components above; with a validator, its config takes
-/// the validation bar, rounds and additions from the scenario's [validation].
+/// The progress keys of a scenario's [selection]: progress_distance_m, and the entry plane
+/// (progress_entry_height_m, in world coordinates).
+AssemblyProgressConfig MakeAssemblyProgressConfig(const Scenario& s);
+
+/// The planner for a scenario, wired with the components above and an AssemblyProgressEvaluator of
+/// MakeAssemblyProgressConfig; with a validator, its config takes the validation bar, rounds and
+/// additions from the scenario's [validation].
 std::unique_ptr<ExpansiveTreePlanner> MakeAssemblyPlanner(const Scenario& s, int threads,
                                                           std::unique_ptr<PlanValidator> validator = nullptr,
                                                           int validation_rounds = 0);

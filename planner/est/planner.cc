@@ -3,31 +3,18 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace rcap {
 
-bool PastEntry(const PlannerConfig& config, const Eigen::Vector3d& tip_m) {
-  return config.progress_entry && (tip_m - config.progress_entry_point_m).dot(config.progress_entry_normal) < 0.0;
-}
-
-void SummarizeParticles(const PlannerConfig& config, const std::vector<Eigen::Vector3d>& tips_m,
-                        const std::vector<double>& goal_distances_m, BeliefNode* node) {
+void SummarizeParticles(const std::vector<Eigen::Vector3d>& tips_m, const std::vector<double>& goal_distances_m,
+                        BeliefNode* node) {
   if (tips_m.empty() || tips_m.size() != goal_distances_m.size()) {
     throw std::invalid_argument("SummarizeParticles: one tip and one goal distance per particle");
   }
   node->mean_tip_m.setZero();
-  node->mean_goal_distance_m = 0.0;
-  node->entered_count = 0;
-  node->near_count = 0;
-  for (std::size_t i = 0; i < tips_m.size(); ++i) {
-    node->mean_tip_m += tips_m[i];
-    node->entered_count += PastEntry(config, tips_m[i]);
-    node->mean_goal_distance_m += goal_distances_m[i];
-    node->near_count += goal_distances_m[i] < config.progress_distance_m;
-  }
-  const double n = static_cast<double>(tips_m.size());
-  node->mean_tip_m /= n;
-  node->mean_goal_distance_m /= n;
+  for (const Eigen::Vector3d& tip : tips_m) node->mean_tip_m += tip;
+  node->mean_tip_m /= static_cast<double>(tips_m.size());
   node->tips_m = tips_m;
   node->goal_distances_m = goal_distances_m;
 }
@@ -81,14 +68,25 @@ double Goal::Fraction(const std::vector<PropagationResult>& results) const {
 ExpansiveTreePlanner::ExpansiveTreePlanner(std::unique_ptr<ControlSampler> sampler,
                                            std::unique_ptr<StatePropagator> propagator,
                                            std::unique_ptr<ValidityChecker> validity, std::unique_ptr<Goal> goal,
-                                           const PlannerConfig& config, std::unique_ptr<PlanValidator> validator)
+                                           std::unique_ptr<NodeEvaluator> evaluator, const PlannerConfig& config,
+                                           std::unique_ptr<PlanValidator> validator)
     : sampler_(std::move(sampler)),
       propagator_(std::move(propagator)),
       validity_(std::move(validity)),
       goal_(std::move(goal)),
+      evaluator_(std::move(evaluator)),
       validator_(std::move(validator)),
       config_(config) {
-  if (!sampler_ || !propagator_ || !validity_ || !goal_) throw std::invalid_argument("planner component missing");
+  if (!sampler_ || !propagator_ || !validity_ || !goal_ || !evaluator_) {
+    throw std::invalid_argument("planner component missing");
+  }
+  const std::vector<ProgressKey>& keys = evaluator_->Keys();
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    if (keys[i].name.empty()) throw std::invalid_argument("progress key " + std::to_string(i) + " has no name");
+    for (std::size_t j = 0; j < i; ++j) {
+      if (keys[j].name == keys[i].name) throw std::invalid_argument("progress key '" + keys[i].name + "' twice");
+    }
+  }
   if (!(config.settle_time_s >= 0)) throw std::invalid_argument("settle time must be >= 0");
   if (!(config.progress_bias >= 0 && config.progress_bias <= 1)) throw std::invalid_argument("progress bias in [0, 1]");
   if (config.progress_pool < 1) throw std::invalid_argument("progress pool must be >= 1");
@@ -108,8 +106,17 @@ void ExpansiveTreePlanner::Summarize(const std::vector<PropagationResult>& resul
     node->in_goal[i] = goal_->Reached(results[i]);
     in += node->in_goal[i];
   }
-  SummarizeParticles(config_, tips, distances, node);
+  SummarizeParticles(tips, distances, node);
   node->goal_fraction = static_cast<double>(in) / static_cast<double>(results.size());
+  Evaluate(node);
+}
+
+void ExpansiveTreePlanner::Evaluate(BeliefNode* node) const {
+  node->progress = evaluator_->Evaluate(*node);
+  if (node->progress.size() != evaluator_->Keys().size()) {
+    throw std::logic_error("NodeEvaluator::Evaluate gave " + std::to_string(node->progress.size()) + " values for " +
+                           std::to_string(evaluator_->Keys().size()) + " progress keys");
+  }
 }
 
 BeliefNode ExpansiveTreePlanner::MakeChild(int parent, const Control& u, Propagation&& p) const {
@@ -149,15 +156,16 @@ void ExpansiveTreePlanner::ExtractPlan(int node, PlannerResult* result) const {
   result->metrics.goal_fraction = nodes_[node].goal_fraction;
 }
 
-// The progress ranking: particles past the entry plane, then particles near the goal, then the goal
-// fraction, then the smallest mean dist(q); ties go to the older node.
+// The progress ranking: the evaluator's keys in order, the first that differs decides by its sense
+// (a NaN differs from every value, and decides that `a` is not better); ties go to the older node.
 bool ExpansiveTreePlanner::Better(int a, int b) const {
-  const BeliefNode& na = nodes_[a];
-  const BeliefNode& nb = nodes_[b];
-  if (na.entered_count != nb.entered_count) return na.entered_count > nb.entered_count;
-  if (na.near_count != nb.near_count) return na.near_count > nb.near_count;
-  if (na.goal_fraction != nb.goal_fraction) return na.goal_fraction > nb.goal_fraction;
-  if (na.mean_goal_distance_m != nb.mean_goal_distance_m) return na.mean_goal_distance_m < nb.mean_goal_distance_m;
+  const std::vector<double>& ka = nodes_[a].progress;
+  const std::vector<double>& kb = nodes_[b].progress;
+  const std::vector<ProgressKey>& keys = evaluator_->Keys();
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    if (ka[i] == kb[i]) continue;
+    return keys[i].sense == ProgressKey::Sense::kLargerIsBetter ? ka[i] > kb[i] : ka[i] < kb[i];
+  }
   return a < b;
 }
 
@@ -181,7 +189,7 @@ void ExpansiveTreePlanner::RebuildSelection() {
   pool_.clear();
   for (int n = 0; n < static_cast<int>(nodes_.size()); ++n) {
     if (!nodes_[n].alive) continue;
-    grid_->Add(n, nodes_[n].mean_tip_m);
+    grid_->Add(n, evaluator_->Projection(nodes_[n]));
     if (config_.progress_bias > 0.0) AddToPool(n);
   }
   if (pool_.empty()) pool_.push_back(0);
@@ -211,12 +219,13 @@ std::int64_t ExpansiveTreePlanner::AddParticles(const std::vector<ModelParams>& 
       tips.push_back(r.tip_position_m);
       distances.push_back(r.goal_distance_m);
     }
-    SummarizeParticles(config_, tips, distances, &node);
+    SummarizeParticles(tips, distances, &node);
     node.in_goal = in_goal;
     int in = 0;
     for (std::uint8_t g : in_goal) in += g;
     node.goal_fraction = static_cast<double>(in) / static_cast<double>(in_goal.size());
     for (std::size_t j = 0; j < added.size(); ++j) node.particles.push_back(Particle{results[j].end_state, added[j].params});
+    Evaluate(&node);
   };
   // The root: the added particles where they are (no motion).
   {
@@ -262,12 +271,14 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
     none.dt_s = propagator_->control_period_s();
     Summarize(propagator_->Simulate(nodes_[0].particles, none), &nodes_[0]);
   }
+  Evaluate(&nodes_[0]);
   grid_ = std::make_unique<GridNodeSelector>(config_.grid_cell_m);
-  grid_->Add(0, root.mean_tip_m);
+  grid_->Add(0, evaluator_->Projection(nodes_[0]));
   pool_ = {0};
 
   PlannerResult result;
   PlannerMetrics& m = result.metrics;
+  m.progress_keys = evaluator_->Keys();
   int best = 0;
   double last_report = 0.0;
   auto count_steps = [&](const std::vector<PropagationResult>& results) {
@@ -276,8 +287,7 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
   int lead = 0;  // the most advanced node so far
   auto record = [&](int node) {
     const BeliefNode& n = nodes_[node];
-    m.progress.push_back(ProgressRecord{m.iterations, elapsed(), node, n.entered_count, n.near_count, n.goal_fraction,
-                                        n.mean_goal_distance_m});
+    m.progress.push_back(ProgressRecord{m.iterations, elapsed(), node, n.progress});
   };
   record(0);
   // The node's particles as results (end states and goal distances), for the plan's record.
@@ -422,7 +432,7 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
     }
     nodes_.push_back(MakeChild(from, u, std::move(p)));
     const int child = static_cast<int>(nodes_.size()) - 1;
-    grid_->Add(child, nodes_[child].mean_tip_m);
+    grid_->Add(child, evaluator_->Projection(nodes_[child]));
     AddToPool(child);
     if (Better(child, lead)) {
       lead = child;

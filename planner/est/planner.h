@@ -2,7 +2,8 @@
 // The expansive space tree over particle beliefs (the paper's Section IV): one engine for EST,
 // B-EST and MB-EST. The engine sees the problem only through narrow interfaces, as OMPL's
 // control::EST does: a node selector (sampleWeighted), a control sampler (sampleControl), a
-// propagator (integrate), a validity checker (isValid), a goal and a termination condition.
+// propagator (integrate), a validity checker (isValid), a goal, a node evaluator (the grid
+// projection, as a ProjectionEvaluator, and the progress keys) and a termination condition.
 
 #include <array>
 #include <chrono>
@@ -30,9 +31,9 @@ struct BeliefNode {
   Vector7 q_reference_rad = Vector7::Zero();  ///< the reference's end (at rest)
   Eigen::Vector3d mean_tip_m = Eigen::Vector3d::Zero();
   double goal_fraction = 0.0;
-  double mean_goal_distance_m = 0.0;  ///< mean dist(q) of the particles (progress ranking)
-  int near_count = 0;                 ///< particles with dist(q) < PlannerConfig::progress_distance_m
-  int entered_count = 0;              ///< particles past PlannerConfig's entry plane (progress ranking)
+  /// The node's progress keys (NodeEvaluator::Evaluate, in the order of its Keys()): what the
+  /// progress ranking compares.
+  std::vector<double> progress;
   std::vector<Eigen::Vector3d> tips_m;   ///< each particle's tip position (world), in particle order
   std::vector<double> goal_distances_m;  ///< each particle's dist(q), in particle order
   std::vector<std::uint8_t> in_goal;     ///< each particle's Goal::Reached, in particle order
@@ -85,6 +86,21 @@ class Goal {
   virtual bool Satisfied(double fraction) const = 0;
   /// The fraction of `results` that Reached the goal (0 for none).
   double Fraction(const std::vector<PropagationResult>& results) const;
+};
+
+/// What the engine knows of a node's place and progress (OMPL's ProjectionEvaluator and planner
+/// progress properties): the point the selection grid files it under, and its progress keys. The
+/// engine ranks nodes by the keys lexicographically, in order, each by its sense; it knows no key
+/// by name. Evaluated once the node's particle summary and goal fraction are set.
+class NodeEvaluator {
+ public:
+  virtual ~NodeEvaluator() = default;
+  /// The node's point for the selection grid (GridNodeSelector).
+  virtual Eigen::Vector3d Projection(const BeliefNode& node) const = 0;
+  /// The progress keys, most significant first (fixed for the evaluator's life).
+  virtual const std::vector<ProgressKey>& Keys() const = 0;
+  /// The node's key values, one per key of Keys(), in that order.
+  virtual std::vector<double> Evaluate(const BeliefNode& node) const = 0;
 };
 
 /// Replays a candidate plan on particles the belief did not plan with, drawn from the method's own
@@ -157,18 +173,11 @@ struct PlannerConfig {
   /// control, so a replay ends exactly where the planner judged success. 0 disables.
   double settle_time_s = 0.5;
   /// With this probability a node is selected uniformly among the `progress_pool` nodes with the
-  /// most progress instead of by the grid. Progress ranks nodes by the number of particles with
-  /// dist(q) < progress_distance_m (e.g. past an entry surface), then by the goal fraction, then by
-  /// the smallest mean dist(q). 0 disables (and draws nothing extra from the stream).
+  /// most progress instead of by the grid. Progress ranks nodes by the NodeEvaluator's keys (the
+  /// first that differs decides; ties go to the older node). 0 disables (and draws nothing extra
+  /// from the stream).
   double progress_bias = 0.0;
   int progress_pool = 10;
-  double progress_distance_m = 0.0;  ///< 0: this key is unused
-  /// An entry plane for the progress ranking, ahead of the keys above: the nodes with the most
-  /// particles whose tip is past the plane (on the side opposite its normal, e.g. below an entry
-  /// surface, through the first join of a multi-join task) rank first. Off (default): unused.
-  bool progress_entry = false;
-  Eigen::Vector3d progress_entry_point_m = Eigen::Vector3d::Zero();  ///< world frame
-  Eigen::Vector3d progress_entry_normal = Eigen::Vector3d::UnitZ();  ///< world frame, pointing back
   // With progress_bias > 0, the timeout plan's node breaks goal-fraction ties by this ranking too.
   /// Held-out validation (with a PlanValidator): a confirmed goal node's plan passes when at least
   /// validation_bar of its validation set succeeds. Otherwise up to validation_add of the failing
@@ -185,14 +194,10 @@ struct PlannerConfig {
   int validation_add = 3;
 };
 
-/// Whether a tip position is past the config's entry plane (false when the plane is off).
-bool PastEntry(const PlannerConfig& config, const Eigen::Vector3d& tip_m);
-
-/// Sets a node's particle tips and distances, its mean tip position and its progress keys
-/// (entered_count, near_count, mean_goal_distance_m) from its particles' tip positions and
-/// dist(q), in particle order.
-void SummarizeParticles(const PlannerConfig& config, const std::vector<Eigen::Vector3d>& tips_m,
-                        const std::vector<double>& goal_distances_m, BeliefNode* node);
+/// Sets a node's particle tips and distances and its mean tip position from its particles' tip
+/// positions and dist(q), in particle order.
+void SummarizeParticles(const std::vector<Eigen::Vector3d>& tips_m, const std::vector<double>& goal_distances_m,
+                        BeliefNode* node);
 
 /// Where a search stands, for progress lines.
 struct SearchProgress {
@@ -212,7 +217,8 @@ class ExpansiveTreePlanner {
   /// `validator` may be null: then every confirmed goal node is the solution.
   ExpansiveTreePlanner(std::unique_ptr<ControlSampler> sampler, std::unique_ptr<StatePropagator> propagator,
                        std::unique_ptr<ValidityChecker> validity, std::unique_ptr<Goal> goal,
-                       const PlannerConfig& config, std::unique_ptr<PlanValidator> validator = nullptr);
+                       std::unique_ptr<NodeEvaluator> evaluator, const PlannerConfig& config,
+                       std::unique_ptr<PlanValidator> validator = nullptr);
 
   /// Grows a tree from `root` until the goal or `ptc`. Deterministic for a given stream and
   /// iteration budget, whatever the thread count.
@@ -232,6 +238,8 @@ class ExpansiveTreePlanner {
  private:
   BeliefNode MakeChild(int parent, const Control& u, Propagation&& p) const;
   void Summarize(const std::vector<PropagationResult>& results, BeliefNode* node) const;
+  /// Sets the node's progress keys (the evaluator's, checked for their count).
+  void Evaluate(BeliefNode* node) const;
   void ExtractPlan(int node, PlannerResult* result) const;
   Reference PlanReference(int node) const;
   bool Better(int a, int b) const;
@@ -246,6 +254,7 @@ class ExpansiveTreePlanner {
   std::unique_ptr<StatePropagator> propagator_;
   std::unique_ptr<ValidityChecker> validity_;
   std::unique_ptr<Goal> goal_;
+  std::unique_ptr<NodeEvaluator> evaluator_;
   std::unique_ptr<PlanValidator> validator_;
   PlannerConfig config_;
   std::vector<BeliefNode> nodes_;

@@ -31,4 +31,11 @@ const char* StatusName(PlannerStatus s) {
   return "?";
 }
 
+int PlannerMetrics::ProgressKeyIndex(const std::string& name) const {
+  for (std::size_t i = 0; i < progress_keys.size(); ++i) {
+    if (progress_keys[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
 }  // namespace rcap

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -57,16 +58,21 @@ const char* RejectionName(Rejection r);
 enum class PlannerStatus { kExactSolution, kTimeout, kInvalidStart };
 const char* StatusName(PlannerStatus s);
 
-/// A step of the search's progress: the most advanced node so far (the progress ranking: particles
-/// past the entry plane, particles near the goal, goal fraction, mean dist(q)) changed.
+/// A progress key of the search (OMPL's planner progress properties): a name, and which of two
+/// values is better. The engine ranks nodes by their keys in order; it knows no key by name.
+struct ProgressKey {
+  enum class Sense { kLargerIsBetter, kSmallerIsBetter };
+  std::string name;
+  Sense sense = Sense::kLargerIsBetter;
+};
+
+/// A step of the search's progress: the most advanced node so far (the progress ranking by
+/// PlannerMetrics::progress_keys) changed.
 struct ProgressRecord {
   std::int64_t iteration = 0;  ///< 0: the root
   double elapsed_s = 0.0;
   std::int64_t node = 0;
-  int entered_count = 0;
-  int near_count = 0;
-  double goal_fraction = 0.0;
-  double mean_goal_distance_m = 0.0;
+  std::vector<double> keys;  ///< the node's progress keys, in PlannerMetrics::progress_keys' order
 };
 
 /// One validation of a candidate plan on held-out particles (PlannerConfig::validation_*).
@@ -107,6 +113,8 @@ struct PlannerMetrics {
   std::array<std::int64_t, static_cast<int>(Rejection::kCount)> rejected{};
   double goal_fraction = 0.0;  ///< of the best node (the goal node when solved)
   std::int64_t grid_cells = 0;
+  /// The progress ranking's keys, most significant first (empty: no search ran).
+  std::vector<ProgressKey> progress_keys;
   /// Where the search spent its iterations: one record each time the most advanced node changed,
   /// from the root on (the confirmed goal node last, when solved).
   std::vector<ProgressRecord> progress;
@@ -117,6 +125,9 @@ struct PlannerMetrics {
   std::int64_t particles_added = 0;  ///< counterexamples that joined the belief
   std::int64_t nodes_pruned = 0;     ///< nodes invalid for an added particle (with their subtrees)
   ShortenRecord shorten;
+
+  /// The index of the progress key `name` in progress_keys and each record's keys; -1: none.
+  int ProgressKeyIndex(const std::string& name) const;
 };
 
 }  // namespace rcap

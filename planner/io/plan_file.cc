@@ -195,14 +195,38 @@ const Table<ValidationRecord> kValidation = {
     {"trials", RCAP_FIELD(ValidationRecord, std::int64_t, trials)},
     {"passed", RCAP_FIELD(ValidationRecord, std::uint8_t, passed)},
 };
+// The progress group: these columns, then the key matrix and its names (WriteProgress).
 const Table<ProgressRecord> kProgress = {
     {"iteration", RCAP_FIELD(ProgressRecord, std::int64_t, iteration)},
     {"elapsed_s", RCAP_FIELD(ProgressRecord, double, elapsed_s)},
     {"node", RCAP_FIELD(ProgressRecord, std::int64_t, node)},
-    {"entered_count", RCAP_FIELD(ProgressRecord, std::int64_t, entered_count)},
-    {"near_count", RCAP_FIELD(ProgressRecord, std::int64_t, near_count)},
-    {"goal_fraction", RCAP_FIELD(ProgressRecord, double, goal_fraction)},
-    {"mean_goal_distance_m", RCAP_FIELD(ProgressRecord, double, mean_goal_distance_m)},
+};
+const char* const kProgressKeys = "keys";                                  // r x K float64
+const char* const kProgressKeyAttributes[] = {"key_names", "key_senses"};  // of the group, comma-separated
+// Before version 4 the ranking's four keys were columns of their own; they read as keys of these names.
+const std::vector<ProgressKey> kLegacyProgressKeys = {
+    {"entered_count", ProgressKey::Sense::kLargerIsBetter},
+    {"near_count", ProgressKey::Sense::kLargerIsBetter},
+    {"goal_fraction", ProgressKey::Sense::kLargerIsBetter},
+    {"mean_goal_distance_m", ProgressKey::Sense::kSmallerIsBetter},
+};
+template <typename T>
+AnyAccess<ProgressRecord> LegacyKey(int key) {
+  return Access<ProgressRecord, T>{
+      [key](const ProgressRecord& r, int) { return static_cast<T>(r.keys.at(key)); },
+      [key](ProgressRecord& r, int, T v) {
+        r.keys.resize(kLegacyProgressKeys.size());
+        r.keys[key] = static_cast<double>(v);
+      }};
+}
+const Table<ProgressRecord> kLegacyProgress = {
+    kProgress[0],
+    kProgress[1],
+    kProgress[2],
+    {"entered_count", LegacyKey<std::int64_t>(0)},
+    {"near_count", LegacyKey<std::int64_t>(1)},
+    {"goal_fraction", LegacyKey<double>(2)},
+    {"mean_goal_distance_m", LegacyKey<double>(3)},
 };
 #undef RCAP_FIELD
 #undef RCAP_ELEMENT
@@ -210,6 +234,21 @@ const Table<ProgressRecord> kProgress = {
 #undef RCAP_PLAN
 
 // ---- Writing and reading by the tables.
+
+const char* SenseName(ProgressKey::Sense sense) {
+  return sense == ProgressKey::Sense::kLargerIsBetter ? "larger" : "smaller";
+}
+
+std::vector<std::string> SplitList(const std::string& text) {
+  std::vector<std::string> out;
+  if (text.empty()) return out;
+  std::size_t from = 0;
+  for (std::size_t at; (at = text.find(',', from)) != std::string::npos; from = at + 1) {
+    out.push_back(text.substr(from, at - from));
+  }
+  out.push_back(text.substr(from));
+  return out;
+}
 
 template <typename Row>
 void WriteTable(const h5::Node& g, const Table<Row>& table, const std::vector<Row>& rows) {
@@ -262,6 +301,72 @@ std::vector<Row> ReadTable(const h5::Node& g, const Table<Row>& table) {
   return rows;
 }
 
+// The progress group (version 4): the record columns, the r x K key matrix, the keys' names and senses.
+void WriteProgress(const h5::Node& g, const PlannerMetrics& m) {
+  WriteTable(g, kProgress, m.progress);
+  std::string names, senses;
+  for (const ProgressKey& k : m.progress_keys) {
+    if (k.name.empty() || k.name.find(',') != std::string::npos) {
+      g.Fail("progress key name '" + k.name + "' must be non-empty and without commas");
+    }
+    names += (names.empty() ? "" : ",") + k.name;
+    senses += (senses.empty() ? "" : ",") + std::string(SenseName(k.sense));
+  }
+  const std::size_t width = m.progress_keys.size();
+  std::vector<double> keys;
+  for (const ProgressRecord& r : m.progress) {
+    if (r.keys.size() != width) {
+      g.Fail("a progress record holds " + std::to_string(r.keys.size()) + " keys, not " + std::to_string(width));
+    }
+    keys.insert(keys.end(), r.keys.begin(), r.keys.end());
+  }
+  g.Write(kProgressKeys, keys, {m.progress.size(), width});
+  g.SetAttr(kProgressKeyAttributes[0], names);
+  g.SetAttr(kProgressKeyAttributes[1], senses);
+}
+
+// The progress group of a file of format `version`: before 4, the four legacy key columns (or, in a
+// file whose version attribute was set back, the key matrix).
+void ReadProgress(const h5::Node& g, std::int64_t version, PlannerMetrics* m) {
+  if (version >= 4 && !g.Has(kProgressKeys)) g.Fail("missing dataset '" + std::string(kProgressKeys) + "'");
+  if (!g.Has(kProgressKeys)) {
+    m->progress = ReadTable(g, kLegacyProgress);
+    m->progress_keys = kLegacyProgressKeys;
+    return;
+  }
+  m->progress = ReadTable(g, kProgress);
+  const std::vector<std::string> names = SplitList(g.StringAttr(kProgressKeyAttributes[0]));
+  const std::vector<std::string> senses = SplitList(g.StringAttr(kProgressKeyAttributes[1]));
+  if (senses.size() != names.size()) {
+    g.Fail("attribute 'key_senses' lists " + std::to_string(senses.size()) + " senses for " +
+           std::to_string(names.size()) + " key names");
+  }
+  m->progress_keys.clear();
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i].empty()) g.Fail("attribute 'key_names': key " + std::to_string(i) + " has no name");
+    for (std::size_t j = 0; j < i; ++j) {
+      if (names[j] == names[i]) g.Fail("attribute 'key_names' lists '" + names[i] + "' twice");
+    }
+    if (senses[i] != SenseName(ProgressKey::Sense::kLargerIsBetter) &&
+        senses[i] != SenseName(ProgressKey::Sense::kSmallerIsBetter)) {
+      g.Fail("attribute 'key_senses': key '" + names[i] + "' has sense '" + senses[i] + "' (larger or smaller)");
+    }
+    m->progress_keys.push_back({names[i], senses[i] == SenseName(ProgressKey::Sense::kLargerIsBetter)
+                                              ? ProgressKey::Sense::kLargerIsBetter
+                                              : ProgressKey::Sense::kSmallerIsBetter});
+  }
+  std::vector<hsize_t> dims;
+  const std::vector<double> keys = g.ReadDoubles(kProgressKeys, &dims);
+  const std::size_t rows = m->progress.size(), width = names.size();
+  if (dims != std::vector<hsize_t>{rows, width}) {
+    g.Fail("dataset '" + std::string(kProgressKeys) + "' has the wrong shape (expected " + std::to_string(rows) +
+           " x " + std::to_string(width) + ", one column per name of 'key_names')");
+  }
+  for (std::size_t r = 0; r < rows; ++r) {
+    m->progress[r].keys.assign(keys.begin() + r * width, keys.begin() + (r + 1) * width);
+  }
+}
+
 void WriteSummary(const h5::Node& f, const std::vector<StoredPlan>& plans) {
   // A flat table, one row per trajectory (pandas: pd.DataFrame({k: f["summary"][k][:] ...})).
   const h5::Node summary = f.CreateGroup("summary");
@@ -290,7 +395,7 @@ void WriteTrajectory(const h5::Node& all, const StoredPlan& p) {
     }, c.access);
   }
   WriteTable(g.CreateGroup("validation"), kValidation, p.metrics.validation);
-  WriteTable(g.CreateGroup("progress"), kProgress, p.metrics.progress);
+  WriteProgress(g.CreateGroup("progress"), p.metrics);
   WriteTable(g.CreateGroup("controls"), kControls, p.controls);
   const h5::Node ref = g.CreateGroup("reference");
   ref.SetAttr("dt_s", p.reference.dt_s);
@@ -364,7 +469,7 @@ StoredPlan ReadTrajectory(const h5::Node& g, std::int64_t version) {
     }, c.access);
   }
   if (version >= 2) p.metrics.validation = ReadTable(g.OpenGroup("validation"), kValidation);
-  if (g.Has("progress")) p.metrics.progress = ReadTable(g.OpenGroup("progress"), kProgress);  // not before it existed
+  if (g.Has("progress")) ReadProgress(g.OpenGroup("progress"), version, &p.metrics);  // not before it existed
   p.controls = ReadTable(g.OpenGroup("controls"), kControls);
   const h5::Node ref = g.OpenGroup("reference");
   p.reference.dt_s = ref.DoubleAttr("dt_s");
@@ -405,6 +510,17 @@ std::vector<std::string> PlanTrajectoryDatasets() {
   for (const char* extra : kParticleExtras) names.push_back(std::string("particles/") + extra);
   add("validation", kValidation);
   add("progress", kProgress);
+  names.push_back(std::string("progress/") + kProgressKeys);
+  return names;
+}
+
+std::vector<std::string> PlanProgressAttributes() {
+  return {std::begin(kProgressKeyAttributes), std::end(kProgressKeyAttributes)};
+}
+
+std::vector<std::string> PlanLegacyProgressColumns() {
+  std::vector<std::string> names;
+  for (const ProgressKey& k : kLegacyProgressKeys) names.push_back(k.name);
   return names;
 }
 

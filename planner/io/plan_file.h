@@ -23,8 +23,11 @@ class Node;
 inline constexpr const char* kPlansFormat = "rcap-plans";
 /// Version 2 added the particle design and validation settings, each trajectory's validation
 /// records and robustness estimate, and the summary columns for them; version 3 the scenario's model
-/// (fingerprint and MJCF texts, Provenance::model). Version 1 and 2 files are read (without those).
-inline constexpr std::int64_t kPlansFormatVersion = 3;
+/// (fingerprint and MJCF texts, Provenance::model); version 4 the progress keys as a matrix with
+/// their names (the group `progress`'s dataset `keys`, attributes `key_names`, `key_senses`) instead
+/// of four columns. Version 1 to 3 files are read (without what they lack; version 3's four progress
+/// columns as keys of their names).
+inline constexpr std::int64_t kPlansFormatVersion = 4;
 inline constexpr std::int64_t kPlansOldestReadableVersion = 1;
 
 /// Provenance and request, stored as root attributes (and the provenance's /mjcf group).
@@ -147,6 +150,10 @@ PlanFile ReadPlanFile(const std::string& path);
 std::vector<std::string> PlanSummaryColumns();
 std::vector<std::string> PlanTrajectoryAttributes();
 std::vector<std::string> PlanTrajectoryDatasets();
+/// The attributes of a trajectory's `progress` group (the key matrix's names and senses), and the
+/// columns that held the progress keys before version 4.
+std::vector<std::string> PlanProgressAttributes();
+std::vector<std::string> PlanLegacyProgressColumns();
 
 /// One plan's reference as CSV at the control rate, units in the header.
 std::string ReferenceCsv(const StoredPlan& plan);

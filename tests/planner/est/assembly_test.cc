@@ -332,11 +332,13 @@ TEST_F(AssemblySamplerTest, PressingMovesKeepTheirDrawsAndBalanceTheirForceAtThe
 TEST_F(AssemblySamplerTest, EntryPlaneOfThePuzzleIsAboveTheChannelAndBelowTheTopSurface) {
   const Scenario s = LoadScenario("puzzle");
   const BeliefNode root = MakeRootNode(s, {ModelParams{}, ModelParams{}});
-  EXPECT_EQ(root.entered_count, 0) << "b0 holds the key above entry A";
+  const AssemblyProgressConfig c = MakeAssemblyProgressConfig(s);
+  const AssemblyProgressEvaluator evaluator(c);
+  ASSERT_EQ(evaluator.Keys().front().name, "entered_count");
+  EXPECT_EQ(evaluator.Evaluate(root).front(), 0) << "b0 holds the key above entry A";
   // The planner's plane, tested with points on entry A's axis: the top surface (26 mm above the goal
   // site) is not past it, the channel (16 mm) is.
-  const PlannerConfig c = AssemblyPlannerConfig(s);
-  ASSERT_TRUE(c.progress_entry);
+  ASSERT_TRUE(c.entry);
   const Eigen::Vector3d entry = testing::SitePosition(s, "entry_top");
   EXPECT_FALSE(PastEntry(c, entry));
   EXPECT_TRUE(PastEntry(c, entry - Eigen::Vector3d(0, 0, 0.002)));

@@ -2,6 +2,7 @@
 #include "planner/est/planner.h"
 
 #include <cmath>
+#include <functional>
 #include <map>
 
 #include <gtest/gtest.h>
@@ -77,7 +78,8 @@ std::unique_ptr<ExpansiveTreePlanner> ToyPlanner(ToyWorld* w, double settle_s, d
   config.grid_cell_m = 0.1;
   config.progress_bias = progress_bias;
   config.progress_pool = 3;
-  config.progress_distance_m = 0.5;  // progress: particles past x = 0.5
+  AssemblyProgressConfig keys;
+  keys.near_distance_m = 0.5;  // progress: particles past x = 0.5
   config.settle_time_s = settle_s;
   ValidityConfig validity;
   GoalConfig goal;
@@ -85,7 +87,8 @@ std::unique_ptr<ExpansiveTreePlanner> ToyPlanner(ToyWorld* w, double settle_s, d
   goal.gamma = 0.5;
   return std::make_unique<ExpansiveTreePlanner>(std::make_unique<ToySampler>(), std::make_unique<ToyPropagator>(w),
                                                 std::make_unique<AssemblyValidityChecker>(validity),
-                                                std::make_unique<AssemblyGoal>(goal), config);
+                                                std::make_unique<AssemblyGoal>(goal),
+                                                std::make_unique<AssemblyProgressEvaluator>(keys), config);
 }
 
 BeliefNode ToyRoot() {
@@ -156,7 +159,9 @@ std::unique_ptr<ExpansiveTreePlanner> ValidatedToyPlanner(ToyWorld* w, std::uniq
   goal.gamma = 0.9;  // every particle
   return std::make_unique<ExpansiveTreePlanner>(std::make_unique<ToySampler>(), std::make_unique<ToyPropagator>(w),
                                                 std::make_unique<AssemblyValidityChecker>(ValidityConfig{}),
-                                                std::make_unique<AssemblyGoal>(goal), config, std::move(v));
+                                                std::make_unique<AssemblyGoal>(goal),
+                                                std::make_unique<AssemblyProgressEvaluator>(AssemblyProgressConfig{}),
+                                                config, std::move(v));
 }
 
 // A candidate that fails validation makes a failing particle join the belief; the search goes on
@@ -349,7 +354,8 @@ TEST(PlannerTest, ProgressBiasExpandsTheMostAdvancedNodesAndStaysDeterministic) 
   bad.progress_bias = 1.5;
   EXPECT_THROW(ExpansiveTreePlanner(std::make_unique<ToySampler>(), std::make_unique<ToyPropagator>(&a),
                                     std::make_unique<AssemblyValidityChecker>(ValidityConfig{}),
-                                    std::make_unique<AssemblyGoal>(GoalConfig{}), bad),
+                                    std::make_unique<AssemblyGoal>(GoalConfig{}),
+                                    std::make_unique<AssemblyProgressEvaluator>(AssemblyProgressConfig{}), bad),
                std::invalid_argument);
 }
 
@@ -362,43 +368,52 @@ TEST(PlannerTest, ProgressHistoryRecordsEachNewMostAdvancedNodeUpToTheGoal) {
   ASSERT_GE(h.size(), 3u);
   EXPECT_EQ(h.front().iteration, 0);
   EXPECT_EQ(h.front().node, 0);
+  // The toy's keys (no entry plane): particles near, goal fraction, mean dist(q).
+  ASSERT_EQ(r.metrics.progress_keys.size(), 3u);
+  const int near = r.metrics.ProgressKeyIndex("near_count"), fraction = r.metrics.ProgressKeyIndex("goal_fraction"),
+            mean = r.metrics.ProgressKeyIndex("mean_goal_distance_m");
+  ASSERT_EQ(near, 0);
+  ASSERT_EQ(fraction, 1);
+  ASSERT_EQ(mean, 2);
+  EXPECT_EQ(r.metrics.ProgressKeyIndex("entered_count"), -1);
   const std::vector<BeliefNode>& tree = planner->tree();
   for (size_t i = 0; i < h.size(); ++i) {
     ASSERT_LT(h[i].node, static_cast<std::int64_t>(tree.size()));
+    ASSERT_EQ(h[i].keys.size(), 3u);
     const BeliefNode& n = tree[static_cast<size_t>(h[i].node)];
-    EXPECT_EQ(h[i].near_count, n.near_count);
-    EXPECT_EQ(h[i].goal_fraction, n.goal_fraction);
-    EXPECT_EQ(h[i].mean_goal_distance_m, n.mean_goal_distance_m);
+    EXPECT_EQ(h[i].keys[near], n.progress[near]);
+    EXPECT_EQ(h[i].keys[fraction], n.goal_fraction);
+    EXPECT_EQ(h[i].keys[mean], n.progress[mean]);
     if (i == 0) continue;
     EXPECT_GE(h[i].iteration, h[i - 1].iteration);
     EXPECT_GE(h[i].elapsed_s, h[i - 1].elapsed_s);
     EXPECT_LE(h[i].iteration, r.metrics.iterations);
     // Each record ranks above the one before: more particles near, or as many and closer.
-    const bool advanced = h[i].near_count > h[i - 1].near_count ||
-                          (h[i].near_count == h[i - 1].near_count &&
-                           (h[i].goal_fraction > h[i - 1].goal_fraction ||
-                            (h[i].goal_fraction == h[i - 1].goal_fraction &&
-                             h[i].mean_goal_distance_m < h[i - 1].mean_goal_distance_m)));
+    const std::vector<double>&a = h[i].keys, &b = h[i - 1].keys;
+    const bool advanced = a[near] > b[near] ||
+                          (a[near] == b[near] &&
+                           (a[fraction] > b[fraction] || (a[fraction] == b[fraction] && a[mean] < b[mean])));
     EXPECT_TRUE(advanced || i + 1 == h.size()) << "record " << i;
   }
   // The last record is the confirmed goal node, the plan's end.
   EXPECT_EQ(h.back().iteration, r.metrics.iterations);
-  EXPECT_EQ(h.back().goal_fraction, 1.0);
+  EXPECT_EQ(h.back().keys[fraction], 1.0);
   EXPECT_TRUE(tree[static_cast<size_t>(h.back().node)].control.settle);
   EXPECT_EQ(h.back().node + 1, r.metrics.nodes);
 }
 
 TEST(PlannerTest, EntryPlaneCountsTheParticlesPastIt) {
-  PlannerConfig c;
-  c.progress_entry_point_m = Eigen::Vector3d(0.7, 0, 0);
-  c.progress_entry_normal = Eigen::Vector3d(-1, 0, 0);  // pointing back: "past" is x > 0.7
-  EXPECT_FALSE(PastEntry(c, Eigen::Vector3d(0.8, 0, 0))) << "the plane is off by default";
-  c.progress_entry = true;
-  EXPECT_TRUE(PastEntry(c, Eigen::Vector3d(0.8, 5, -5)));
-  EXPECT_FALSE(PastEntry(c, Eigen::Vector3d(0.6, 0, 0)));
-  EXPECT_FALSE(PastEntry(c, Eigen::Vector3d(0.7, 0, 0))) << "on the plane is not past it";
+  AssemblyProgressConfig e;
+  e.entry_point_m = Eigen::Vector3d(0.7, 0, 0);
+  e.entry_normal = Eigen::Vector3d(-1, 0, 0);  // pointing back: "past" is x > 0.7
+  EXPECT_FALSE(PastEntry(e, Eigen::Vector3d(0.8, 0, 0))) << "the plane is off by default";
+  e.entry = true;
+  EXPECT_TRUE(PastEntry(e, Eigen::Vector3d(0.8, 5, -5)));
+  EXPECT_FALSE(PastEntry(e, Eigen::Vector3d(0.6, 0, 0)));
+  EXPECT_FALSE(PastEntry(e, Eigen::Vector3d(0.7, 0, 0))) << "on the plane is not past it";
   // In a search, every node counts its particles past the plane (the toy's two share a position).
   ToyWorld w;
+  PlannerConfig c;
   c.grid_cell_m = 0.1;
   c.progress_bias = 0.5;
   c.progress_pool = 3;
@@ -408,32 +423,143 @@ TEST(PlannerTest, EntryPlaneCountsTheParticlesPastIt) {
   goal.gamma = 0.5;
   ExpansiveTreePlanner planner(std::make_unique<ToySampler>(), std::make_unique<ToyPropagator>(&w),
                                std::make_unique<AssemblyValidityChecker>(ValidityConfig{}),
-                               std::make_unique<AssemblyGoal>(goal), c);
+                               std::make_unique<AssemblyGoal>(goal), std::make_unique<AssemblyProgressEvaluator>(e), c);
   const PlannerResult r = planner.Solve(ToyRoot(), RandomStream(3, 1), [](std::int64_t it) { return it >= 20000; });
   ASSERT_EQ(r.status, PlannerStatus::kExactSolution);
+  ASSERT_EQ(r.metrics.ProgressKeyIndex("entered_count"), 0) << "the entry plane's key ranks first";
   int past = 0;
   for (const BeliefNode& n : planner.tree()) {
     if (n.parent < 0) continue;
-    EXPECT_EQ(n.entered_count, n.mean_tip_m.x() > 0.7 ? 2 : 0) << "node at x = " << n.mean_tip_m.x();
-    past += n.entered_count > 0;
+    EXPECT_EQ(n.progress[0], n.mean_tip_m.x() > 0.7 ? 2 : 0) << "node at x = " << n.mean_tip_m.x();
+    past += n.progress[0] > 0;
   }
   EXPECT_GT(past, 0);
 }
 
-TEST(PlannerTest, SummarizeParticlesAveragesAndCountsTheProgressKeys) {
-  PlannerConfig c;
-  c.progress_distance_m = 0.01;
-  c.progress_entry = true;
-  c.progress_entry_point_m = Eigen::Vector3d(0, 0, 0.02);  // past: below z = 0.02
+TEST(PlannerTest, SummarizeParticlesAveragesAndTheAssemblyEvaluatorCountsTheProgressKeys) {
+  AssemblyProgressConfig c;
+  c.near_distance_m = 0.01;
+  c.entry = true;
+  c.entry_point_m = Eigen::Vector3d(0, 0, 0.02);  // past: below z = 0.02
+  const AssemblyProgressEvaluator evaluator(c);
   BeliefNode n;
-  n.near_count = 7;  // overwritten, not accumulated
-  SummarizeParticles(c, {Eigen::Vector3d(0, 0, 0.03), Eigen::Vector3d(0.002, 0, 0.01), Eigen::Vector3d(0.004, 0, 0.0)},
+  n.mean_tip_m = Eigen::Vector3d(7, 7, 7);  // overwritten, not accumulated
+  SummarizeParticles({Eigen::Vector3d(0, 0, 0.03), Eigen::Vector3d(0.002, 0, 0.01), Eigen::Vector3d(0.004, 0, 0.0)},
                      {0.03, 0.009, 0.0}, &n);
+  n.goal_fraction = 0.25;
   EXPECT_NEAR((n.mean_tip_m - Eigen::Vector3d(0.002, 0, 0.04 / 3)).norm(), 0.0, 1e-15);
-  EXPECT_NEAR(n.mean_goal_distance_m, 0.013, 1e-15);
-  EXPECT_EQ(n.near_count, 2);
-  EXPECT_EQ(n.entered_count, 2);
-  EXPECT_THROW(SummarizeParticles(c, {Eigen::Vector3d::Zero()}, {}, &n), std::invalid_argument);
+  EXPECT_EQ(evaluator.Projection(n), n.mean_tip_m);
+  // The keys, most significant first: entered, near, goal fraction (larger is better), mean dist(q).
+  const std::vector<ProgressKey>& keys = evaluator.Keys();
+  ASSERT_EQ(keys.size(), 4u);
+  const char* names[] = {"entered_count", "near_count", "goal_fraction", "mean_goal_distance_m"};
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(keys[i].name, names[i]);
+    EXPECT_EQ(keys[i].sense, i < 3 ? ProgressKey::Sense::kLargerIsBetter : ProgressKey::Sense::kSmallerIsBetter);
+  }
+  const std::vector<double> v = evaluator.Evaluate(n);
+  ASSERT_EQ(v.size(), 4u);
+  EXPECT_NEAR(v[3], 0.013, 1e-15);
+  EXPECT_EQ(v[1], 2);
+  EXPECT_EQ(v[0], 2);
+  EXPECT_EQ(v[2], 0.25);
+  // Without the plane and the near distance those keys are not there.
+  const AssemblyProgressEvaluator plain{AssemblyProgressConfig{}};
+  ASSERT_EQ(plain.Keys().size(), 2u);
+  EXPECT_EQ(plain.Keys()[0].name, "goal_fraction");
+  EXPECT_EQ(plain.Evaluate(n), (std::vector<double>{0.25, v[3]}));
+  EXPECT_THROW(SummarizeParticles({Eigen::Vector3d::Zero()}, {}, &n), std::invalid_argument);
+  EXPECT_THROW(evaluator.Evaluate(BeliefNode{}), std::invalid_argument);
+}
+
+// A node evaluator the engine knows nothing about: a node's place is `projection` of its mean tip,
+// its keys whatever `keys` computes from its mean tip's x.
+class ToyEvaluator final : public NodeEvaluator {
+ public:
+  ToyEvaluator(std::vector<ProgressKey> keys, std::function<std::vector<double>(double x)> values,
+               bool collapse_projection = false)
+      : keys_(std::move(keys)), values_(std::move(values)), collapse_(collapse_projection) {}
+  Eigen::Vector3d Projection(const BeliefNode& node) const override {
+    return collapse_ ? Eigen::Vector3d::Zero() : node.mean_tip_m;
+  }
+  const std::vector<ProgressKey>& Keys() const override { return keys_; }
+  std::vector<double> Evaluate(const BeliefNode& node) const override { return values_(node.mean_tip_m.x()); }
+
+ private:
+  std::vector<ProgressKey> keys_;
+  std::function<std::vector<double>(double)> values_;
+  bool collapse_;
+};
+
+// Pure greed (progress bias 1, a pool of one) over a goal it never satisfies, ranked by the toy's keys.
+PlannerResult GreedyToySearch(std::unique_ptr<NodeEvaluator> evaluator, std::vector<BeliefNode>* tree) {
+  ToyWorld w;
+  PlannerConfig c;
+  c.grid_cell_m = 0.1;
+  c.settle_time_s = 0.0;
+  c.progress_bias = 1.0;
+  c.progress_pool = 1;
+  GoalConfig goal;
+  goal.threshold_m = 1e-9;
+  goal.gamma = 1.0;  // never satisfied
+  ExpansiveTreePlanner planner(std::make_unique<ToySampler>(), std::make_unique<ToyPropagator>(&w),
+                               std::make_unique<AssemblyValidityChecker>(ValidityConfig{}),
+                               std::make_unique<AssemblyGoal>(goal), std::move(evaluator), c);
+  const PlannerResult r = planner.Solve(ToyRoot(), RandomStream(6, 1), [](std::int64_t it) { return it >= 400; });
+  *tree = planner.tree();
+  return r;
+}
+
+TEST(PlannerTest, TheRankingFollowsTheEvaluatorsKeysInOrderEachByItsSense) {
+  // First the nodes in the band 0.6 <= x <= 0.9, then the nearest to x = 1.2 (smaller is better): the
+  // keys disagree past the band, so the lead is the band's last node below 0.9 only if both count,
+  // in order, each by its sense.
+  const std::vector<ProgressKey> keys = {{"in_band", ProgressKey::Sense::kLargerIsBetter},
+                                         {"offset_from_1.2_m", ProgressKey::Sense::kSmallerIsBetter}};
+  auto values = [](double x) { return std::vector<double>{x >= 0.6 && x <= 0.9 ? 1.0 : 0.0, std::abs(x - 1.2)}; };
+  std::vector<BeliefNode> tree;
+  const PlannerResult r = GreedyToySearch(std::make_unique<ToyEvaluator>(keys, values), &tree);
+  ASSERT_EQ(r.status, PlannerStatus::kTimeout);
+  ASSERT_EQ(r.metrics.progress_keys.size(), 2u);
+  EXPECT_EQ(r.metrics.progress_keys[1].name, "offset_from_1.2_m");
+  EXPECT_EQ(r.metrics.progress_keys[1].sense, ProgressKey::Sense::kSmallerIsBetter);
+  // The test's own lexicographic ranking; ties go to the older node.
+  auto ahead = [](const std::vector<double>& a, const std::vector<double>& b) {
+    return a[0] != b[0] ? a[0] > b[0] : a[1] < b[1];
+  };
+  std::size_t best = 0;
+  bool beyond_band = false;
+  for (std::size_t n = 0; n < tree.size(); ++n) {
+    ASSERT_EQ(tree[n].progress, values(tree[n].mean_tip_m.x()));
+    if (ahead(tree[n].progress, tree[best].progress)) best = n;
+    beyond_band = beyond_band || tree[n].mean_tip_m.x() > 0.9;
+  }
+  EXPECT_TRUE(beyond_band) << "the tree reaches past the band: the second key alone would rank another node first";
+  const std::vector<ProgressRecord>& h = r.metrics.progress;
+  ASSERT_GE(h.size(), 2u);
+  EXPECT_EQ(h.back().node, static_cast<std::int64_t>(best)) << "the last lead is the tree's best by the keys";
+  EXPECT_GT(tree[best].mean_tip_m.x(), 0.89) << "greed on the keys homes in on the band's end";
+  EXPECT_LE(tree[best].mean_tip_m.x(), 0.9);
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    EXPECT_EQ(h[i].keys, tree[static_cast<std::size_t>(h[i].node)].progress);
+    if (i > 0) {
+      EXPECT_TRUE(ahead(h[i].keys, h[i - 1].keys)) << "record " << i;
+    }
+  }
+  // The selection grid files nodes under the evaluator's projection.
+  EXPECT_GT(r.metrics.grid_cells, 1);
+  std::vector<BeliefNode> collapsed_tree;
+  EXPECT_EQ(GreedyToySearch(std::make_unique<ToyEvaluator>(keys, values, true), &collapsed_tree).metrics.grid_cells, 1);
+  // A key without a name or named twice, or the wrong number of values, is refused.
+  std::vector<BeliefNode> unused;
+  EXPECT_THROW(GreedyToySearch(std::make_unique<ToyEvaluator>(std::vector<ProgressKey>{{"", {}}}, values), &unused),
+               std::invalid_argument);
+  EXPECT_THROW(GreedyToySearch(std::make_unique<ToyEvaluator>(std::vector<ProgressKey>{keys[0], keys[0]}, values),
+                               &unused),
+               std::invalid_argument);
+  EXPECT_THROW(GreedyToySearch(std::make_unique<ToyEvaluator>(std::vector<ProgressKey>{keys[0]}, values), &unused),
+               std::logic_error);
+  EXPECT_THROW(GreedyToySearch(nullptr, &unused), std::invalid_argument);
 }
 
 TEST(PlannerTest, SettleHoldConfirmsTheGoalAndEndsThePlan) {

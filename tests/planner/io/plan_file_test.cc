@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <set>
 #include <sstream>
 
@@ -42,8 +43,13 @@ StoredPlan SamplePlan(std::uint64_t index, int controls, int points) {
   p.metrics.grid_cells = 17;
   p.metrics.rejected[static_cast<int>(Rejection::kContactForce)] = 3;
   p.metrics.rejected[static_cast<int>(Rejection::kLeftGoal)] = 5 + static_cast<int>(index);
+  p.metrics.progress_keys = {{"entered_count", ProgressKey::Sense::kLargerIsBetter},
+                             {"near_count", ProgressKey::Sense::kLargerIsBetter},
+                             {"goal_fraction", ProgressKey::Sense::kLargerIsBetter},
+                             {"mean_goal_distance_m", ProgressKey::Sense::kSmallerIsBetter}};
   for (int i = 0; i < controls; ++i) {
-    p.metrics.progress.push_back(ProgressRecord{10 * i, 0.125 * i, 3 * i, i, 2 * i, 0.1 * i, 0.02 - 0.001 * i});
+    p.metrics.progress.push_back(
+        ProgressRecord{10 * i, 0.125 * i, 3 * i, {1.0 * i, 2.0 * i, 0.1 * i, 0.02 - 0.001 * i}});
   }
   for (int i = 0; i < controls; ++i) {
     Control u;
@@ -90,7 +96,10 @@ TEST(PlanFileTest, RoundTripsEveryField) {
   h.validation_rounds = 6;
   h.estimate_particles = 100;
   h.config_text = "";
-  const std::vector<StoredPlan> plans = {SamplePlan(0, 3, 2500), SamplePlan(1, 1, 7)};
+  std::vector<StoredPlan> plans = {SamplePlan(0, 3, 2500), SamplePlan(1, 1, 7)};
+  // Keys are the evaluator's: any names, either sense, in any number (here one, smaller is better).
+  plans[1].metrics.progress_keys = {{"lateral_error_m", ProgressKey::Sense::kSmallerIsBetter}};
+  plans[1].metrics.progress[0].keys = {0.0042};
   const std::string path = Temp("round_trip.h5");
   WritePlanFile(path, h, plans);
   EXPECT_FALSE(fs::exists(path + ".tmp"));
@@ -119,10 +128,12 @@ TEST(PlanFileTest, RoundTripsEveryField) {
       EXPECT_EQ(x.iteration, y.iteration);
       EXPECT_EQ(x.elapsed_s, y.elapsed_s);
       EXPECT_EQ(x.node, y.node);
-      EXPECT_EQ(x.entered_count, y.entered_count);
-      EXPECT_EQ(x.near_count, y.near_count);
-      EXPECT_EQ(x.goal_fraction, y.goal_fraction);
-      EXPECT_EQ(x.mean_goal_distance_m, y.mean_goal_distance_m);
+      EXPECT_EQ(x.keys, y.keys);
+    }
+    ASSERT_EQ(a.metrics.progress_keys.size(), b.metrics.progress_keys.size());
+    for (size_t k = 0; k < a.metrics.progress_keys.size(); ++k) {
+      EXPECT_EQ(a.metrics.progress_keys[k].name, b.metrics.progress_keys[k].name);
+      EXPECT_EQ(a.metrics.progress_keys[k].sense, b.metrics.progress_keys[k].sense);
     }
     ASSERT_EQ(a.controls.size(), b.controls.size());
     for (size_t c = 0; c < a.controls.size(); ++c) {
@@ -530,6 +541,130 @@ TEST(PlanFileTest, FormatsDocListsEveryColumn) {
     }
     EXPECT_TRUE(found) << path << " is not documented";
   }
+  // The progress group's attributes (the key matrix's names and senses) and the columns older
+  // versions held the keys in: in the group's rows.
+  std::vector<std::string> progress_names = PlanProgressAttributes();
+  for (const std::string& name : PlanLegacyProgressColumns()) progress_names.push_back(name);
+  for (const std::string& name : progress_names) {
+    bool found = false;
+    std::istringstream lines(groups);
+    for (std::string line; std::getline(lines, line);) {
+      found = found || (line.rfind("| `progress/", 0) == 0 && line.find("`" + name + "`") != std::string::npos);
+    }
+    EXPECT_TRUE(found) << "progress/" << name << " is not documented";
+  }
+}
+
+// The progress group stores the key matrix with the keys' names and senses, as the plan has them.
+TEST(PlanFileTest, ProgressKeysAreAMatrixWithTheirNamesAndSenses) {
+  PlanFileHeader h;
+  h.provenance = SampleProvenance();
+  h.method = "mbest";
+  const std::string path = Temp("progress_keys.h5");
+  WritePlanFile(path, h, {SamplePlan(0, 3, 4)});
+  {
+    const h5::Node g = h5::OpenFile(path).OpenGroup("trajectories/000000/progress");
+    EXPECT_EQ(g.StringAttr("key_names"), "entered_count,near_count,goal_fraction,mean_goal_distance_m");
+    EXPECT_EQ(g.StringAttr("key_senses"), "larger,larger,larger,smaller");
+    std::vector<hsize_t> dims;
+    const std::vector<double> keys = g.ReadDoubles("keys", &dims);
+    EXPECT_EQ(dims, (std::vector<hsize_t>{3, 4}));
+    EXPECT_EQ(keys[4 * 2 + 1], 4.0) << "row 2, key near_count";
+    EXPECT_EQ(keys[4 * 2 + 3], 0.02 - 0.001 * 2) << "row 2, key mean_goal_distance_m";
+    EXPECT_FALSE(g.Has("goal_fraction")) << "no key has a column of its own";
+  }
+  // A damaged group is refused, naming the group and what is wrong.
+  auto refusal = [&](const std::function<void(const h5::Node&)>& damage) {
+    const std::string bad = Temp("progress_keys_bad.h5");
+    fs::copy_file(path, bad, fs::copy_options::overwrite_existing);
+    damage(h5::OpenFile(bad, /*writable=*/true).OpenGroup("trajectories/000000/progress"));
+    try {
+      ReadPlanFile(bad);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("read");
+  };
+  EXPECT_NE(refusal([](const h5::Node& g) { g.SetAttr("key_senses", std::string("larger,larger,best,smaller")); })
+                .find("/trajectories/000000/progress: attribute 'key_senses': key 'goal_fraction' has sense 'best'"),
+            std::string::npos);
+  EXPECT_NE(refusal([](const h5::Node& g) { g.SetAttr("key_names", std::string("a,b,c")); })
+                .find("attribute 'key_senses' lists 4 senses for 3 key names"),
+            std::string::npos);
+  EXPECT_NE(refusal([](const h5::Node& g) {
+              g.SetAttr("key_names", std::string("a,b,c"));
+              g.SetAttr("key_senses", std::string("larger,larger,larger"));
+            }).find("dataset 'keys' has the wrong shape (expected 3 x 3"),
+            std::string::npos);
+  EXPECT_NE(refusal([](const h5::Node& g) { g.SetAttr("key_names", std::string("a,b,a,c")); })
+                .find("attribute 'key_names' lists 'a' twice"),
+            std::string::npos);
+  EXPECT_NE(refusal([](const h5::Node& g) { g.Remove("keys"); }).find("missing dataset 'keys'"), std::string::npos);
+}
+
+// Version 3 files stored the four keys of the ranking as columns: they read as keys of those names.
+TEST(PlanFileTest, VersionThreeProgressColumnsReadAsNamedKeys) {
+  PlanFileHeader h;
+  h.provenance = SampleProvenance();
+  h.method = "mbest";
+  const StoredPlan written = SamplePlan(0, 3, 4);
+  const std::string path = Temp("v3_progress.h5"), v4 = Temp("v3_progress_as_v4.h5");
+  WritePlanFile(path, h, {written});
+  fs::copy_file(path, v4, fs::copy_options::overwrite_existing);
+  {  // the version 3 layout, written with the h5 helpers
+    const h5::Node f = h5::OpenFile(path, /*writable=*/true);
+    f.SetAttr("format_version", std::int64_t{3});
+    const h5::Node g = f.OpenGroup("trajectories/000000/progress");
+    g.Remove("keys");
+    g.RemoveAttr("key_names");
+    g.RemoveAttr("key_senses");
+    std::vector<std::int64_t> entered, near;
+    std::vector<double> fraction, mean;
+    for (const ProgressRecord& r : written.metrics.progress) {
+      entered.push_back(static_cast<std::int64_t>(r.keys[0]));
+      near.push_back(static_cast<std::int64_t>(r.keys[1]));
+      fraction.push_back(r.keys[2]);
+      mean.push_back(r.keys[3]);
+    }
+    g.Write("entered_count", entered, {entered.size()});
+    g.Write("near_count", near, {near.size()});
+    g.Write("goal_fraction", fraction, {fraction.size()});
+    g.Write("mean_goal_distance_m", mean, {mean.size()});
+  }
+  const PlanFile v3 = ReadPlanFile(path);
+  EXPECT_EQ(v3.header.format_version, 3);
+  ASSERT_EQ(v3.plans.size(), 1u);
+  const PlannerMetrics& m = v3.plans[0].metrics;
+  ASSERT_EQ(m.progress_keys.size(), 4u);
+  EXPECT_EQ(PlanLegacyProgressColumns(),
+            (std::vector<std::string>{"entered_count", "near_count", "goal_fraction", "mean_goal_distance_m"}));
+  for (std::size_t k = 0; k < 4; ++k) {
+    EXPECT_EQ(m.progress_keys[k].name, PlanLegacyProgressColumns()[k]);
+    EXPECT_EQ(m.progress_keys[k].sense, written.metrics.progress_keys[k].sense);
+  }
+  ASSERT_EQ(m.progress.size(), 3u);
+  for (std::size_t r = 0; r < 3; ++r) {
+    EXPECT_EQ(m.progress[r].iteration, written.metrics.progress[r].iteration);
+    EXPECT_EQ(m.progress[r].node, written.metrics.progress[r].node);
+    EXPECT_EQ(m.progress[r].keys, written.metrics.progress[r].keys) << "record " << r;
+  }
+  // reports/h5_compare.py compares the two layouts by content: the same plans.
+  const ShellResult same = Shell("/usr/bin/python3 " + std::string(RCAP_SOURCE_DIR) + "/reports/h5_compare.py " + path +
+                                 " " + v4);
+  EXPECT_EQ(same.code, 0) << same.output;
+  EXPECT_NE(same.output.find("old progress columns compared with the new key matrix by name"), std::string::npos)
+      << same.output;
+  // A version 3 file whose progress group lacks a column is refused, naming it.
+  {
+    const h5::Node f = h5::OpenFile(path, /*writable=*/true);
+    f.OpenGroup("trajectories/000000/progress").Remove("near_count");
+  }
+  try {
+    ReadPlanFile(path);
+    ADD_FAILURE() << "a version 3 progress group without near_count was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("near_count"), std::string::npos) << e.what();
+  }
 }
 
 // Version 1 files (before validation and estimates) are read; newer versions are refused.
@@ -680,7 +815,9 @@ TEST(PlanFileTest, PlanAndExportCommandLines) {
     ASSERT_TRUE(p.solved()) << "EST solves PEG within 2000 iterations";
     EXPECT_EQ(p.metrics.progress.back().iteration, p.metrics.iterations);
     EXPECT_EQ(p.metrics.progress.back().node + 1, p.metrics.nodes);
-    EXPECT_EQ(p.metrics.progress.back().goal_fraction, 1.0);
+    const int fraction = p.metrics.ProgressKeyIndex("goal_fraction");
+    ASSERT_GE(fraction, 0);
+    EXPECT_EQ(p.metrics.progress.back().keys[fraction], 1.0);
   }
   const ShellResult table = Shell("/usr/bin/python3 " + std::string(RCAP_SOURCE_DIR) + "/reports/plan_progress.py " + out);
   ASSERT_EQ(table.code, 0) << table.output;
