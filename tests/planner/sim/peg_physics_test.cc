@@ -211,5 +211,43 @@ TEST_F(PegPhysicsTest, ASearchThenADescentInsertsAStickyPegThatAPlungeToTheAxisJ
   }
 }
 
+TEST_F(PegPhysicsTest, PressedWithAPureForceADescentInsertsAStickyPegAFractionOfTheClearanceOffTheAxis) {
+  // A sticky peg (mu = 4) over the opening, its reference 0.15 or 0.2 mm off the axis (inside the
+  // 0.25 mm half-clearance), goes 3 mm in and then straight down to 8 mm below the goal site. Pulled
+  // there, the joint impedance also pushes sideways, so the peg presses on the wall and jams
+  // 10-12 mm short. Pressed with a pure 5 N at the target (rcap::PressTarget, a descend move with
+  // press_force_N), it goes in. 0.3 mm off (beyond the half-clearance) it stays on the rim either way.
+  const Vector7 q0 = scenario_.config().initial_q_rad;
+  IkSolver ik(scenario_.model(), scenario_.tip_site());
+  const Vector7 K = scenario_.config().controller.stiffness_Nm_per_rad;
+  auto descend = [&](double error_m, double press_N) {
+    const Eigen::Vector3d aim = top_ + Eigen::Vector3d(error_m, 0, 0);
+    const Vector7 q_over = TipAt(scenario_, aim + Eigen::Vector3d(0, 0, 0.003));
+    const Vector7 q_in = TipAt(scenario_, aim - Eigen::Vector3d(0, 0, 0.003));
+    Vector7 q_down = TipAt(scenario_, aim - Eigen::Vector3d(0, 0, 0.028));
+    if (press_N > 0) q_down = PressTarget(ik, q_down, Eigen::Vector3d(0, 0, -press_N), K);
+    Reference ref = MakeSegment(q0, q_over, 1.5, limits_, dt_);
+    ref.Append(MakeSegment(q_over, q_in, 1.0, limits_, dt_));
+    ref.Append(MakeSegment(q_in, q_down, 2.0, limits_, dt_));
+    ref.Append(MakeHold(q_down, 0.5, dt_));
+    ModelParams p = scenario_.NominalParams();
+    p.friction = 4.0;
+    ParticleSimulator sim(scenario_);
+    const PropagationResult r = sim.Simulate(Particle{InitialState(scenario_), p}, ref);
+    EXPECT_TRUE(r.stable());
+    EXPECT_LT(r.peak_contact_force_N, scenario_.config().validity.contact_force_max_N);
+    return r.goal_distance_m;
+  };
+  const double d_star = scenario_.config().goal.threshold_m;
+  for (double error_m : {0.00015, 0.0002}) {
+    const double pulled = descend(error_m, 0.0), pressed = descend(error_m, 5.0);
+    EXPECT_GT(pulled, 0.005) << "pulled straight down, the sticky peg should jam " << error_m << " m off the axis";
+    EXPECT_LT(pressed, d_star) << "pressed, it should go in " << error_m << " m off the axis";
+    std::printf("%.2f mm off the axis: pulled %.2f mm, pressed %.2f mm from the goal\n", 1e3 * error_m, 1e3 * pulled,
+                1e3 * pressed);
+  }
+  EXPECT_GT(descend(0.0003, 5.0), 0.015) << "beyond the half-clearance the peg rests on the rim";
+}
+
 }  // namespace
 }  // namespace rcap
