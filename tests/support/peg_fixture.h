@@ -37,6 +37,16 @@ inline Particle ParticleAt(const Scenario& s, const Vector7& q, const ModelParam
   return particle;
 }
 
+/// Simulates one particle with parameters `p` from b0 through `ref` and returns its final goal
+/// distance, failing the test if the run is unstable or a contact force reaches the validity limit.
+inline double ValidGoalDistance(const Scenario& s, const Reference& ref, const ModelParams& p) {
+  ParticleSimulator sim(s);
+  const PropagationResult r = sim.Simulate(Particle{InitialState(s), p}, ref);
+  EXPECT_TRUE(r.stable());
+  EXPECT_LT(r.peak_contact_force_N, s.config().validity.contact_force_max_N);
+  return r.goal_distance_m;
+}
+
 /// Tip position of a particle's end state (with that particle's grasp offset).
 inline Eigen::Vector3d EndTip(const Scenario& s, const PropagationResult& r, const ModelParams& p) {
   UniqueMjModel m = CopyModel(s.model());

@@ -11,6 +11,7 @@ using testing::EndTip;
 using testing::ParticleAt;
 using testing::SitePosition;
 using testing::TipAt;
+using testing::ValidGoalDistance;
 
 class PegPhysicsTest : public testing::MujocoTest {
  protected:
@@ -190,11 +191,7 @@ TEST_F(PegPhysicsTest, ASearchThenADescentInsertsAStickyPegThatAPlungeToTheAxisJ
     p.offset_x_m = -0.0012;
     p.offset_y_m = 0.002;
     p.friction = friction;
-    ParticleSimulator sim(scenario_);
-    const PropagationResult r = sim.Simulate(Particle{InitialState(scenario_), p}, ref);
-    EXPECT_TRUE(r.stable());
-    EXPECT_LT(r.peak_contact_force_N, scenario_.config().validity.contact_force_max_N);
-    return r.goal_distance_m;
+    return ValidGoalDistance(scenario_, ref, p);
   };
   const double d_star = scenario_.config().goal.threshold_m;
   for (double friction : {0.0625, 1.5, 4.0}) {
@@ -232,11 +229,7 @@ TEST_F(PegPhysicsTest, PressedWithAPureForceADescentInsertsAStickyPegAFractionOf
     ref.Append(MakeHold(q_down, 0.5, dt_));
     ModelParams p = scenario_.NominalParams();
     p.friction = 4.0;
-    ParticleSimulator sim(scenario_);
-    const PropagationResult r = sim.Simulate(Particle{InitialState(scenario_), p}, ref);
-    EXPECT_TRUE(r.stable());
-    EXPECT_LT(r.peak_contact_force_N, scenario_.config().validity.contact_force_max_N);
-    return r.goal_distance_m;
+    return ValidGoalDistance(scenario_, ref, p);
   };
   const double d_star = scenario_.config().goal.threshold_m;
   for (double error_m : {0.00015, 0.0002}) {
