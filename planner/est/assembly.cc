@@ -405,12 +405,9 @@ BeliefNode MakeRootNode(const Scenario& s, const std::vector<ModelParams>& param
     distances.push_back(s.GoalDistance(d));
   });
   SummarizeParticles(tips, distances, &root);
-  int in = 0;
-  for (double d : distances) {
-    root.in_goal.push_back(d < s.config().goal.threshold_m);
-    in += root.in_goal.back();
-  }
-  root.goal_fraction = static_cast<double>(in) / static_cast<double>(distances.size());
+  std::vector<std::uint8_t> in_goal;
+  for (double d : distances) in_goal.push_back(d < s.config().goal.threshold_m);
+  SetGoalMembership(std::move(in_goal), &root);
   return root;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace rcap {
 
@@ -17,6 +18,14 @@ void SummarizeParticles(const std::vector<Eigen::Vector3d>& tips_m, const std::v
   node->mean_tip_m /= static_cast<double>(tips_m.size());
   node->tips_m = tips_m;
   node->goal_distances_m = goal_distances_m;
+}
+
+void SetGoalMembership(std::vector<std::uint8_t> in_goal, BeliefNode* node) {
+  if (in_goal.empty()) throw std::invalid_argument("SetGoalMembership: a node has at least one particle");
+  int in = 0;
+  for (std::uint8_t g : in_goal) in += g != 0;
+  node->in_goal = std::move(in_goal);
+  node->goal_fraction = static_cast<double>(in) / static_cast<double>(node->in_goal.size());
 }
 
 GridNodeSelector::GridNodeSelector(double cell_m) : cell_m_(cell_m) {
@@ -98,16 +107,14 @@ ExpansiveTreePlanner::ExpansiveTreePlanner(std::unique_ptr<ControlSampler> sampl
 void ExpansiveTreePlanner::Summarize(const std::vector<PropagationResult>& results, BeliefNode* node) const {
   std::vector<Eigen::Vector3d> tips(results.size());
   std::vector<double> distances(results.size());
-  node->in_goal.resize(results.size());
-  int in = 0;
+  std::vector<std::uint8_t> in_goal(results.size());
   for (std::size_t i = 0; i < results.size(); ++i) {
     tips[i] = results[i].tip_position_m;
     distances[i] = results[i].goal_distance_m;
-    node->in_goal[i] = goal_->Reached(results[i]);
-    in += node->in_goal[i];
+    in_goal[i] = goal_->Reached(results[i]);
   }
   SummarizeParticles(tips, distances, node);
-  node->goal_fraction = static_cast<double>(in) / static_cast<double>(results.size());
+  SetGoalMembership(std::move(in_goal), node);
   Evaluate(node);
 }
 
@@ -220,10 +227,7 @@ std::int64_t ExpansiveTreePlanner::AddParticles(const std::vector<ModelParams>& 
       distances.push_back(r.goal_distance_m);
     }
     SummarizeParticles(tips, distances, &node);
-    node.in_goal = in_goal;
-    int in = 0;
-    for (std::uint8_t g : in_goal) in += g;
-    node.goal_fraction = static_cast<double>(in) / static_cast<double>(in_goal.size());
+    SetGoalMembership(std::move(in_goal), &node);
     for (std::size_t j = 0; j < added.size(); ++j) node.particles.push_back(Particle{results[j].end_state, added[j].params});
     Evaluate(&node);
   };
@@ -269,9 +273,10 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
     // A root without its particles' summary: evaluate them where they are.
     Reference none;
     none.dt_s = propagator_->control_period_s();
-    Summarize(propagator_->Simulate(nodes_[0].particles, none), &nodes_[0]);
+    Summarize(propagator_->Simulate(nodes_[0].particles, none), &nodes_[0]);  // evaluates it too
+  } else {
+    Evaluate(&nodes_[0]);
   }
-  Evaluate(&nodes_[0]);
   grid_ = std::make_unique<GridNodeSelector>(config_.grid_cell_m);
   grid_->Add(0, evaluator_->Projection(nodes_[0]));
   pool_ = {0};

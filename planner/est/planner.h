@@ -199,6 +199,10 @@ struct PlannerConfig {
 void SummarizeParticles(const std::vector<Eigen::Vector3d>& tips_m, const std::vector<double>& goal_distances_m,
                         BeliefNode* node);
 
+/// Sets a node's per-particle goal membership (Goal::Reached, in particle order) and its goal
+/// fraction, the share of its particles in the goal.
+void SetGoalMembership(std::vector<std::uint8_t> in_goal, BeliefNode* node);
+
 /// Where a search stands, for progress lines.
 struct SearchProgress {
   std::int64_t iterations = 0;

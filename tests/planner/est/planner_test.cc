@@ -470,6 +470,13 @@ TEST(PlannerTest, SummarizeParticlesAveragesAndTheAssemblyEvaluatorCountsTheProg
   EXPECT_EQ(plain.Evaluate(n), (std::vector<double>{0.25, v[3]}));
   EXPECT_THROW(SummarizeParticles({Eigen::Vector3d::Zero()}, {}, &n), std::invalid_argument);
   EXPECT_THROW(evaluator.Evaluate(BeliefNode{}), std::invalid_argument);
+  // Goal membership: the flags in particle order and the share of particles in the goal.
+  SetGoalMembership({1, 0, 1}, &n);
+  EXPECT_EQ(n.in_goal, (std::vector<std::uint8_t>{1, 0, 1}));
+  EXPECT_DOUBLE_EQ(n.goal_fraction, 2.0 / 3.0);
+  SetGoalMembership({0, 0}, &n);
+  EXPECT_EQ(n.goal_fraction, 0.0);
+  EXPECT_THROW(SetGoalMembership({}, &n), std::invalid_argument);
 }
 
 // A node evaluator the engine knows nothing about: a node's place is `projection` of its mean tip,
