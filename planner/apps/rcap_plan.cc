@@ -234,6 +234,18 @@ int main(int argc, char** argv) {
       auto report = [&](const rcap::SearchProgress& sp) {
         const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const double per_traj = time_budget > 0 ? time_budget : (planned > 0 ? total / planned : sp.elapsed_s * 2);
+        if (sp.shorten_checks >= 0) {  // the shortening pass after a solved search
+          const double rate = sp.shorten_checks / std::max(sp.shorten_elapsed_s, 1e-9);
+          progress.Print(rcap::cli::Format(
+              "%s %s: trajectory %d/%d, shortening the plan: %d of at most %d candidates replayed (%.2f/s), "
+              "%d kept, %d solved, ETA %s",
+              s.name().c_str(), h.method.c_str(), done + 1, mine, sp.shorten_checks, sp.shorten_max_checks, rate, sp.shorten_accepted, solved,
+              rcap::cli::ProgressLine::Eta((sp.shorten_max_checks - sp.shorten_checks) / rate +
+                                           per_traj * (mine - done - 1))
+                  .c_str()),
+              /*force=*/sp.shorten_checks == 1);  // the pass's start is a milestone
+          return;
+        }
         progress.Print(rcap::cli::Format(
             "%s %s: trajectory %d/%d, %lld iterations (%.0f/s), %lld nodes, %d particles, round %d, lead %.0f %% in "
             "goal, %d solved, ETA %s",
@@ -272,6 +284,8 @@ int main(int argc, char** argv) {
                                     p.estimate.successes, p.estimate.trials, 100 * p.estimate.rate(),
                                     100 * p.estimate.lower, 100 * p.estimate.upper);
         }
+        // The search's time is above; shortening and the estimate come after it.
+        line += rcap::cli::Format("; %.1f s in all", measures.back().total_time_s);
       }
       progress.Print(line, /*force=*/true);
     }

@@ -1,6 +1,7 @@
 #include "planner/est/assembly.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -448,7 +449,25 @@ PlannedTrajectory PlanTrajectory(const Scenario& s, const PlanRequest& request, 
         check_set.push_back(PlanningParams(s, MethodUncertainty(req.method), *req.validation_scale, rng, i));
       }
     }
-    const ShortenStats st = ShortenPlan(s, t.particles, check_set, *req.shorten_checks, req.threads, &t.result.controls);
+    const auto shorten_t0 = std::chrono::steady_clock::now();
+    SearchProgress sp;
+    sp.iterations = t.result.metrics.iterations;
+    sp.nodes = t.result.metrics.nodes;
+    sp.particles = static_cast<int>(t.particles.size());
+    sp.lead_goal_fraction = t.result.metrics.goal_fraction;
+    ShortenProgress report;
+    if (progress) {
+      report = [&](const ShortenStats& so_far, int max_checks) {
+        sp.shorten_checks = so_far.checks;
+        sp.shorten_max_checks = max_checks;
+        sp.shorten_accepted = so_far.accepted;
+        sp.shorten_elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - shorten_t0).count();
+        sp.elapsed_s = t.result.metrics.wall_time_s + sp.shorten_elapsed_s;
+        progress(sp);
+      };
+    }
+    const ShortenStats st =
+        ShortenPlan(s, t.particles, check_set, *req.shorten_checks, req.threads, &t.result.controls, report);
     ShortenRecord& rec = t.result.metrics.shorten;
     rec.checks = st.checks;
     rec.accepted = st.accepted;

@@ -211,6 +211,12 @@ struct SearchProgress {
   int particles = 0;              ///< the belief's size (grows with augmentation)
   int round = 0;                  ///< validation rounds done
   double lead_goal_fraction = 0;  ///< goal fraction of the most advanced node
+  /// After the search, in the shortening pass (-1 before it): candidates replayed so far, the most it
+  /// replays, the changes kept and the pass's wall time so far.
+  int shorten_checks = -1;
+  int shorten_max_checks = 0;
+  int shorten_accepted = 0;
+  double shorten_elapsed_s = 0.0;
 };
 /// Reports progress; called about once a second.
 using ProgressCallback = std::function<void(const SearchProgress&)>;

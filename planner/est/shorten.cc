@@ -131,7 +131,7 @@ Reference ControlsReference(const Scenario& s, const std::vector<Control>& contr
 
 ShortenStats ShortenPlan(const Scenario& s, const std::vector<ModelParams>& belief,
                          const std::vector<ModelParams>& check_set, int max_checks, int threads,
-                         std::vector<Control>* controls) {
+                         std::vector<Control>* controls, const ShortenProgress& progress) {
   if (controls->size() < 2 || !controls->back().settle) {
     throw std::invalid_argument("ShortenPlan: a solved plan ends with its settle hold");
   }
@@ -160,13 +160,16 @@ ShortenStats ShortenPlan(const Scenario& s, const std::vector<ModelParams>& beli
     if (stats.checks >= max_checks) return false;
     ++stats.checks;
     const Shortener::Run run = sh.Execute(candidate, first, belief_failures, check_failures);
-    if (!run.complete || run.belief_failures > belief_failures || run.check_failures > check_failures) return false;
-    sh.Accept(run, first);
-    *controls = candidate;
-    belief_failures = run.belief_failures;
-    check_failures = run.check_failures;
-    ++stats.accepted;
-    return true;
+    const bool kept = run.complete && run.belief_failures <= belief_failures && run.check_failures <= check_failures;
+    if (kept) {
+      sh.Accept(run, first);
+      *controls = candidate;
+      belief_failures = run.belief_failures;
+      check_failures = run.check_failures;
+      ++stats.accepted;
+    }
+    if (progress) progress(stats, max_checks);
+    return kept;
   };
 
   // The fastest a segment may go: the tip-speed bound (MakeSegment keeps the joint limits).

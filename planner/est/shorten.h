@@ -3,6 +3,7 @@
 // a solved plan's segments; every change is re-checked on the belief and on a held-out check set,
 // so the plan's robustness does not fall.
 
+#include <functional>
 #include <vector>
 
 #include "planner/io/plan.h"
@@ -20,6 +21,9 @@ struct ShortenStats {
   int check_successes_before = 0, check_successes_after = 0;
 };
 
+/// Reports the shortening pass's progress after every candidate: the stats so far and `max_checks`.
+using ShortenProgress = std::function<void(const ShortenStats& so_far, int max_checks)>;
+
 /// The reference of a control sequence: rest-to-rest segments from the scenario's initial
 /// configuration through each control's joint target with its duration (the search's segments).
 Reference ControlsReference(const Scenario& s, const std::vector<Control>& controls);
@@ -32,9 +36,9 @@ Reference ControlsReference(const Scenario& s, const std::vector<Control>& contr
 /// is executed (with the settle hold, rcap::Assess) for the belief's particles and the check set,
 /// from the state before its first changed segment; it is kept when neither set has more failures
 /// than the current plan, and the pass stops after `max_checks` candidates. Deterministic for any
-/// thread count.
+/// thread count. `progress`, if set, is called after every candidate.
 ShortenStats ShortenPlan(const Scenario& s, const std::vector<ModelParams>& belief,
                          const std::vector<ModelParams>& check_set, int max_checks, int threads,
-                         std::vector<Control>* controls);
+                         std::vector<Control>* controls, const ShortenProgress& progress = {});
 
 }  // namespace rcap

@@ -104,5 +104,20 @@ TEST(RcapPlanTest, AConfigIsAppliedAndRecordedAndTheCommandLineOverridesIt) {
   EXPECT_EQ(f.plans.size(), 1u) << "--trajectories 1 on the command line overrides the config's 2";
 }
 
+TEST(RcapPlanTest, TheShorteningPassShowsProgress) {
+  // The pass after a solved search replays candidates silently for minutes at large N: its start is
+  // a milestone line, then throttled lines with the candidates replayed, their rate and an ETA.
+  const std::string out = testing::TempPath("rcap_plan_test", "shortened.h5");
+  const ShellResult r = Shell(kPlan + " --method est --seed 11 --time-budget 0 --max-iterations 3000 --estimate 0 "
+                                      "--validation 0 --shorten 4 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const PlanFile f = ReadPlanFile(out);
+  ASSERT_EQ(f.plans.size(), 1u);
+  ASSERT_TRUE(f.plans[0].solved()) << r.output;
+  EXPECT_GE(f.plans[0].metrics.shorten.checks, 1);
+  EXPECT_NE(r.output.find("trajectory 1/1, shortening the plan: 1 of at most 4 candidates replayed ("), std::string::npos)
+      << r.output;
+}
+
 }  // namespace
 }  // namespace rcap

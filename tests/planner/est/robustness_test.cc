@@ -125,8 +125,22 @@ TEST_F(RobustnessTest, ShorteningDropsADetourWithoutLosingSuccesses) {
   for (int i = 0; i < 6; ++i) checks.push_back(PlanningParams(scenario_, Uncertainty::kGraspOffset, DrawScale::kUniform, rng, i));
 
   std::vector<Control> one = controls, two = controls;
-  const ShortenStats a = ShortenPlan(scenario_, belief, checks, 25, 1, &one);
+  std::vector<ShortenStats> reported;
+  const ShortenStats a = ShortenPlan(scenario_, belief, checks, 25, 1, &one,
+                                     [&](const ShortenStats& so_far, int max_checks) {
+                                       EXPECT_EQ(max_checks, 25);
+                                       reported.push_back(so_far);
+                                     });
   const ShortenStats b = ShortenPlan(scenario_, belief, checks, 25, 2, &two);
+  // Progress after every candidate: one report per check, in order, the last one the result.
+  ASSERT_EQ(static_cast<int>(reported.size()), a.checks);
+  for (std::size_t i = 0; i < reported.size(); ++i) {
+    EXPECT_EQ(reported[i].checks, static_cast<int>(i) + 1);
+    if (i > 0) {
+      EXPECT_GE(reported[i].accepted, reported[i - 1].accepted);
+    }
+  }
+  EXPECT_EQ(reported.back().accepted, a.accepted);
   EXPECT_GT(a.accepted, 0);
   EXPECT_LT(a.duration_after_s, a.duration_before_s - 6.0) << "the 6 s detour goes";
   EXPECT_GE(a.check_successes_after, a.check_successes_before);
