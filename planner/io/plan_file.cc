@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <tuple>
 #include <type_traits>
+#include <utility>
 #include <variant>
 
 #include "planner/io/h5.h"
@@ -38,30 +39,6 @@ PlannerStatus ParseStatus(const h5::Node& g, const std::string& s) {
   if (s == "timeout") return PlannerStatus::kTimeout;
   if (s == "invalid_start") return PlannerStatus::kInvalidStart;
   g.Fail("unknown status '" + s + "'");
-}
-
-// Root attributes of the request and provenance; `trajectories` is written when the file is finished.
-void WriteHeader(const h5::Node& f, const PlanFileHeader& h) {
-  f.SetAttr("format", std::string(kPlansFormat));
-  f.SetAttr("format_version", kPlansFormatVersion);
-  WriteProvenance(f, h.provenance);
-  f.SetAttr("method", h.method);
-  f.SetAttr("particles", h.particles);
-  f.SetAttr("seed", static_cast<std::int64_t>(h.seed));
-  f.SetAttr("time_budget_s", h.time_budget_s);
-  f.SetAttr("max_iterations", h.max_iterations);
-  f.SetAttr("draw_scale", h.draw_scale);
-  f.SetAttr("design", h.design);
-  f.SetAttr("validation_particles", h.validation_particles);
-  f.SetAttr("validation_scale", h.validation_scale);
-  f.SetAttr("validation_rounds", h.validation_rounds);
-  f.SetAttr("estimate_particles", h.estimate_particles);
-  if (h.shorten_checks >= 0) f.SetAttr("shorten_checks", h.shorten_checks);
-  f.SetAttr("config", h.config_text);
-  f.SetAttr("execution", h.execution);
-  f.SetAttr("shard_index", h.shard.index);
-  f.SetAttr("shard_count", h.shard.count);
-  f.SetAttr("trajectories_total", h.trajectories_total);
 }
 
 // ---- The schema: one table per kind of row drives writing, reading and the listing docs/FORMATS.md
@@ -228,6 +205,82 @@ const Table<ProgressRecord> kLegacyProgress = {
     {"goal_fraction", LegacyKey<double>(2)},
     {"mean_goal_distance_m", LegacyKey<double>(3)},
 };
+
+// The root header (PlanFileHeader): one row per root attribute of the request, the execution and the
+// shard, and per provenance field that PlanRunFields compares. This one table drives WriteHeader,
+// ReadHeader and PlanRunFields, in its order: PlanRunFields' order (the first field that differs is
+// the one rcap-merge and rcap-plan --resume name), which is also the order of writing and reading.
+// Kept as code of their own, where a row would not fit: `format` and `format_version` (written first,
+// checked before anything else is read); the provenance, written and read whole by WriteProvenance and
+// ReadProvenance (with `command_line`, which is not compared, and the group /mjcf) before the table's
+// other rows, so its rows here are compared only (kCompared) and come first; the check of `execution`
+// (ReadExecution, shared with the outcomes file, as the row's `read`); the shard attributes' range
+// check (ReadHeader); and `trajectories` and `completed`, which the writer sets as the file fills.
+using AnyHeaderAccess = std::variant<Access<PlanFileHeader, double>, Access<PlanFileHeader, std::int64_t>,
+                                     Access<PlanFileHeader, std::uint64_t>, Access<PlanFileHeader, std::string>>;
+// kStored: a root attribute the table writes and reads; kCompared: one of PlanRunFields.
+enum HeaderUse : unsigned { kStored = 1, kCompared = 2, kStoredAndCompared = 3 };
+// Whether a file may lack the attribute (of a version that has it); an absent one leaves the member
+// at PlanFileHeader's default (`trajectories_total`: -1, see ReadHeader). kWithShard: the shard
+// attributes, all present or all absent (a whole run): read, and then required, when the file has
+// `shard_count`.
+enum Presence { kRequired, kOptional, kWithShard };
+struct HeaderField {
+  std::string name;
+  // An integer is stored as int64 (the uint64 seed as its bits), compared as std::to_string's text; a
+  // double is compared in full precision (Exact).
+  AnyHeaderAccess access;
+  unsigned use = kStoredAndCompared;
+  std::int64_t since_version = 1;  // files of older versions lack it: the default
+  Presence presence = kRequired;
+  // Empty: always written; else written only when it returns true (otherwise absent: not recorded).
+  std::function<bool(const PlanFileHeader&)> written = {};
+  // Empty: read by the access's type as `presence` says; else reads (and checks) the member itself.
+  std::function<void(const h5::Node&, PlanFileHeader&)> read = {};
+};
+
+#define RCAP_HEADER(T, member)                                                                   \
+  AnyHeaderAccess(Access<PlanFileHeader, T>{                                                     \
+      [](const PlanFileHeader& h, int) { return static_cast<T>(h.member); },                     \
+      [](PlanFileHeader& h, int, T v) { h.member = static_cast<decltype(h.member)>(std::move(v)); }})
+#define RCAP_PROVENANCE(member) \
+  AnyHeaderAccess(                \
+      Access<PlanFileHeader, std::string>{[](const PlanFileHeader& h, int) { return h.provenance.member; }, {}})
+
+const std::vector<HeaderField> kHeaderFields = [] {
+  using I = std::int64_t;
+  using S = std::string;
+  return std::vector<HeaderField>{
+      {"scenario", RCAP_PROVENANCE(scenario), kCompared},
+      {"scenario_ini", RCAP_PROVENANCE(scenario_ini), kCompared},
+      {kModelFingerprintAttr, RCAP_PROVENANCE(model.fingerprint), kCompared},
+      {"rcap_version", RCAP_PROVENANCE(rcap_version), kCompared},
+      {"mujoco_version", RCAP_PROVENANCE(mujoco_version), kCompared},
+      {"method", RCAP_HEADER(S, method)},
+      {"particles", RCAP_HEADER(I, particles)},
+      {"seed", RCAP_HEADER(std::uint64_t, seed)},
+      {"time_budget_s", RCAP_HEADER(double, time_budget_s)},
+      {"max_iterations", RCAP_HEADER(I, max_iterations)},
+      {"draw_scale", RCAP_HEADER(S, draw_scale)},
+      {"design", RCAP_HEADER(S, design), kStoredAndCompared, 2},
+      {"validation_particles", RCAP_HEADER(I, validation_particles), kStoredAndCompared, 2},
+      {"validation_scale", RCAP_HEADER(S, validation_scale), kStoredAndCompared, 2, kOptional},
+      {"validation_rounds", RCAP_HEADER(I, validation_rounds), kStoredAndCompared, 2},
+      {"estimate_particles", RCAP_HEADER(I, estimate_particles), kStoredAndCompared, 2},
+      {"shorten_checks", RCAP_HEADER(I, shorten_checks), kStoredAndCompared, 1, kOptional,
+       [](const PlanFileHeader& h) { return h.shorten_checks >= 0; }},  // -1: not recorded
+      {"config", RCAP_HEADER(S, config_text)},
+      {"execution", RCAP_HEADER(S, execution), kStoredAndCompared, 1, kOptional, {},
+       [](const h5::Node& f, PlanFileHeader& h) { h.execution = ReadExecution(f); }},  // checked; absent: open-loop
+      // A resumed run must have the same shard_index too (PlanWriter::OpenForResume); shards of one
+      // run differ in it (rcap-merge).
+      {"shard_index", RCAP_HEADER(I, shard.index), kStored, 1, kWithShard},
+      {"trajectories_total", RCAP_HEADER(I, trajectories_total), kStoredAndCompared, 1, kWithShard},
+      {"shard_count", RCAP_HEADER(I, shard.count), kStoredAndCompared, 1, kWithShard},
+  };
+}();
+#undef RCAP_HEADER
+#undef RCAP_PROVENANCE
 #undef RCAP_FIELD
 #undef RCAP_ELEMENT
 #undef RCAP_DERIVED
@@ -407,8 +460,28 @@ void WriteTrajectory(const h5::Node& all, const StoredPlan& p) {
   parts.Write(kParticleExtras[1], std::vector<std::int64_t>(round.begin(), round.end()), {round.size()});
 }
 
-// The root attributes (format, version, provenance, request, shard). `trajectories_total` is -1 in
-// files without the shard attributes (ReadPlanFile makes it the file's trajectory count).
+// Root attributes: format and version, the provenance, then the rows of kHeaderFields; `trajectories`
+// is written when the file is finished.
+void WriteHeader(const h5::Node& f, const PlanFileHeader& h) {
+  f.SetAttr("format", std::string(kPlansFormat));
+  f.SetAttr("format_version", kPlansFormatVersion);
+  WriteProvenance(f, h.provenance);
+  for (const HeaderField& c : kHeaderFields) {
+    if (!(c.use & kStored) || (c.written && !c.written(h))) continue;
+    std::visit([&](const auto& a) {
+      using T = ValueOf<decltype(a)>;
+      if constexpr (std::is_same_v<T, double> || std::is_same_v<T, std::string>) {
+        f.SetAttr(c.name, a.get(h, 0));
+      } else {
+        f.SetAttr(c.name, static_cast<std::int64_t>(a.get(h, 0)));
+      }
+    }, c.access);
+  }
+}
+
+// The root attributes (format, version, provenance, then the rows of kHeaderFields, the request and
+// the shard). `trajectories_total` is -1 in files without the shard attributes (ReadPlanFile makes it
+// the file's trajectory count).
 PlanFileHeader ReadHeader(const h5::Node& f) {
   if (!f.HasAttr("format") || f.StringAttr("format") != kPlansFormat) {
     f.Fail("not an rcap plans file (root attribute 'format' is not '" + std::string(kPlansFormat) + "')");
@@ -422,32 +495,31 @@ PlanFileHeader ReadHeader(const h5::Node& f) {
   PlanFileHeader h;
   h.format_version = version;
   h.provenance = ReadProvenance(f, /*with_model=*/version >= 3);
-  h.method = f.StringAttr("method");
-  h.particles = f.IntAttr("particles");
-  h.seed = static_cast<std::uint64_t>(f.IntAttr("seed"));
-  h.time_budget_s = f.DoubleAttr("time_budget_s");
-  h.max_iterations = f.IntAttr("max_iterations");
-  h.draw_scale = f.StringAttr("draw_scale");
-  if (version >= 2) {
-    h.design = f.StringAttr("design");
-    h.validation_particles = f.IntAttr("validation_particles");
-    if (f.HasAttr("validation_scale")) h.validation_scale = f.StringAttr("validation_scale");
-    h.validation_rounds = f.IntAttr("validation_rounds");
-    h.estimate_particles = f.IntAttr("estimate_particles");
-  }
-  if (f.HasAttr("shorten_checks")) h.shorten_checks = f.IntAttr("shorten_checks");
-  h.config_text = f.StringAttr("config");
-  h.execution = ReadExecution(f);
-
   h.trajectories_total = -1;
-  if (f.HasAttr("shard_count")) {  // optional: files without them are whole runs
-    h.shard.index = f.IntAttr("shard_index");
-    h.shard.count = f.IntAttr("shard_count");
-    h.trajectories_total = f.IntAttr("trajectories_total");
-    if (h.shard.count < 1 || h.shard.index < 1 || h.shard.index > h.shard.count || h.trajectories_total < 0) {
-      f.Fail("attributes 'shard_index' / 'shard_count' / 'trajectories_total' out of range: shard " + h.shard.Name() +
-             " of " + std::to_string(h.trajectories_total));
+  const bool sharded = f.HasAttr("shard_count");  // optional: files without them are whole runs
+  for (const HeaderField& c : kHeaderFields) {
+    if (!(c.use & kStored) || version < c.since_version) continue;
+    if (c.presence == kOptional && !c.read && !f.HasAttr(c.name)) continue;
+    if (c.presence == kWithShard && !sharded) continue;
+    if (c.read) {
+      c.read(f, h);
+      continue;
     }
+    std::visit([&](const auto& a) {
+      using T = ValueOf<decltype(a)>;
+      if constexpr (std::is_same_v<T, double>) {
+        a.set(h, 0, f.DoubleAttr(c.name));
+      } else if constexpr (std::is_same_v<T, std::string>) {
+        a.set(h, 0, f.StringAttr(c.name));
+      } else {
+        a.set(h, 0, static_cast<T>(f.IntAttr(c.name)));
+      }
+    }, c.access);
+  }
+  if (sharded &&
+      (h.shard.count < 1 || h.shard.index < 1 || h.shard.index > h.shard.count || h.trajectories_total < 0)) {
+    f.Fail("attributes 'shard_index' / 'shard_count' / 'trajectories_total' out of range: shard " + h.shard.Name() +
+           " of " + std::to_string(h.trajectories_total));
   }
   return h;
 }
@@ -568,28 +640,21 @@ PlanFile ReadPlanFile(const std::string& path) {
 }
 
 std::vector<std::pair<std::string, std::string>> PlanRunFields(const PlanFileHeader& h) {
-  const Provenance& p = h.provenance;
-  return {{"scenario", p.scenario},
-          {"scenario_ini", p.scenario_ini},
-          {kModelFingerprintAttr, p.model.fingerprint},
-          {"rcap_version", p.rcap_version},
-          {"mujoco_version", p.mujoco_version},
-          {"method", h.method},
-          {"particles", std::to_string(h.particles)},
-          {"seed", std::to_string(h.seed)},
-          {"time_budget_s", Exact(h.time_budget_s)},
-          {"max_iterations", std::to_string(h.max_iterations)},
-          {"draw_scale", h.draw_scale},
-          {"design", h.design},
-          {"validation_particles", std::to_string(h.validation_particles)},
-          {"validation_scale", h.validation_scale},
-          {"validation_rounds", std::to_string(h.validation_rounds)},
-          {"estimate_particles", std::to_string(h.estimate_particles)},
-          {"shorten_checks", std::to_string(h.shorten_checks)},
-          {"config", h.config_text},
-          {"execution", h.execution},
-          {"trajectories_total", std::to_string(h.trajectories_total)},
-          {"shard_count", std::to_string(h.shard.count)}};
+  std::vector<std::pair<std::string, std::string>> fields;
+  for (const HeaderField& c : kHeaderFields) {
+    if (!(c.use & kCompared)) continue;
+    std::visit([&](const auto& a) {
+      using T = ValueOf<decltype(a)>;
+      if constexpr (std::is_same_v<T, double>) {
+        fields.emplace_back(c.name, Exact(a.get(h, 0)));
+      } else if constexpr (std::is_same_v<T, std::string>) {
+        fields.emplace_back(c.name, a.get(h, 0));
+      } else {
+        fields.emplace_back(c.name, std::to_string(a.get(h, 0)));
+      }
+    }, c.access);
+  }
+  return fields;
 }
 
 PlanWriter::PlanWriter(const std::string& path, const PlanFileHeader& h, bool resume) : output_(path) {

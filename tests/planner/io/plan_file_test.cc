@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -398,6 +399,49 @@ TEST(PlanWriterTest, ResumeRefusesATmpOfAnotherRunNamingTheAttribute) {
   EXPECT_EQ(PlanWriter(path, typed, /*resume=*/true).resumed(), 1);
 }
 
+// The run fields rcap-merge and --resume compare, in the order they name the first that differs, as
+// text: integers in decimal (the seed as unsigned, even above 2^63), doubles in full precision,
+// shorten_checks -1 when not recorded; a file read back gives the same fields.
+TEST(PlanFileTest, RunFieldsKeepTheirOrderAndText) {
+  PlanFileHeader h = WriterHeader();
+  h.seed = 0xfedcba9876543210ull;
+  h.time_budget_s = 0.1;
+  h.shorten_checks = -1;
+  h.execution = "goal-held";
+  const auto fields = PlanRunFields(h);
+  const std::vector<std::string> names = {
+      "scenario", "scenario_ini", "model_fingerprint_fnv1a64", "rcap_version", "mujoco_version", "method",
+      "particles", "seed", "time_budget_s", "max_iterations", "draw_scale", "design", "validation_particles",
+      "validation_scale", "validation_rounds", "estimate_particles", "shorten_checks", "config", "execution",
+      "trajectories_total", "shard_count"};
+  ASSERT_EQ(fields.size(), names.size());
+  std::map<std::string, std::string> text;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    EXPECT_EQ(fields[i].first, names[i]);
+    text[fields[i].first] = fields[i].second;
+  }
+  EXPECT_EQ(text["scenario"], h.provenance.scenario);
+  EXPECT_EQ(text["model_fingerprint_fnv1a64"], h.provenance.model.fingerprint);
+  EXPECT_EQ(text["method"], "mbest");
+  EXPECT_EQ(text["particles"], "4");
+  EXPECT_EQ(text["seed"], "18364758544493064720");
+  EXPECT_EQ(text["time_budget_s"], "0.10000000000000001");
+  EXPECT_EQ(text["validation_scale"], "uniform");
+  EXPECT_EQ(text["shorten_checks"], "-1");
+  EXPECT_EQ(text["config"], "particles = 4\n");
+  EXPECT_EQ(text["execution"], "goal-held");
+  EXPECT_EQ(text["trajectories_total"], "9");
+  EXPECT_EQ(text["shard_count"], "3");
+
+  const std::string path = Temp("run_fields.h5");
+  WritePlanFile(path, h, {SamplePlan(3, 3, 5), SamplePlan(4, 2, 4), SamplePlan(5, 1, 3)});
+  const PlanFile f = ReadPlanFile(path);
+  EXPECT_EQ(f.header.seed, h.seed);
+  EXPECT_EQ(f.header.shorten_checks, -1);
+  EXPECT_FALSE(h5::OpenFile(path).HasAttr("shorten_checks"));  // not recorded: absent
+  EXPECT_EQ(PlanRunFields(f.header), fields);
+}
+
 // A .tmp HDF5 cannot open is started over with --resume (damaged_tmp() says why); one that opens but
 // is no unfinished plans file (a finished plans file, an outcomes file) is refused naming it.
 TEST(PlanWriterTest, ADamagedTmpIsStartedOverAForeignOneRefused) {
@@ -697,6 +741,44 @@ TEST(PlanFileTest, VersionOneIsReadNewerIsRefused) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("format version " + std::to_string(kPlansFormatVersion + 1) + " is not supported"),
               std::string::npos) << e.what();
+  }
+}
+
+// Root attributes added without a version step may be absent and read as their defaults
+// (validation_scale "", shorten_checks not recorded, execution open-loop, a whole run); the shard
+// attributes go together: with `shard_count`, the other two are required. A required one is named.
+TEST(PlanFileTest, RootAttributesAddedWithoutAVersionStepMayBeAbsent) {
+  PlanFileHeader h;
+  h.provenance = SampleProvenance();
+  h.method = "mbest";
+  h.validation_scale = "uniform";
+  h.shorten_checks = 5;
+  h.execution = "goal-held";
+  const std::string path = Temp("optional_root.h5");
+  auto without = [&](const std::vector<std::string>& names) {
+    WritePlanFile(path, h, {SamplePlan(0, 2, 10)});
+    const h5::Node f = h5::OpenFile(path, /*writable=*/true);
+    for (const std::string& name : names) f.RemoveAttr(name);
+  };
+  without({"validation_scale", "shorten_checks", "execution", "shard_index", "shard_count", "trajectories_total"});
+  const PlanFileHeader old = ReadPlanFile(path).header;
+  EXPECT_EQ(old.validation_scale, "");
+  EXPECT_EQ(old.shorten_checks, -1);
+  EXPECT_EQ(old.execution, "open-loop");
+  EXPECT_EQ(old.shard, Shard{});
+  EXPECT_EQ(old.trajectories_total, 1);
+  EXPECT_EQ(old.method, "mbest");
+  without({"shard_count"});  // shard_index and trajectories_total alone are not looked at
+  EXPECT_EQ(ReadPlanFile(path).header.shard, Shard{});
+  for (const char* name : {"shard_index", "trajectories_total", "config", "method", "seed"}) {
+    without({name});
+    try {
+      ReadPlanFile(path);
+      ADD_FAILURE() << name << ": read without it";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("missing attribute '") + name + "'"), std::string::npos)
+          << e.what();
+    }
   }
 }
 
