@@ -75,14 +75,10 @@ int main(int argc, char** argv) {
     const rcap::Provenance& made = file.header.provenance;
     const bool explicit_scenario = vm.count("scenario") > 0;
     const std::string made_execution = file.header.execution;
-    const rcap::Scenario s = [&] {
-      rcap::ScenarioConfig c = rcap::LoadScenarioConfig(
-          rcap::ResolveScenarioPath(explicit_scenario ? scenario_name : made.scenario));
-      // As the plans were made to be executed, unless asked otherwise; the INI text stays the scenario's.
-      c.goal.hold = rcap::ParseExecution(vm.count("execution") ? execution : made_execution) ==
-                    rcap::Execution::kGoalHeld;
-      return rcap::Scenario(std::move(c));
-    }();
+    // As the plans were made to be executed, unless asked otherwise.
+    const rcap::Scenario s =
+        rcap::LoadScenario(explicit_scenario ? scenario_name : made.scenario,
+                           rcap::ParseExecution(vm.count("execution") ? execution : made_execution));
     if (!explicit_scenario && s.config().ini_text != made.scenario_ini) {
       throw std::runtime_error(plans_path + ": the plans were made with a different version of scenario '" +
                                made.scenario + "' (its INI text differs); pass --scenario to evaluate anyway");

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <optional>
 #include <tuple>
 
 #include "planner/base/atomic_file.h"
@@ -169,12 +170,8 @@ int main(int argc, char** argv) {
       throw named(e);
     }
 
-    const rcap::Scenario s = [&] {
-      rcap::ScenarioConfig c = rcap::LoadScenarioConfig(rcap::ResolveScenarioPath(scenario_name));
-      // The INI text stays the scenario's; the plans file records the execution apart.
-      if (vm.count("execution")) c.goal.hold = rcap::ParseExecution(execution) == rcap::Execution::kGoalHeld;
-      return rcap::Scenario(std::move(c));
-    }();
+    const rcap::Scenario s = rcap::LoadScenario(
+        scenario_name, vm.count("execution") ? std::optional(rcap::ParseExecution(execution)) : std::nullopt);
     req = rcap::ResolveRequest(s, req);
     rcap::PlanFileHeader h;
     h.provenance.scenario = s.name();

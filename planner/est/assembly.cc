@@ -291,6 +291,13 @@ bool CartesianControlSampler::Sample(const BeliefNode& from, RandomStream& rng, 
   return Solve(from, Propose(from, Pick(key), key), u);
 }
 
+int GoalSlack(int particles, double gamma) {
+  for (int in = 0; in <= particles; ++in) {
+    if (static_cast<double>(in) / static_cast<double>(particles) > gamma) return particles - in;
+  }
+  return 0;
+}
+
 bool CartesianControlSampler::AlignedTarget(const MoveConfig& m, const BeliefNode& from, const Eigen::Vector3d& here,
                                             double pick, const Eigen::Vector2d& jitter_m, Eigen::Vector3d* local) const {
   const SamplerConfig& c = scenario_.config().sampler;
@@ -299,7 +306,11 @@ bool CartesianControlSampler::AlignedTarget(const MoveConfig& m, const BeliefNod
   for (std::size_t i = 0; i < from.goal_distances_m.size(); ++i) {
     if (!(from.goal_distances_m[i] < threshold)) out.push_back(static_cast<int>(i));
   }
-  if (out.empty() || static_cast<int>(out.size()) > m.max_outside || from.tips_m.size() != from.goal_distances_m.size()) {
+  // A goal node may leave `slack` particles out (more than gamma of them in, AssemblyGoal::Satisfied):
+  // the move aims where the node is at most max_outside particles short of the goal, whatever N.
+  const int slack = GoalSlack(static_cast<int>(from.goal_distances_m.size()), scenario_.config().goal.gamma);
+  if (out.empty() || static_cast<int>(out.size()) > m.max_outside + slack ||
+      from.tips_m.size() != from.goal_distances_m.size()) {
     return false;
   }
   const int k = out[std::min(out.size() - 1, static_cast<std::size_t>(pick * static_cast<double>(out.size())))];

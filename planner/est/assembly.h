@@ -120,6 +120,10 @@ struct MoveProposal {
 /// takes one 64-bit key from the engine's stream; the pick and every move's draws come from counter
 /// streams keyed by it (a move's own stream is keyed by its name too), so a move's proposals do not
 /// depend on the other moves or their weights.
+/// How many of `particles` a goal node may leave outside the goal: `particles` minus the fewest
+/// that are more than `gamma` of them (AssemblyGoal::Satisfied); 0 when none are enough.
+int GoalSlack(int particles, double gamma);
+
 class CartesianControlSampler final : public ControlSampler {
  public:
   explicit CartesianControlSampler(const Scenario& s);
@@ -134,7 +138,8 @@ class CartesianControlSampler final : public ControlSampler {
 
  private:
   // The aimed move's goal-frame target for `from`, `pick` in [0, 1) choosing the particle; false
-  // unless 1 to max_outside particles are outside the goal.
+  // unless 1 to max_outside + GoalSlack particles are outside the goal (the node is 1 to max_outside
+  // particles short of a goal node).
   bool AlignedTarget(const MoveConfig& m, const BeliefNode& from, const Eigen::Vector3d& here, double pick,
                      const Eigen::Vector2d& jitter_m, Eigen::Vector3d* local) const;
 

@@ -862,6 +862,12 @@ Scenario LoadScenario(const std::string& name_or_path) {
   return Scenario(LoadScenarioConfig(ResolveScenarioPath(name_or_path)));
 }
 
+Scenario LoadScenario(const std::string& name_or_path, std::optional<Execution> execution) {
+  ScenarioConfig c = LoadScenarioConfig(ResolveScenarioPath(name_or_path));
+  if (execution) c.goal.hold = *execution == Execution::kGoalHeld;
+  return Scenario(std::move(c));
+}
+
 std::vector<std::string> ListScenarioNames() {
   std::vector<std::string> names;
   const fs::path root = fs::path(DataDir()) / "scenarios";

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <mujoco/mujoco.h>
 
+#include "planner/base/execution.h"
 #include "planner/base/model_params.h"
 #include "planner/sim/controller.h"
 #include "planner/sim/mujoco_handle.h"
@@ -275,6 +276,11 @@ std::vector<std::string> ScenarioKeys();
 
 /// Loads a scenario by name (data/scenarios/NAME/NAME.ini), directory or INI path.
 Scenario LoadScenario(const std::string& name_or_path);
+
+/// Loads a scenario whose plans are executed as `execution` (goal.hold set to match), or as its INI
+/// says when empty; the INI text stays the scenario's (plans and outcomes files record the execution
+/// apart). What rcap-plan's and rcap-evaluate's --execution do.
+Scenario LoadScenario(const std::string& name_or_path, std::optional<Execution> execution);
 
 /// NAME -> DATA/scenarios/NAME/NAME.ini; a directory -> DIR/<basename>.ini; a file -> itself.
 std::string ResolveScenarioPath(const std::string& name_or_path);

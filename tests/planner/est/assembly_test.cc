@@ -244,6 +244,74 @@ TEST_F(AssemblySamplerTest, AlignedMovesJitterWithinTheirBoundAndRepeatForTheSam
   EXPECT_GT(largest.minCoeff(), 0.9 * jitter) << "the jitter spans its range on both axes";
 }
 
+// How many particles a goal node may leave out: N minus the fewest that are more than gamma N.
+TEST(GoalSlackTest, CountsTheParticlesAGoalNodeMayLeaveOutside) {
+  EXPECT_EQ(GoalSlack(1, 0.9), 0);
+  EXPECT_EQ(GoalSlack(3, 0.9), 0);
+  EXPECT_EQ(GoalSlack(10, 0.9), 0);  // 9/10 is not more than 0.9
+  EXPECT_EQ(GoalSlack(11, 0.9), 1);  // 10/11 > 0.9
+  EXPECT_EQ(GoalSlack(20, 0.9), 1);  // 19/20 > 0.9
+  EXPECT_EQ(GoalSlack(36, 0.9), 3);  // 33/36 > 0.9 > 32/36
+  EXPECT_EQ(GoalSlack(20, 0.5), 9);  // 11/20
+  EXPECT_EQ(GoalSlack(20, 1.0), 0);  // no node is a goal node
+  EXPECT_EQ(GoalSlack(0, 0.9), 0);
+}
+
+// At N = 20 and gamma = 0.9 a node with one particle outside is a goal node already: the shipped
+// max_outside = 1 aims at nodes one particle short of the goal, here two outside, not at three.
+TEST_F(AssemblySamplerTest, AlignedMovesAimAtNodesOneParticleShortOfTheGoalWhateverN) {
+  const Scenario s = LoadScenario(Variant("peg", {{"[move.uniform]\nweight = 0.6", "[move.uniform]\nweight = 0"},
+                                                  {"[move.plunge]\nweight = 0.1", "[move.plunge]\nweight = 0"},
+                                                  {"[move.search]\nweight = 0.15", "[move.search]\nweight = 0"}}));
+  const MoveConfig& c = s.config().sampler.moves[MoveIndex(s, "align")];
+  ASSERT_EQ(c.max_outside, 1);
+  ASSERT_EQ(c.jitter_m, 0.0005);
+  ASSERT_EQ(s.config().goal.gamma, 0.9);
+  const Pose goal = SitePoseAt(s.model(), s.goal_site(), s.config().initial_q_rad);
+  IkSolver ik(s.model(), s.tip_site());
+  const Eigen::Vector3d here = goal.rotation.transpose() * (ik.Forward(s.config().initial_q_rad).position_m - goal.position_m);
+  const double d_star = s.config().goal.threshold_m;
+  BeliefNode node = MakeRootNode(s, std::vector<ModelParams>(20));
+  // Particles 0..16 in the goal; 17, 18 and 19 on the rim, 1.5 mm off the axis in x, y and -x.
+  const std::vector<Eigen::Vector3d> rim = {{0.0015, 0.0, 0.0201}, {0.0, 0.0015, 0.0201}, {-0.0015, 0.0, 0.0201}};
+  for (int i = 0; i < 20; ++i) {
+    const Eigen::Vector3d local = i < 17 ? Eigen::Vector3d(0.0, 0.0, 0.001) : rim[i - 17];
+    node.tips_m[i] = goal.position_m + goal.rotation * local;
+    node.goal_distances_m[i] = i < 17 ? 0.5 * d_star : 0.0199;
+  }
+  CartesianControlSampler sampler(s);
+  RandomStream rng(5, 3);
+  // The aimed particle of a target (within the jitter), or -1 for none.
+  auto aimed = [&](const Control& u) {
+    const Eigen::Vector3d local = goal.rotation.transpose() * (u.target_position_m - goal.position_m);
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector2d off = local.head<2>() - (here.head<2>() - rim[k].head<2>());
+      if (off.cwiseAbs().maxCoeff() <= c.jitter_m + 1e-12) return k;
+    }
+    return -1;
+  };
+  const int n = 200;
+  int aimed_three = 0;
+  for (int k = 0; k < n; ++k) {
+    Control u;
+    if (sampler.Sample(node, rng, &u) && aimed(u) >= 0) ++aimed_three;
+  }
+  // Three outside: search moves, uniform over the 8 x 8 mm task box; a target lands within 0.5 mm of
+  // one of the three aims with probability 3/64 (binomial mean 9.4, sd 3 at n = 200).
+  EXPECT_LT(aimed_three, n / 5) << "three outside is two short of the goal: not aimed";
+  node.goal_distances_m[19] = 0.5 * d_star;  // now two outside: one short of the goal
+  std::vector<int> count(3, 0);
+  for (int k = 0; k < n; ++k) {
+    Control u;
+    ASSERT_TRUE(sampler.Sample(node, rng, &u));
+    const int which = aimed(u);
+    ASSERT_GE(which, 0) << "two outside at N = 20: every move aims at one of them";
+    ++count[which];
+  }
+  EXPECT_EQ(count[2], 0) << "the particle now in the goal is never aimed at";
+  EXPECT_NEAR(static_cast<double>(count[0]) / n, 0.5, 0.12);
+}
+
 // Each move draws from its own stream: for the same call key, a move proposes the same target,
 // orientation and duration whatever the other moves and their weights; moves are picked in
 // proportion to their weights.

@@ -166,6 +166,22 @@ TEST_F(ScenarioTest, ResolvesNamesDirectoriesAndFiles) {
   EXPECT_EQ(ResolveScenarioPath(dir + "/peg.ini"), dir + "/peg.ini");
 }
 
+// An execution given to the loader sets goal.hold either way; none leaves the INI's. The INI text
+// is the file's in every case.
+TEST_F(ScenarioTest, AnExecutionGivenToTheLoaderSetsTheHoldAndKeepsTheIniText) {
+  const Scenario as_written = LoadScenario("peg");
+  ASSERT_FALSE(as_written.config().goal.hold);
+  const Scenario held = LoadScenario("peg", Execution::kGoalHeld);
+  EXPECT_TRUE(held.config().goal.hold);
+  EXPECT_EQ(held.config().ini_text, as_written.config().ini_text);
+  EXPECT_FALSE(LoadScenario("peg", std::nullopt).config().goal.hold);
+  const std::string held_ini = WriteVariant("held", "[goal]\n", "[goal]\nhold = true\n");
+  EXPECT_TRUE(LoadScenario(held_ini).config().goal.hold);
+  const Scenario open = LoadScenario(held_ini, Execution::kOpenLoop);
+  EXPECT_FALSE(open.config().goal.hold);
+  EXPECT_EQ(open.config().ini_text, ReadFile(held_ini));
+}
+
 // Each bad file: the loader names the file and the field; `rcap-scenario --check` exits non-zero
 // with the same message.
 struct BadCase {
