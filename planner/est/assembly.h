@@ -113,6 +113,10 @@ struct MoveProposal {
   double press_force_N = 0.0;
 };
 
+/// How many of `particles` a goal node may leave outside the goal: `particles` minus the fewest
+/// that are more than `gamma` of them (AssemblyGoal::Satisfied); 0 when none are enough.
+int GoalSlack(int particles, double gamma);
+
 /// sampleControl: one of the scenario's move primitives (sampler.moves, [move.NAME] sections: uniform
 /// targets in the task box, plunges on the goal axis, local moves, search moves in search boxes,
 /// aimed endgame moves), picked with probability proportional to its weight; its Cartesian target
@@ -120,10 +124,6 @@ struct MoveProposal {
 /// takes one 64-bit key from the engine's stream; the pick and every move's draws come from counter
 /// streams keyed by it (a move's own stream is keyed by its name too), so a move's proposals do not
 /// depend on the other moves or their weights.
-/// How many of `particles` a goal node may leave outside the goal: `particles` minus the fewest
-/// that are more than `gamma` of them (AssemblyGoal::Satisfied); 0 when none are enough.
-int GoalSlack(int particles, double gamma);
-
 class CartesianControlSampler final : public ControlSampler {
  public:
   explicit CartesianControlSampler(const Scenario& s);
