@@ -42,7 +42,9 @@ enum Slot : std::size_t {
   kIkFailure,
   kDepth,
   kTime,
-  kSlots
+  kHolding,  // goal-held execution: the controller's hold flag and position (ImpedanceState)
+  kHoldQ,    // 7
+  kSlots = kHoldQ + 7
 };
 
 double* Values(ob::State* s) { return s->as<ob::RealVectorStateSpace::StateType>()->values; }
@@ -204,6 +206,8 @@ BeliefNode Codec::Node(const ob::State* state) const {
   p.state.mj.assign(v, v + mj_size_);
   std::memcpy(p.state.controller.damping_Nms_per_rad.data(), x + kDampingAt, sizeof(double) * kDamping);
   p.state.controller.steps_until_design = static_cast<int>(x[kRedesign]);
+  p.state.controller.holding = x[kHolding] != 0.0;
+  for (int i = 0; i < 7; ++i) p.state.controller.hold_q_rad[i] = x[kHoldQ + i];
   p.params = nominal_;
   node.particles.push_back(std::move(p));
   for (int i = 0; i < 7; ++i) node.q_reference_rad[i] = x[kReference + i];
@@ -224,6 +228,8 @@ void Codec::Encode(const SimState& end, const Vector7& q_reference_rad, const Pr
   double* x = v + mj_size_;
   std::memcpy(x + kDampingAt, end.controller.damping_Nms_per_rad.data(), sizeof(double) * kDamping);
   x[kRedesign] = end.controller.steps_until_design;
+  x[kHolding] = end.controller.holding ? 1.0 : 0.0;
+  for (int i = 0; i < 7; ++i) x[kHoldQ + i] = end.controller.hold_q_rad[i];
   for (int i = 0; i < 7; ++i) x[kReference + i] = q_reference_rad[i];
   const PropagationResult none;
   const PropagationResult& p = r ? *r : none;
@@ -245,6 +251,8 @@ PropagationResult Codec::Result(const ob::State* state) const {
   r.end_state.mj.assign(v, v + mj_size_);
   std::memcpy(r.end_state.controller.damping_Nms_per_rad.data(), x + kDampingAt, sizeof(double) * kDamping);
   r.end_state.controller.steps_until_design = static_cast<int>(x[kRedesign]);
+  r.end_state.controller.holding = x[kHolding] != 0.0;
+  for (int i = 0; i < 7; ++i) r.end_state.controller.hold_q_rad[i] = x[kHoldQ + i];
   for (int i = 0; i < 3; ++i) r.tip_position_m[i] = x[kTip + i];
   r.goal_distance_m = x[kGoalDistance];
   r.peak_torque_ratio = x[kTorque];

@@ -26,6 +26,8 @@ OUT ?= out/$(PRESET)
 DATA_DIR := $(if $(RCAP_DATA_DIR),$(RCAP_DATA_DIR),data)
 SCENARIO_INI := $(DATA_DIR)/scenarios/$(SCENARIO)/$(SCENARIO).ini
 METHODS ?= est best mbest
+# N of the belief planners (B-EST, MB-EST); empty: the scenario's belief.particles (peg.ini: 20).
+PARTICLES ?=
 # Particle-count ablation (the paper's Fig. 8): extra MB-EST plan sets with these N (empty: none),
 # planned without augmentation (validation rounds 0), so N stays what it says.
 ABLATION_PARTICLES ?=
@@ -102,9 +104,10 @@ all: $(OUT)/report.md
 $(OUT) $(OUT)/ablation:
 	mkdir -p $@
 
-# EST plans with one nominal particle; the belief planners with N particles.
+# EST plans with one nominal particle; the belief planners with N = PARTICLES particles (empty: the
+# scenario's belief.particles).
 $(OUT)/plans_%.h5: $(CONFIG) | $(OUT)
-	$(STAGE_PLAN) $(PLAN) --method $* --particles $(PARTICLES) --trajectories $(TRAJECTORIES) $(if $(ROUNDS),--rounds $(ROUNDS)) \
+	$(STAGE_PLAN) $(PLAN) --method $* $(if $(PARTICLES),--particles $(PARTICLES)) --trajectories $(TRAJECTORIES) $(if $(ROUNDS),--rounds $(ROUNDS)) \
 	  $(if $(filter mbest,$*),$(MBEST_SCALE_FLAG)) --out $@
 
 $(OUT)/ablation/plans_mbest_N%.h5: $(CONFIG) | $(OUT)/ablation

@@ -14,6 +14,8 @@ BOOTSTRAP := 500
 SEED := 1
 # N = 5 belief planners: log-uniform MB-EST draws, as in the demo (pipelines/presets/demo.mk).
 MBEST_DRAW_SCALE := log-uniform
+# 20 shortening candidates per plan, as in the demo (peg.ini's 60 took most of the time).
+PLAN_FLAGS := --shorten 20
 CONDITIONS := data/conditions/peg_materials.csv
 CONDITION_EXECUTIONS := 10
 # On Slurm (SCHEDULER=slurm, docs/SCALE.md): shards per stage and minutes per task, sized from the

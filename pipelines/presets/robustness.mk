@@ -1,16 +1,20 @@
-# Robustness study (docs/ROBUSTNESS.md): 10 plans per method with N = 10 for the belief planners,
-# 1000 replays per plan over the whole evaluation range, on a seed drawn at random (never used while
-# tuning). Iteration budgets: the same plans on every machine. About 1–2 hours per benchmark on 2 cores (PEG: 1 h 56 min on a shared VM, 2026-12-16).
+# Robustness study (docs/ROBUSTNESS.md): 10 plans per method with the scenario's N for the belief
+# planners (belief.particles: PEG 20, the others 10), 1000 replays per plan over the whole evaluation
+# range, on a seed drawn at random (never used while tuning; 1795826931, drawn 2026-12-18 when PEG's
+# defaults became the goal-held configuration; the N = 10 open-loop study of docs/ROBUSTNESS.md used
+# 273586428). Iteration budgets: the same plans on every machine. PEG: about 3 hours on 2 cores
+# (MB-EST plans about 4 min each, replays of 100-s plans about 6 executions/s); the open-loop N = 10
+# study took 1 h 56 min on a shared VM (2026-12-16).
 SCENARIO ?= peg
 TRAJECTORIES := 10
-PARTICLES := 10
+PARTICLES :=
 TIME_BUDGET_S := 0
 MAX_ITERATIONS := 6000
 EXECUTIONS := 1000
 VARY := friction
 BINS := 24
 BOOTSTRAP := 1000
-SEED := 273586428
+SEED := 1795826931
 CONDITIONS := data/conditions/peg_materials.csv
 CONDITION_EXECUTIONS := 10
 # On Slurm (SCHEDULER=slurm, docs/SCALE.md): shards per stage and minutes per task, sized from the

@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
     po::options_description opts("Options (also accepted as keys of the --config INI file)");
     opts.add_options()("scenario", po::value(&scenario_name)->default_value("peg"), "scenario name, directory or INI")(
         "method", po::value(&method)->default_value("mbest"), "est | best | mbest")(
-        "particles", po::value(&particles)->default_value(10), "particles N (B-EST, MB-EST; EST uses 1)")(
+        "particles", po::value(&particles), "particles N (B-EST, MB-EST; EST uses 1; default: the scenario's belief.particles)")(
         "trajectories", po::value(&trajectories)->default_value(1), "trajectories K to plan (each its own seed stream)")(
         "seed", po::value(&seed)->default_value(1), "seed; trajectory k uses streams (seed, 2k) and (seed, 2k+1)")(
         "time-budget", po::value(&time_budget)->default_value(60.0), "wall-time budget per trajectory, s (0: none)")(
@@ -112,7 +112,9 @@ int main(int argc, char** argv) {
     rcap::PlanRequest req;
     try {
       po::notify(vm);
-      if (particles < 1 || particles > 10000) throw po::error("--particles must be in [1, 10000]");
+      if (vm.count("particles") && (particles < 1 || particles > 10000)) {
+        throw po::error("--particles must be in [1, 10000]");
+      }
       if (trajectories < 1 || trajectories > 100000) throw po::error("--trajectories must be in [1, 100000]");
       rcap::cli::RequireInRange("--time-budget", time_budget, 0, 1e7);
       if (max_iterations < 0) throw po::error("--max-iterations must be >= 0");
@@ -131,7 +133,7 @@ int main(int argc, char** argv) {
       std::tie(first, last) = rcap::ShardRange(trajectories, shard);
 
       req.method = rcap::ParseMethod(method);
-      req.particles = req.method == rcap::Method::kEst ? 1 : particles;
+      if (vm.count("particles")) req.particles = particles;
       req.seed = seed;
       req.time_budget_s = time_budget;
       req.max_iterations = max_iterations;
@@ -178,7 +180,7 @@ int main(int argc, char** argv) {
     h.provenance.scenario_ini = s.config().ini_text;
     h.provenance.model = rcap::ScenarioModelSource(s);
     h.method = rcap::MethodName(req.method);
-    h.particles = req.particles;
+    h.particles = *req.particles;
     h.seed = seed;
     h.time_budget_s = time_budget;
     h.max_iterations = max_iterations;

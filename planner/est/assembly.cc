@@ -41,6 +41,8 @@ Uncertainty MethodUncertainty(Method m) {
 PlanRequest ResolveRequest(const Scenario& s, PlanRequest req) {
   const ScenarioConfig& c = s.config();
   if (req.method == Method::kEst) req.particles = 1;
+  if (!req.particles) req.particles = c.belief.particles;
+  if (*req.particles < 1) throw std::invalid_argument("particles must be >= 1");
   if (!req.scale) req.scale = c.belief.scale;
   if (!req.design) req.design = c.belief.design;
   if (!req.validation_scale) req.validation_scale = c.validation.scale.value_or(*req.scale);
@@ -61,7 +63,7 @@ PlanRequest ResolveRequest(const Scenario& s, PlanRequest req) {
 
 std::vector<ModelParams> MethodParticles(const Scenario& s, const PlanRequest& req, std::uint64_t k) {
   if (req.method == Method::kEst) return DrawPlanningParams(s, 1, req.seed, Uncertainty::kNominal);
-  return DesignPlanningParams(s, req.particles, req.seed, MethodUncertainty(req.method),
+  return DesignPlanningParams(s, req.particles.value_or(s.config().belief.particles), req.seed, MethodUncertainty(req.method),
                               req.scale.value_or(DrawScale::kUniform), 2 * k, req.design.value_or(Design::kRandom));
 }
 
@@ -291,9 +293,9 @@ bool CartesianControlSampler::Sample(const BeliefNode& from, RandomStream& rng, 
   return Solve(from, Propose(from, Pick(key), key), u);
 }
 
-int GoalSlack(int particles, double gamma) {
+int GoalSlack(const Goal& goal, int particles) {
   for (int in = 0; in <= particles; ++in) {
-    if (static_cast<double>(in) / static_cast<double>(particles) > gamma) return particles - in;
+    if (goal.Satisfied(static_cast<double>(in) / static_cast<double>(particles))) return particles - in;
   }
   return 0;
 }
@@ -306,9 +308,9 @@ bool CartesianControlSampler::AlignedTarget(const MoveConfig& m, const BeliefNod
   for (std::size_t i = 0; i < from.goal_distances_m.size(); ++i) {
     if (!(from.goal_distances_m[i] < threshold)) out.push_back(static_cast<int>(i));
   }
-  // A goal node may leave `slack` particles out (more than gamma of them in, AssemblyGoal::Satisfied):
-  // the move aims where the node is at most max_outside particles short of the goal, whatever N.
-  const int slack = GoalSlack(static_cast<int>(from.goal_distances_m.size()), scenario_.config().goal.gamma);
+  // A goal node may leave `slack` particles out (the goal's own test, AssemblyGoal::Satisfied): the
+  // move aims where the node is at most max_outside particles short of the goal, whatever N.
+  const int slack = GoalSlack(AssemblyGoal(scenario_.config().goal), static_cast<int>(from.goal_distances_m.size()));
   if (out.empty() || static_cast<int>(out.size()) > m.max_outside + slack ||
       from.tips_m.size() != from.goal_distances_m.size()) {
     return false;

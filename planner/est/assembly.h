@@ -27,7 +27,7 @@ Method ParseMethod(const std::string& s);  ///< throws std::invalid_argument
 /// [validation] of its INI).
 struct PlanRequest {
   Method method = Method::kMbest;
-  int particles = 10;  ///< ignored for EST (always 1)
+  std::optional<int> particles;  ///< N; unset: the scenario's belief.particles; EST: always 1
   std::uint64_t seed = 1;
   double time_budget_s = 60.0;      ///< 0: none
   std::int64_t max_iterations = 0;  ///< 0: none
@@ -113,9 +113,9 @@ struct MoveProposal {
   double press_force_N = 0.0;
 };
 
-/// How many of `particles` a goal node may leave outside the goal: `particles` minus the fewest
-/// that are more than `gamma` of them (AssemblyGoal::Satisfied); 0 when none are enough.
-int GoalSlack(int particles, double gamma);
+/// How many of `particles` a node may leave outside the goal and still satisfy `goal`: `particles`
+/// minus the fewest in-goal particles whose fraction goal.Satisfied accepts; 0 when none are enough.
+int GoalSlack(const Goal& goal, int particles);
 
 /// sampleControl: one of the scenario's move primitives (sampler.moves, [move.NAME] sections: uniform
 /// targets in the task box, plunges on the goal axis, local moves, search moves in search boxes,

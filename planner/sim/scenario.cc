@@ -93,6 +93,7 @@ void VisitFields(Config& c, Visitor& v) {
   v.Integer("selection.progress_pool", c.selection.progress_pool, Bound::In(1.0, 1e6));
   v.Number("selection.progress_distance_m", c.selection.progress_distance_m, Bound::In(0.0, 1.0));
   v.OptionalNumber("selection.progress_entry_height_m", c.selection.progress_entry_height_m, Bound::In(-0.5, 0.5));
+  v.Integer("belief.particles", c.belief.particles, Bound::In(1, 10000));
   v.Choice("belief.design", c.belief.design, ParseDesign, DesignName);
   v.Choice("belief.scale", c.belief.scale, ParseDrawScale, DrawScaleName);
   v.Integer("validation.particles", c.validation.particles, Bound::In(0, 100000));

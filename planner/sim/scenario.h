@@ -153,6 +153,8 @@ Design ParseDesign(const std::string& s);  ///< throws std::invalid_argument
 
 /// The planning belief's particles (docs/PLANNING.md): how they are placed and spread.
 struct BeliefConfig {
+  /// N: the particles of a B-EST or MB-EST belief when rcap-plan is not given --particles.
+  int particles = 10;
   Design design = Design::kRandom;
   DrawScale scale = DrawScale::kUniform;
 };

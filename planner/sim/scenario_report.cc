@@ -74,7 +74,7 @@ std::string DescribeScenario(const Scenario& s) {
     out << " " << mv.name << " (" << MoveTypeName(mv.type) << ") " << std::round(1000.0 * mv.weight / total) / 10.0 << " %";
     if (&mv != &c.sampler.moves.back()) out << ",";
   }
-  out << "\n  belief      design " << DesignName(c.belief.design) << ", scale " << DrawScaleName(c.belief.scale) << "\n";
+  out << "\n  belief      " << c.belief.particles << " particles, design " << DesignName(c.belief.design) << ", scale " << DrawScaleName(c.belief.scale) << "\n";
   const ValidationConfig& v = c.validation;
   if (v.particles > 0) {
     out << "  validation  " << v.particles << " particles (" << DrawScaleName(v.scale.value_or(c.belief.scale))

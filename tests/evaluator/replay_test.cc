@@ -17,7 +17,9 @@ namespace {
 
 class ReplayTest : public testing::MujocoTest {
  protected:
-  Scenario scenario_ = LoadScenario("peg");
+  // Open loop (peg.ini holds by default): the hand replays below simulate the plan to its end;
+  // goal-held execution has its own test.
+  Scenario scenario_ = LoadScenario("peg", Execution::kOpenLoop);
 };
 
 TEST_F(ReplayTest, DrawsAreStableConstants) {

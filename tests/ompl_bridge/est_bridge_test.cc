@@ -86,6 +86,25 @@ TEST(OmplBridgeTest, PropagatorIsRcapsBitForBit) {
   pr.si->freeControl(control);
 }
 
+// An OMPL state carries the whole particle snapshot, the goal hold included (peg.ini holds): a held
+// controller decodes held, at its hold position, as a node and as a propagation result.
+TEST(OmplBridgeTest, StatesCarryTheGoalHold) {
+  const Scenario& s = Peg();
+  ASSERT_TRUE(s.config().goal.hold);
+  Problem pr = MakeProblem(s, 3, 0, 1);
+  SimState held = pr.root.particles[0].state;
+  held.controller.holding = true;
+  for (int i = 0; i < kArmDof; ++i) held.controller.hold_q_rad[i] = 0.1 * (i + 1);
+  ompl::base::State* x = pr.si->allocState();
+  pr.codec->Encode(held, pr.root.q_reference_rad, nullptr, false, 2, 1.5, x);
+  EXPECT_TRUE(BitwiseEqual(pr.codec->Result(x).end_state, held));
+  EXPECT_TRUE(BitwiseEqual(pr.codec->Node(x).particles[0].state, held));
+  pr.codec->Encode(pr.root.particles[0].state, pr.root.q_reference_rad, nullptr, false, 2, 1.5, x);
+  EXPECT_FALSE(pr.codec->Result(x).end_state.controller.holding);
+  EXPECT_FALSE(BitwiseEqual(pr.codec->Result(x).end_state, held));
+  pr.si->freeState(x);
+}
+
 TEST(OmplBridgeTest, SolvedPathReplayedThroughRcapReachesRcapsGoal) {
   const Scenario& s = Peg();
   const Result r = SolveWithOmplEst(s, Config{3, 0, 0.0, 200, 1});

@@ -27,13 +27,14 @@ std::string Temp(const std::string& name) { return testing::TempPath("rcap_evalu
 
 class EvaluateCliTest : public testing::MujocoTest {
  protected:
-  // Each test makes its own plans file: ctest runs tests as parallel processes.
+  // Each test makes its own plans file: ctest runs tests as parallel processes. Open loop (peg.ini
+  // holds at the goal by default), so that goal-held replays of the same plans differ from them.
   static std::string Plans(const std::string& name) {
     const std::string path = Temp("plans_" + name + ".h5");
     fs::remove(path);
     const ShellResult r = Shell(std::string(RCAP_PLAN_EXE) + " --method mbest --particles 3 --seed 8 " +
                                 "--draw-scale log-uniform --validation 0 --estimate 0 --shorten 0 --time-budget 0 "
-                                "--max-iterations 2500 --out " + path);
+                                "--max-iterations 2500 --execution open-loop --out " + path);
     EXPECT_EQ(r.code, 0) << r.output;
     return path;
   }
@@ -72,7 +73,7 @@ TEST_F(EvaluateCliTest, ResumeAfterAnInterruptionEqualsACleanRun) {
   }
   EXPECT_EQ(a.header.plans_hash, FileHash(plans));
   EXPECT_EQ(a.header.vary, "friction");
-  EXPECT_EQ(a.header.execution, "open-loop") << "peg.ini runs its plans open loop";
+  EXPECT_EQ(a.header.execution, "open-loop") << "plans made for open-loop execution replay open loop";
 
   // --execution goal-held replays the same plans held at the goal and says so in the file; the
   // recorded scenario INI stays the plans' own.
@@ -98,12 +99,13 @@ TEST_F(EvaluateCliTest, ResumeAfterAnInterruptionEqualsACleanRun) {
   }
   EXPECT_GT(same_until_goal, 0);
 
-  // Plans made for goal-held execution say so, and are replayed so unless asked otherwise.
+  // Plans made for goal-held execution (peg.ini's default) say so, and are replayed so unless asked
+  // otherwise.
   const std::string held_plans = Temp("plans_held.h5"), default_held = Temp("default_held.h5"),
                     forced_open = Temp("forced_open.h5");
   for (const std::string& p : {held_plans, default_held, forced_open}) fs::remove(p);
   r = Shell(std::string(RCAP_PLAN_EXE) + " --method est --seed 8 --validation 0 --estimate 0 --shorten 0 "
-            "--time-budget 0 --max-iterations 300 --execution goal-held --out " + held_plans);
+            "--time-budget 0 --max-iterations 300 --out " + held_plans);
   ASSERT_EQ(r.code, 0) << r.output;
   const PlanFile made_held = ReadPlanFile(held_plans);
   EXPECT_EQ(made_held.header.execution, "goal-held");

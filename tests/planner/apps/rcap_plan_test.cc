@@ -21,6 +21,11 @@ using testing::ShellResult;
 
 const std::string kPlan = RCAP_PLAN_EXE;
 
+struct ParticleCountCase {
+  std::string method, flags;
+  int n;
+};
+
 // A config file outside the cases' own (empty) directories.
 std::string Config(const std::string& name, const std::string& text) {
   const std::string path = testing::TempPath("rcap_plan_test_configs", name);
@@ -102,6 +107,21 @@ TEST(RcapPlanTest, AConfigIsAppliedAndRecordedAndTheCommandLineOverridesIt) {
   EXPECT_EQ(f.header.time_budget_s, 0.0);
   EXPECT_EQ(f.header.estimate_particles, 0);
   EXPECT_EQ(f.plans.size(), 1u) << "--trajectories 1 on the command line overrides the config's 2";
+}
+
+// N is the scenario's belief.particles (peg.ini: 20) unless --particles gives it; EST plans with one.
+TEST(RcapPlanTest, TheParticleCountIsTheScenariosUnlessGiven) {
+  const std::string plan = kPlan + " --time-budget 0 --max-iterations 1 --validation 0 --estimate 0 --shorten 0 ";
+  const ParticleCountCase peg = {"mbest", "", 20};
+  for (const ParticleCountCase& c : {peg, ParticleCountCase{"best", "--particles 4", 4}, ParticleCountCase{"est", "", 1}}) {
+    const std::string out = testing::TempPath("rcap_plan_test", "particles_" + c.method + ".h5");
+    const ShellResult r = Shell(plan + "--method " + c.method + " " + c.flags + " --out " + out);
+    ASSERT_EQ(r.code, 0) << r.output;
+    const PlanFile f = ReadPlanFile(out);
+    EXPECT_EQ(f.header.particles, c.n) << c.method;
+    ASSERT_EQ(f.plans.size(), 1u);
+    EXPECT_EQ(f.plans[0].particles.size(), static_cast<std::size_t>(c.n)) << c.method;
+  }
 }
 
 TEST(RcapPlanTest, TheShorteningPassShowsProgress) {

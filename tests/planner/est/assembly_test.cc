@@ -110,6 +110,7 @@ TEST_F(AssemblySamplerTest, TiltedSearchMovesTurnThePartAboutTheGoalFramesHorizo
   const Scenario s = LoadScenario(Variant("peg", {{"[move.uniform]\nweight = 0.6", "[move.uniform]\nweight = 0"},
                                                 {"[move.plunge]\nweight = 0.1", "[move.plunge]\nweight = 0"},
                                                 {"[move.align]\nweight = 0.15", "[move.align]\nweight = 0"},
+                                                {"[move.descend]\nweight = 0.15", "[move.descend]\nweight = 0"},
                                                 {"tilt_rad = 0.06", "tilt_rad = 0.08"}}));
   const MoveConfig& c = s.config().sampler.moves[MoveIndex(s, "search")];
   ASSERT_EQ(c.tilt_rad, tilt);
@@ -146,6 +147,7 @@ std::string AlignOnlyPeg(const std::string& jitter_m) {
   return Variant("peg", {{"[move.uniform]\nweight = 0.6", "[move.uniform]\nweight = 0"},
                          {"[move.plunge]\nweight = 0.1", "[move.plunge]\nweight = 0"},
                          {"[move.search]\nweight = 0.15", "[move.search]\nweight = 0"},
+                         {"[move.descend]\nweight = 0.15", "[move.descend]\nweight = 0"},
                          {"max_outside = 1", "max_outside = 2"},
                          {"jitter_m = 0.0005", "jitter_m = " + jitter_m}});
 }
@@ -246,15 +248,31 @@ TEST_F(AssemblySamplerTest, AlignedMovesJitterWithinTheirBoundAndRepeatForTheSam
 
 // How many particles a goal node may leave out: N minus the fewest that are more than gamma N.
 TEST(GoalSlackTest, CountsTheParticlesAGoalNodeMayLeaveOutside) {
-  EXPECT_EQ(GoalSlack(1, 0.9), 0);
-  EXPECT_EQ(GoalSlack(3, 0.9), 0);
-  EXPECT_EQ(GoalSlack(10, 0.9), 0);  // 9/10 is not more than 0.9
-  EXPECT_EQ(GoalSlack(11, 0.9), 1);  // 10/11 > 0.9
-  EXPECT_EQ(GoalSlack(20, 0.9), 1);  // 19/20 > 0.9
-  EXPECT_EQ(GoalSlack(36, 0.9), 3);  // 33/36 > 0.9 > 32/36
-  EXPECT_EQ(GoalSlack(20, 0.5), 9);  // 11/20
-  EXPECT_EQ(GoalSlack(20, 1.0), 0);  // no node is a goal node
-  EXPECT_EQ(GoalSlack(0, 0.9), 0);
+  const auto slack = [](int particles, double gamma) {
+    GoalConfig c;
+    c.gamma = gamma;
+    return GoalSlack(AssemblyGoal(c), particles);
+  };
+  EXPECT_EQ(slack(1, 0.9), 0);
+  EXPECT_EQ(slack(3, 0.9), 0);
+  EXPECT_EQ(slack(10, 0.9), 0);  // 9/10 is not more than 0.9
+  EXPECT_EQ(slack(11, 0.9), 1);  // 10/11 > 0.9
+  EXPECT_EQ(slack(20, 0.9), 1);  // 19/20 > 0.9
+  EXPECT_EQ(slack(36, 0.9), 3);  // 33/36 > 0.9 > 32/36
+  EXPECT_EQ(slack(20, 0.5), 9);  // 11/20
+  EXPECT_EQ(slack(20, 1.0), 0);  // no node is a goal node
+  EXPECT_EQ(slack(0, 0.9), 0);
+}
+
+// The slack is the goal's own test, not a restatement of it: a goal that accepts half or more
+// (>=, where AssemblyGoal's is >) lets 10 of 20 out.
+TEST(GoalSlackTest, AsksTheGoalItIsGiven) {
+  struct HalfOrMore final : Goal {
+    bool Reached(const PropagationResult&) const override { return false; }
+    bool Satisfied(double fraction) const override { return fraction >= 0.5; }
+  };
+  EXPECT_EQ(GoalSlack(HalfOrMore(), 20), 10);
+  EXPECT_EQ(GoalSlack(HalfOrMore(), 3), 1);
 }
 
 // At N = 20 and gamma = 0.9 a node with one particle outside is a goal node already: the shipped
@@ -262,7 +280,8 @@ TEST(GoalSlackTest, CountsTheParticlesAGoalNodeMayLeaveOutside) {
 TEST_F(AssemblySamplerTest, AlignedMovesAimAtNodesOneParticleShortOfTheGoalWhateverN) {
   const Scenario s = LoadScenario(Variant("peg", {{"[move.uniform]\nweight = 0.6", "[move.uniform]\nweight = 0"},
                                                   {"[move.plunge]\nweight = 0.1", "[move.plunge]\nweight = 0"},
-                                                  {"[move.search]\nweight = 0.15", "[move.search]\nweight = 0"}}));
+                                                  {"[move.search]\nweight = 0.15", "[move.search]\nweight = 0"},
+                                                  {"[move.descend]\nweight = 0.15", "[move.descend]\nweight = 0"}}));
   const MoveConfig& c = s.config().sampler.moves[MoveIndex(s, "align")];
   ASSERT_EQ(c.max_outside, 1);
   ASSERT_EQ(c.jitter_m, 0.0005);
@@ -323,7 +342,7 @@ TEST_F(AssemblySamplerTest, MovesDrawIndependentlyOfEachOthersWeights) {
                                                       {"[move.align]\nweight = 0.15", "[move.unused]\ntype = align\nweight = 0"}}));
   const BeliefNode root = MakeRootNode(shipped, {ModelParams{}, ModelParams{}});
   CartesianControlSampler a(shipped), b(other);
-  for (const std::string name : {"uniform", "plunge", "search"}) {
+  for (const std::string name : {"uniform", "plunge", "search", "descend"}) {
     const std::size_t ia = MoveIndex(shipped, name), ib = MoveIndex(other, name);
     for (std::uint64_t key = 0; key < 200; ++key) {
       const MoveProposal pa = a.Propose(root, ia, key * 0x9e3779b97f4a7c15ULL), pb = b.Propose(root, ib, key * 0x9e3779b97f4a7c15ULL);
@@ -335,15 +354,20 @@ TEST_F(AssemblySamplerTest, MovesDrawIndependentlyOfEachOthersWeights) {
   // Another key, other draws.
   const std::size_t search = MoveIndex(shipped, "search");
   EXPECT_NE(a.Propose(root, search, 1).local_m, a.Propose(root, search, 2).local_m);
-  // Picks follow the weights (0.6, 0.1, 0.15, 0.15): chi-square with 3 dof, p = 0.999 at 16.3.
-  const std::vector<double> expected = {0.6, 0.1, 0.15, 0.15};
-  std::vector<int> count(4, 0);
+  // Picks follow the weights (0.6, 0.1, 0.15, 0.15, 0.15, normalized): chi-square with 4 dof,
+  // p = 0.999 at 18.47.
+  std::vector<double> expected = {0.6, 0.1, 0.15, 0.15, 0.15};
+  ASSERT_EQ(shipped.config().sampler.moves.size(), expected.size());
+  for (double& w : expected) w /= 1.15;
+  std::vector<int> count(expected.size(), 0);
   const int n = 20000;
   RandomStream keys(4, 4);
   for (int k = 0; k < n; ++k) ++count[a.Pick(keys.Bits())];
   double chi2 = 0;
-  for (int i = 0; i < 4; ++i) chi2 += (count[i] - n * expected[i]) * (count[i] - n * expected[i]) / (n * expected[i]);
-  EXPECT_LT(chi2, 16.3);
+  for (std::size_t i = 0; i < count.size(); ++i) {
+    chi2 += (count[i] - n * expected[i]) * (count[i] - n * expected[i]) / (n * expected[i]);
+  }
+  EXPECT_LT(chi2, 18.47);
   EXPECT_EQ(std::count(count.begin(), count.end(), 0), 0);
   // A move of weight 0 is never picked.
   const std::size_t unused = MoveIndex(other, "unused");
@@ -401,7 +425,7 @@ TEST_F(AssemblySamplerTest, PressingMovesKeepTheirDrawsAndBalanceTheirForceAtThe
 // position in the goal frame, depth_m below the goal site, the start orientation, whatever the
 // node's own orientation; its duration respects the tip speed limit.
 TEST_F(AssemblySamplerTest, DescendMovesGoStraightDownFromTheReferencesTip) {
-  const Scenario s = LoadScenario(Variant("peg", {{"[move.align]", "[move.descend]\nweight = 0.2\ndepth_m = 0.006\n\n[move.align]"}}));
+  const Scenario s = LoadScenario(Variant("peg", {{"[move.descend]\nweight = 0.15\ndepth_m = 0.008", "[move.descend]\nweight = 0.2\ndepth_m = 0.006"}}));
   const MoveConfig& c = s.config().sampler.moves[MoveIndex(s, "descend")];
   ASSERT_EQ(c.type, MoveConfig::Type::kDescend);
   ASSERT_EQ(c.depth_m, 0.006);

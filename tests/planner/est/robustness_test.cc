@@ -40,6 +40,21 @@ class RobustnessTest : public testing::MujocoTest {
   }
 };
 
+// An unset N is the scenario's belief.particles; a given one stays; EST's is always 1.
+TEST_F(RobustnessTest, AnUnsetParticleCountIsTheScenarios) {
+  ScenarioConfig c = scenario_.config();
+  c.belief.particles = 7;
+  const Scenario seven(c);
+  PlanRequest req;
+  EXPECT_EQ(ResolveRequest(seven, req).particles, 7);
+  EXPECT_EQ(MethodParticles(seven, req, 0).size(), 7u);
+  req.particles = 3;
+  EXPECT_EQ(ResolveRequest(seven, req).particles, 3);
+  req.method = Method::kEst;
+  EXPECT_EQ(ResolveRequest(seven, req).particles, 1);
+  EXPECT_EQ(ResolveRequest(scenario_, PlanRequest{}).particles, 20) << "peg.ini's N";
+}
+
 // The held-out streams are apart from the planning particles' (seed, 2k) and search's (seed, 2k+1)
 // streams of every trajectory, from the evaluator's, and from each other.
 TEST_F(RobustnessTest, HeldOutStreamsNeverMeetThePlanningStreams) {

@@ -70,13 +70,15 @@ TEST_F(ParticlesTest, AHeldParticleStaysInTheGoalWhenThePlanMovesOn) {
   ScenarioConfig c = scenario_.config();
   c.goal.hold = true;
   const Scenario held(c);
+  c.goal.hold = false;  // peg.ini holds by default
+  const Scenario unheld(c);
   const double dt = scenario_.config().timestep_s;
   // The insertion, then back up to the start pose: the retreat pulls an unheld peg out.
   Reference plan = insertion_;
   plan.Append(MakeSegment(insertion_.points.back().q, scenario_.config().initial_q_rad, 2.0,
                           scenario_.config().joint_limits, dt));
   const Particle start{InitialState(scenario_), scenario_.NominalParams()};
-  ParticleSimulator open_loop(scenario_), holding(held);
+  ParticleSimulator open_loop(unheld), holding(held);
   const PropagationResult inserted = open_loop.Simulate(start, insertion_);
   ASSERT_LT(inserted.goal_distance_m, scenario_.config().goal.threshold_m) << "the insertion must insert";
   EXPECT_FALSE(inserted.end_state.controller.holding);

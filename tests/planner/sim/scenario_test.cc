@@ -170,16 +170,16 @@ TEST_F(ScenarioTest, ResolvesNamesDirectoriesAndFiles) {
 // is the file's in every case.
 TEST_F(ScenarioTest, AnExecutionGivenToTheLoaderSetsTheHoldAndKeepsTheIniText) {
   const Scenario as_written = LoadScenario("peg");
-  ASSERT_FALSE(as_written.config().goal.hold);
-  const Scenario held = LoadScenario("peg", Execution::kGoalHeld);
-  EXPECT_TRUE(held.config().goal.hold);
-  EXPECT_EQ(held.config().ini_text, as_written.config().ini_text);
-  EXPECT_FALSE(LoadScenario("peg", std::nullopt).config().goal.hold);
-  const std::string held_ini = WriteVariant("held", "[goal]\n", "[goal]\nhold = true\n");
-  EXPECT_TRUE(LoadScenario(held_ini).config().goal.hold);
-  const Scenario open = LoadScenario(held_ini, Execution::kOpenLoop);
+  ASSERT_TRUE(as_written.config().goal.hold) << "peg.ini holds";
+  const Scenario open = LoadScenario("peg", Execution::kOpenLoop);
   EXPECT_FALSE(open.config().goal.hold);
-  EXPECT_EQ(open.config().ini_text, ReadFile(held_ini));
+  EXPECT_EQ(open.config().ini_text, as_written.config().ini_text);
+  EXPECT_TRUE(LoadScenario("peg", std::nullopt).config().goal.hold);
+  const std::string open_ini = WriteVariant("open", "hold = true\n", "hold = false\n");
+  EXPECT_FALSE(LoadScenario(open_ini).config().goal.hold);
+  const Scenario held = LoadScenario(open_ini, Execution::kGoalHeld);
+  EXPECT_TRUE(held.config().goal.hold);
+  EXPECT_EQ(held.config().ini_text, ReadFile(open_ini));
 }
 
 // Each bad file: the loader names the file and the field; `rcap-scenario --check` exits non-zero
@@ -230,9 +230,9 @@ const BadCase kBadCases[] = {
      "must be in [0, 1000], got -1"},
     {"press_min_gt_max", "depth_m = 0.008", "depth_m = 0.008\npress_force_N = 5 2", "move.plunge.press_force_N",
      "min > max"},
-    {"descend_key_of_another_type", "[move.align]", "[move.descend]\nweight = 0.1\nheight_m = 0.01\n[move.align]",
+    {"descend_key_of_another_type", "[move.descend]\nweight = 0.15", "[move.descend]\nweight = 0.15\nheight_m = 0.01",
      "move.descend.height_m", "unknown key for a move of type descend"},
-    {"descend_depth_range", "[move.align]", "[move.descend]\nweight = 0.1\ndepth_m = 0.2\n[move.align]",
+    {"descend_depth_range", "[move.descend]\nweight = 0.15\ndepth_m = 0.008", "[move.descend]\nweight = 0.15\ndepth_m = 0.2",
      "move.descend.depth_m", "must be in [-0.1, 0.1], got 0.2"},
     {"press_on_uniform", "[move.uniform]\nweight = 0.6", "[move.uniform]\nweight = 0.6\npress_force_N = 2",
      "move.uniform.press_force_N", "unknown key for a move of type uniform"},
