@@ -5,8 +5,8 @@
 // one-particle (EST) belief, solved by ompl::control::EST with rcap's grid projection (the part
 // tip's position in cells of the scenario's selection.grid_cell_m).
 //
-// An OMPL state is a real vector: the particle's SimState (MuJoCo fields, controller damping and
-// redesign counter), the node's reference configuration at rest, and what rcap's validity checker
+// An OMPL state is a real vector: the particle's SimState (MuJoCo fields, controller damping,
+// redesign counter and goal hold), the node's reference configuration at rest, and what rcap's validity checker
 // and goal read from a propagation (tip position, dist(q), peak torque ratio, deepest penetration,
 // largest contact force, instability flags, an IK-failure flag), plus depth and time. A control is
 // a real vector: rcap::Control's tip target, rotation vector, joint target, duration, goal-bias flag,

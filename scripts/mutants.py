@@ -39,15 +39,16 @@ MUTANTS = [
      ["rcap_stats_tests"], r"FisherTest\.",
      "one-sided Fisher answers the other alternative"),
     ("belief-of-one-particle", "planner/est/assembly.cc",
-     "  return DesignPlanningParams(s, req.particles, req.seed, MethodUncertainty(req.method),\n"
+     "  return DesignPlanningParams(s, req.particles.value_or(s.config().belief.particles), req.seed, MethodUncertainty(req.method),\n"
      "                              req.scale.value_or(DrawScale::kUniform), 2 * k, req.design.value_or(Design::kRandom));",
-     "  return std::vector<ModelParams>(static_cast<std::size_t>(req.particles),\n"
-     "      DesignPlanningParams(s, req.particles, req.seed, MethodUncertainty(req.method),\n"
+     "  const int n = req.particles.value_or(s.config().belief.particles);\n"
+     "  return std::vector<ModelParams>(static_cast<std::size_t>(n),\n"
+     "      DesignPlanningParams(s, n, req.seed, MethodUncertainty(req.method),\n"
      "                           req.scale.value_or(DrawScale::kUniform), 2 * k, req.design.value_or(Design::kRandom))[0]);",
      ["rcap_evaluator_tests", "rcap_planner_tests"], r"RobustPlanningTest\.|RobustnessTest\.",
      "belief planners plan for copies of their first particle"),
     ("plan-close-unchecked", "planner/io/plan_file.cc",
-     "    f.CloseFile();\n", "",
+     "    file_->CloseFile();\n", "",
      ["rcap_reliability_tests"], r"FaultsTest\.",
      "a plans file is renamed into place without a checked close (a full disk leaves a corrupt file)"),
     ("output-may-be-input", "planner/base/cli.h",

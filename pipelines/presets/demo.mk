@@ -1,9 +1,9 @@
 # Demo scale (make demo): PEG, three methods, a report in about ten minutes on 2 cores. Iteration
 # budgets, not wall time, so the numbers are the same on every machine whatever its load. B-EST and
-# MB-EST plan with the same N and the scenario's validation, augmentation and shortening; MB-EST's
-# particles and validation draws also cover friction, both log-uniform here (peg.ini's belief is
-# uniform, for N = 10; at N = 5 log-uniform particles solved 4/4 demo plans against 2/4, see
-# docs/ROBUSTNESS.md).
+# MB-EST plan with the same N and peg.ini's goal-held execution, validation (uniform, up to 8 rounds)
+# and augmentation; MB-EST's particles also cover friction, drawn log-uniformly here (peg.ini's
+# belief is uniform, for its N = 20; at N = 5 log-uniform particles solved 4/4 open-loop demo plans
+# against 2/4, see docs/ROBUSTNESS.md).
 SCENARIO := peg
 TRAJECTORIES := 4
 PARTICLES := 5

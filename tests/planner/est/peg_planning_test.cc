@@ -98,7 +98,8 @@ TEST_F(PegPlanningTest, MbestSolvesAndReplays) {
   // Log-uniform draws (the evaluation's scale); with uniform draws on [1/16, 4] most particles have
   // mu > 1, which stick on PEG's sharp rim (docs/PLANNING.md).
   // Budget: 1.5 x the most any of ten streams needed (seed 8, trajectories 0-9: 49-1759
-  // iterations; this test's stream, trajectory 0, needs 688; docs/TESTING.md, seed luck).
+  // iterations with the open-loop peg.ini; 42-1371 with its goal-held defaults of 2026-12-18, this
+  // test's stream, trajectory 0, needing 42; docs/TESTING.md, seed luck).
   PlanRequest req = Request(Method::kMbest, 3, 8, 2700);
   req.scale = DrawScale::kLogUniform;
   const PlannedTrajectory t = PlanTrajectory(scenario_, req, 0);
