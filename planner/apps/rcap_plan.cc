@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
     rcap::InstallMujocoHandlers();
     std::string scenario_name, method, out, config, scale, design, validation_scale, shard_text, benchmark_log;
     std::string execution;
-    int particles = 0, trajectories = 0, threads = 0, validation = 0, rounds = 0, estimate = 0, shorten = 0;
+    int particles = 0, trajectories = 0, threads = 0, validation = 0, rounds = 0, estimate = 0, shorten = 0, shorten_guard = 0;
     int stop_after = 0;
     bool resume = false;
     std::uint64_t seed = 0;
@@ -55,6 +55,8 @@ int main(int argc, char** argv) {
         "none (default: validation.estimate_particles)")(
         "shorten", po::value(&shorten), "candidate changes the shortening pass tries on each solved plan, 0: none "
         "(default: shorten.checks)")(
+        "shorten-guard", po::value(&shorten_guard), "held-out draws on which the shortened plan must succeed as often as "
+        "the searched one, else the searched plan is kept, 0: no guard (default: shorten.guard)")(
         "execution", po::value(&execution),
         "how the plans will be executed, and so how every particle is simulated: open-loop | goal-held (held once "
         "its part is in the goal: docs/PLANNING.md); default: the scenario's goal.hold")(
@@ -164,6 +166,10 @@ int main(int argc, char** argv) {
         if (shorten < 0 || shorten > 100000) throw po::error("--shorten must be in [0, 100000]");
         req.shorten_checks = shorten;
       }
+      if (vm.count("shorten-guard")) {
+        if (shorten_guard < 0 || shorten_guard > 100000) throw po::error("--shorten-guard must be in [0, 100000]");
+        req.shorten_guard = shorten_guard;
+      }
       if (vm.count("estimate")) {
         if (estimate < 0 || estimate > 1000000) throw po::error("--estimate must be in [0, 1000000]");
         req.estimate_particles = estimate;
@@ -191,6 +197,7 @@ int main(int argc, char** argv) {
     h.validation_rounds = *req.validation_rounds;
     h.estimate_particles = *req.estimate_particles;
     h.shorten_checks = *req.shorten_checks;
+    h.shorten_guard = *req.shorten_guard;
     h.execution = rcap::ExecutionName(rcap::ExecutionOf(s.config().goal.hold));
     for (int i = 0; i < argc; ++i) h.provenance.command_line += (i ? " " : "") + rcap::SanitizeUtf8(argv[i]);
     h.config_text = config_text;
@@ -233,6 +240,13 @@ int main(int argc, char** argv) {
       auto report = [&](const rcap::SearchProgress& sp) {
         const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const double per_traj = time_budget > 0 ? time_budget : (planned > 0 ? total / planned : sp.elapsed_s * 2);
+        if (sp.guard_trials > 0) {  // the pass's guard (one replay of each plan on its set)
+          progress.Print(rcap::cli::Format("%s %s: trajectory %d/%d, guarding the shortened plan: searched and "
+                                           "shortened plans replayed on %d held-out particles, %d solved",
+                                           s.name().c_str(), h.method.c_str(), done + 1, mine, sp.guard_trials, solved),
+                         /*force=*/true);
+          return;
+        }
         if (sp.shorten_checks >= 0) {  // the shortening pass after a solved search
           const double rate = sp.shorten_checks / std::max(sp.shorten_elapsed_s, 1e-9);
           progress.Print(rcap::cli::Format(
@@ -269,8 +283,16 @@ int main(int argc, char** argv) {
       if (p.solved()) {
         line += rcap::cli::Format("; plan %.1f s of motion", p.reference.duration_s());
         if (p.metrics.shorten.checks > 0) {
-          line += rcap::cli::Format(" (searched %.1f s; %d of %d shortenings kept)", p.metrics.shorten.duration_before_s,
-                                    p.metrics.shorten.accepted, p.metrics.shorten.checks);
+          const rcap::ShortenRecord& sh = p.metrics.shorten;
+          line += rcap::cli::Format(" (searched %.1f s; %d of %d shortenings kept", sh.duration_before_s, sh.accepted,
+                                    sh.checks);
+          if (sh.guard_trials > 0) {
+            line += rcap::cli::Format(sh.reverted ? ", undone by the guard: %d/%d held-out against the searched %d/%d"
+                                                  : ", guard %d/%d held-out against the searched %d/%d",
+                                      sh.guard_successes_shortened, sh.guard_trials, sh.guard_successes_searched,
+                                      sh.guard_trials);
+          }
+          line += ")";
         }
         if (p.metrics.solution_validation >= 0) {
           const rcap::ValidationRecord& v = p.metrics.validation[p.metrics.solution_validation];

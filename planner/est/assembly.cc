@@ -53,8 +53,9 @@ PlanRequest ResolveRequest(const Scenario& s, PlanRequest req) {
   if (*req.validation_particles == 0) req.validation_rounds = 0;
   if (!req.estimate_particles) req.estimate_particles = c.validation.estimate_particles;
   if (!req.shorten_checks) req.shorten_checks = c.shorten.checks;
+  if (!req.shorten_guard) req.shorten_guard = c.shorten.guard;
   if (*req.validation_particles < 0 || *req.validation_rounds < 0 || *req.estimate_particles < 0 ||
-      *req.shorten_checks < 0) {
+      *req.shorten_checks < 0 || *req.shorten_guard < 0) {
     throw std::invalid_argument("validation and estimate sizes must be >= 0");
   }
   if (*req.validation_rounds > 255) throw std::invalid_argument("at most 255 validation rounds");
@@ -73,6 +74,7 @@ std::uint64_t ValidationStream(std::uint64_t k, int round) {
 
 std::uint64_t EstimateStream(std::uint64_t k) { return 0x6573740000000000ULL | k; }  // "est"
 std::uint64_t ShortenStream(std::uint64_t k) { return 0x7368720000000000ULL | k; }   // "shr"
+std::uint64_t GuardStream(std::uint64_t k) { return 0x6772640000000000ULL | k; }     // "grd"
 
 PlanReplayer::PlanReplayer(const Scenario& s, int threads) : scenario_(s), propagator_(s, threads) {}
 
@@ -129,6 +131,32 @@ PlanValidator::Result HeldOutValidator::Validate(const Reference& plan, int roun
   std::stable_sort(failed.begin(), failed.end(), [&](std::size_t a, std::size_t b) { return rank(a) < rank(b); });
   for (std::size_t i : failed) r.counterexamples.push_back(set[i]);
   return r;
+}
+
+ShortenGuard GuardShortening(const Scenario& s, const std::vector<Control>& searched_controls, const Reference& searched,
+                             std::vector<Control>* controls, Reference* reference, const std::vector<ModelParams>& set,
+                             int threads) {
+  ShortenGuard g;
+  g.trials = static_cast<int>(set.size());
+  if (set.empty()) return g;
+  PlanReplayer replayer(s, threads);
+  for (Failure f : replayer.Replay(searched, set)) g.searched_successes += f == Failure::kNone;
+  for (Failure f : replayer.Replay(*reference, set)) g.shortened_successes += f == Failure::kNone;
+  if (g.shortened_successes < g.searched_successes) {
+    g.reverted = true;
+    *controls = searched_controls;
+    *reference = searched;
+  }
+  return g;
+}
+
+std::vector<ModelParams> GuardSet(const Scenario& s, const PlanRequest& resolved, std::uint64_t k, int n) {
+  std::vector<ModelParams> out;
+  if (resolved.method == Method::kEst) return out;
+  const CounterRng rng(resolved.seed, GuardStream(k));
+  const DrawScale scale = resolved.validation_scale.value_or(resolved.scale.value_or(DrawScale::kUniform));
+  for (int i = 0; i < n; ++i) out.push_back(PlanningParams(s, MethodUncertainty(resolved.method), scale, rng, i));
+  return out;
 }
 
 RobustnessEstimate EstimateRobustness(const Scenario& s, const Reference& plan, int n, std::uint64_t seed,
@@ -479,6 +507,8 @@ PlannedTrajectory PlanTrajectory(const Scenario& s, const PlanRequest& request, 
         progress(sp);
       };
     }
+    const std::vector<Control> searched_controls = t.result.controls;
+    const Reference searched_reference = t.result.reference;
     const ShortenStats st =
         ShortenPlan(s, t.particles, check_set, *req.shorten_checks, req.threads, &t.result.controls, report);
     ShortenRecord& rec = t.result.metrics.shorten;
@@ -489,7 +519,23 @@ PlannedTrajectory PlanTrajectory(const Scenario& s, const PlanRequest& request, 
     rec.check_successes_before = st.check_successes_before;
     rec.check_successes_after = st.check_successes_after;
     t.result.reference = ControlsReference(s, t.result.controls);
-    // The belief at the shortened plan's end (the plan's record of each particle).
+    // The guard: a shortened plan that does worse than the searched one on fresh draws is undone.
+    const std::vector<ModelParams> guard_set = st.accepted > 0 ? GuardSet(s, req, k, *req.shorten_guard)
+                                                               : std::vector<ModelParams>{};
+    if (!guard_set.empty()) {
+      if (progress) {
+        sp.shorten_checks = st.checks;
+        sp.guard_trials = static_cast<int>(guard_set.size());
+        progress(sp);
+      }
+      const ShortenGuard g = GuardShortening(s, searched_controls, searched_reference, &t.result.controls,
+                                             &t.result.reference, guard_set, req.threads);
+      rec.guard_trials = g.trials;
+      rec.guard_successes_searched = g.searched_successes;
+      rec.guard_successes_shortened = g.shortened_successes;
+      rec.reverted = g.reverted;
+    }
+    // The belief at the plan's end (the plan's record of each particle).
     ParticlePropagator propagator(s, req.threads);
     t.result.final_results = propagator.Propagate(MakeParticles(s, t.particles), t.result.reference);
   }

@@ -38,6 +38,7 @@ struct PlanRequest {
   std::optional<int> validation_rounds;     ///< augmentation rounds (0: validate only)
   std::optional<int> estimate_particles;    ///< robustness estimate size (0: none)
   std::optional<int> shorten_checks;        ///< shortening candidates (0: no shortening)
+  std::optional<int> shorten_guard;         ///< the shortening guard's set size (0: no guard)
   int threads = 0;                        ///< OpenMP threads, 0: default
 };
 
@@ -56,6 +57,7 @@ std::vector<ModelParams> MethodParticles(const Scenario& s, const PlanRequest& r
 std::uint64_t ValidationStream(std::uint64_t k, int round);
 std::uint64_t EstimateStream(std::uint64_t k);
 std::uint64_t ShortenStream(std::uint64_t k);
+std::uint64_t GuardStream(std::uint64_t k);  ///< the shortening guard's held-out set
 
 /// Replays plans open loop from the shared initial state b0, with the settle hold, and gives the
 /// verdict (rcap::Assess) of each parameter vector: what the evaluator does, for the planner.
@@ -74,6 +76,26 @@ class PlanReplayer {
   ParticlePropagator propagator_;
   std::int64_t steps_ = 0;
 };
+
+/// The guard of the shortening pass. The pass tries many candidates on a small check set, and a
+/// change that costs robustness can pass it by luck; so the searched and the shortened plan are
+/// replayed on the same fresh held-out draws (`set`), and the shortened plan stands only if it
+/// succeeds for at least as many of them. Otherwise the searched plan (`searched_controls`,
+/// `searched`) is put back into `controls` and `reference`. An empty set changes nothing.
+struct ShortenGuard {
+  int trials = 0;
+  int searched_successes = 0;
+  int shortened_successes = 0;
+  bool reverted = false;
+};
+ShortenGuard GuardShortening(const Scenario& s, const std::vector<Control>& searched_controls, const Reference& searched,
+                             std::vector<Control>* controls, Reference* reference, const std::vector<ModelParams>& set,
+                             int threads);
+
+/// The guard's set of trajectory k: draws 0..n-1 of the method's belief distribution (its
+/// uncertainty, the validation scale) keyed (seed, GuardStream(k)); empty for EST (its belief is the
+/// nominal particle, which the pass keeps in the goal).
+std::vector<ModelParams> GuardSet(const Scenario& s, const PlanRequest& resolved, std::uint64_t k, int n);
 
 /// The validation sets of trajectory k: round r's set is draws 0..size-1 of the method's belief
 /// distribution (its uncertainty and scale, planning intervals) keyed (seed, ValidationStream(k, r)).

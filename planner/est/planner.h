@@ -217,6 +217,9 @@ struct SearchProgress {
   int shorten_max_checks = 0;
   int shorten_accepted = 0;
   double shorten_elapsed_s = 0.0;
+  /// After the pass, while its guard replays the searched and the shortened plan: the guard's set
+  /// size (0 otherwise).
+  int guard_trials = 0;
 };
 /// Reports progress; called about once a second.
 using ProgressCallback = std::function<void(const SearchProgress&)>;

@@ -103,6 +103,12 @@ struct ShortenRecord {
   int check_trials = 0;               ///< the held-out check set's size
   int check_successes_before = 0;
   int check_successes_after = 0;
+  /// The guard (scenario shorten.guard): its held-out set's size (0: no guard ran), the successes of
+  /// the searched and of the shortened plan on it, and whether the searched plan was restored.
+  int guard_trials = 0;
+  int guard_successes_searched = 0;
+  int guard_successes_shortened = 0;
+  bool reverted = false;
 };
 
 struct PlannerMetrics {

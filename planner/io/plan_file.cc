@@ -128,6 +128,11 @@ const std::vector<PlanField> kPlanFields = [] {
       {"shorten_check_trials", RCAP_PLAN(I, metrics.shorten.check_trials), kAttribute, 2, true},
       {"shorten_check_successes_before", RCAP_PLAN(I, metrics.shorten.check_successes_before), kAttribute, 2, true},
       {"shorten_check_successes_after", RCAP_PLAN(I, metrics.shorten.check_successes_after), kAttribute, 2, true},
+      {"shorten_guard_trials", RCAP_PLAN(I, metrics.shorten.guard_trials), kAttribute, 2, true},
+      {"shorten_guard_successes_searched", RCAP_PLAN(I, metrics.shorten.guard_successes_searched), kAttribute, 2, true},
+      {"shorten_guard_successes_shortened", RCAP_PLAN(I, metrics.shorten.guard_successes_shortened), kAttribute, 2,
+       true},
+      {"shorten_reverted", RCAP_PLAN(std::uint8_t, metrics.shorten.reverted), kBoth, 2, true},
   };
   // One count per reason; files written before a reason existed lack it: none were counted.
   for (const RejectionReason& reason : kRejectionReasons) {
@@ -269,6 +274,8 @@ const std::vector<HeaderField> kHeaderFields = [] {
       {"estimate_particles", RCAP_HEADER(I, estimate_particles), kStoredAndCompared, 2},
       {"shorten_checks", RCAP_HEADER(I, shorten_checks), kStoredAndCompared, 1, kOptional,
        [](const PlanFileHeader& h) { return h.shorten_checks >= 0; }},  // -1: not recorded
+      {"shorten_guard", RCAP_HEADER(I, shorten_guard), kStoredAndCompared, 1, kOptional,
+       [](const PlanFileHeader& h) { return h.shorten_guard >= 0; }},  // -1: not recorded
       {"config", RCAP_HEADER(S, config_text)},
       {"execution", RCAP_HEADER(S, execution), kStoredAndCompared, 1, kOptional, {},
        [](const h5::Node& f, PlanFileHeader& h) { h.execution = ReadExecution(f); }},  // checked; absent: open-loop

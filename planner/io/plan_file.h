@@ -47,6 +47,8 @@ struct PlanFileHeader {
   /// Shortening candidates tried on each solved plan, as resolved (-1: not recorded, files written
   /// before the attribute existed).
   std::int64_t shorten_checks = -1;
+  /// The shortening guard's set size, as resolved (-1: not recorded, files written before it).
+  std::int64_t shorten_guard = -1;
   std::string config_text;  ///< rcap-plan's config file text, if any
   /// How the plans were made to be executed (ExecutionName: "open-loop" or "goal-held"; the particles
   /// were simulated so). Files without the attribute: "open-loop".

@@ -104,6 +104,7 @@ void VisitFields(Config& c, Visitor& v) {
   v.Integer("validation.estimate_particles", c.validation.estimate_particles, Bound::In(0, 1000000));
   v.Integer("shorten.checks", c.shorten.checks, Bound::In(0, 100000));
   v.Integer("shorten.particles", c.shorten.particles, Bound::In(0, 100000));
+  v.Integer("shorten.guard", c.shorten.guard, Bound::In(0, 100000));
   v.Number("grasp_offset.x_min_m", c.grasp_offset.x_min_m, Bound::In(-0.05, 0.05));
   v.Number("grasp_offset.x_max_m", c.grasp_offset.x_max_m, Bound::In(-0.05, 0.05));
   v.Number("grasp_offset.y_min_m", c.grasp_offset.y_min_m, Bound::In(-0.05, 0.05));

@@ -185,6 +185,10 @@ struct ValidationConfig {
 struct ShortenConfig {
   int checks = 0;     ///< candidate plans to try (each a partial replay); 0: no shortening
   int particles = 20; ///< held-out check set (method's belief distribution), besides the belief itself
+  /// The guard after the pass: the searched and the shortened plan replayed on this many fresh draws
+  /// of the method's belief distribution; the shortened plan stands only if it succeeds for at least
+  /// as many of them (0: no guard).
+  int guard = 100;
 };
 
 struct ScenarioConfig {

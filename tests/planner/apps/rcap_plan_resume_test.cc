@@ -124,6 +124,7 @@ TEST(RcapPlanResumeTest, ATmpOfAnotherRunIsRefusedNamingTheFileAndSetting) {
       {"--method mbest", "'method' differs from this run's (file: 'best', this run: 'mbest')"},
       {"--max-iterations 151", "'max_iterations' differs"},
       {"--shorten 0", "'shorten_checks' differs"},
+      {"--shorten-guard 3", "'shorten_guard' differs"},
       {"--particles 3", "'particles' differs"},
       {"--trajectories 4", "'trajectories_total' differs"},
       {"--shard 1/2", "'shard_count' differs"},

@@ -111,20 +111,27 @@ TEST_F(PegPlanningTest, MbestSolvesAndReplays) {
   ExpectReplayReproducesThePlanner(t);
 }
 
-// The whole pipeline of a trajectory, Latin-hypercube design, validation, augmentation, shortening
-// and the estimate included, gives the same plan for 1 and 2 threads.
+// The whole pipeline of a trajectory, Latin-hypercube design, validation, augmentation, shortening,
+// its guard and the estimate included, gives the same plan for 1 and 2 threads. Trajectory 2 of seed 8
+// (N = 3) finds a candidate after 135 iterations; it fails validation at a bar of 0.7, so two
+// particles join the belief and the search goes on to its budget, then falls back to that candidate,
+// whose shortening keeps changes (a 4-particle run on seed 21 with peg.ini's bar needs 2225 iterations).
 TEST_F(PegPlanningTest, SameSeedSamePlanForOneAndTwoThreads) {
-  PlanRequest req = Request(Method::kMbest, 4, 21, 600);
+  ScenarioConfig c = scenario_.config();
+  c.validation.bar = 0.7;
+  c.shorten.guard = 12;  // peg.ini's 100 would replay both plans 100 times for each thread count
+  const Scenario scenario(c);
+  PlanRequest req = Request(Method::kMbest, 3, 8, 500);
   req.scale = DrawScale::kLogUniform;
   req.design = Design::kLatinHypercube;
   req.validation_particles = 6;
   req.validation_rounds = 2;
   req.estimate_particles = 10;
-  req.shorten_checks = 6;
+  req.shorten_checks = 15;
   req.threads = 1;
-  const PlannedTrajectory one = PlanTrajectory(scenario_, req, 0);
+  const PlannedTrajectory one = PlanTrajectory(scenario, req, 2);
   req.threads = 2;
-  const PlannedTrajectory two = PlanTrajectory(scenario_, req, 0);
+  const PlannedTrajectory two = PlanTrajectory(scenario, req, 2);
   ASSERT_EQ(one.particles.size(), two.particles.size());
   for (size_t i = 0; i < one.particles.size(); ++i) {
     EXPECT_EQ(one.particles[i].offset_x_m, two.particles[i].offset_x_m);
@@ -137,6 +144,14 @@ TEST_F(PegPlanningTest, SameSeedSamePlanForOneAndTwoThreads) {
   }
   EXPECT_EQ(one.result.metrics.particles_added, two.result.metrics.particles_added);
   EXPECT_EQ(one.result.metrics.shorten.accepted, two.result.metrics.shorten.accepted);
+  EXPECT_GT(one.result.metrics.particles_added, 0) << "augmentation ran";
+  ASSERT_GT(one.result.metrics.shorten.accepted, 0) << "the pass kept a change, so its guard ran";
+  EXPECT_EQ(one.result.metrics.shorten.guard_trials, 12);
+  EXPECT_EQ(one.result.metrics.shorten.guard_successes_searched, two.result.metrics.shorten.guard_successes_searched);
+  EXPECT_EQ(one.result.metrics.shorten.guard_successes_shortened, two.result.metrics.shorten.guard_successes_shortened);
+  EXPECT_EQ(one.result.metrics.shorten.reverted, two.result.metrics.shorten.reverted);
+  EXPECT_EQ(one.result.metrics.shorten.reverted,
+            one.result.metrics.shorten.guard_successes_shortened < one.result.metrics.shorten.guard_successes_searched);
   EXPECT_EQ(one.estimate.successes, two.estimate.successes);
   EXPECT_EQ(one.estimate.trials, two.estimate.trials);
   EXPECT_EQ(one.result.status, two.result.status);

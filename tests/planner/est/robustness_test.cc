@@ -63,6 +63,7 @@ TEST_F(RobustnessTest, HeldOutStreamsNeverMeetThePlanningStreams) {
     for (int r = 0; r < 256; ++r) EXPECT_TRUE(seen.insert(ValidationStream(k, r)).second);
     EXPECT_TRUE(seen.insert(EstimateStream(k)).second);
     EXPECT_TRUE(seen.insert(ShortenStream(k)).second);
+    EXPECT_TRUE(seen.insert(GuardStream(k)).second);
   }
   for (std::uint64_t s : seen) {
     EXPECT_GE(s, 1ull << 56) << "held-out streams live above every planning stream 2k, 2k+1 of k < 2^55";
@@ -175,6 +176,50 @@ TEST_F(RobustnessTest, ShorteningDropsADetourWithoutLosingSuccesses) {
   int successes = 0;
   for (const ModelParams& p : checks) successes += Execute(ref, p) == Failure::kNone;
   EXPECT_EQ(successes, a.check_successes_after);
+}
+
+// The shortening guard replays the searched and the shortened plan on the same held-out draws: a
+// "shortened" plan that stops short of the hole is undone (the searched plan restored), an unchanged
+// one stands (a tie keeps the shortened plan), and the counts are those of one-by-one executions.
+TEST_F(RobustnessTest, TheShorteningGuardUndoesAShortenedPlanThatFailsMore) {
+  const PlannedTrajectory t = PlanTrajectory(scenario_, Request(Method::kEst, 1, 11, 3000), 0);
+  ASSERT_EQ(t.result.status, PlannerStatus::kExactSolution);
+  PlanRequest req = ResolveRequest(scenario_, Request(Method::kBest, 3, 11, 1));
+  const std::vector<ModelParams> set = GuardSet(scenario_, req, 0, 10);
+  ASSERT_EQ(set.size(), 10u);
+  int searched = 0;
+  for (const ModelParams& p : set) searched += Execute(t.result.reference, p) == Failure::kNone;
+  ASSERT_GT(searched, 0) << "the nominal plan inserts some of the offsets";
+
+  // Only the first move of the plan: it never reaches the hole.
+  std::vector<Control> controls(t.result.controls.begin(), t.result.controls.begin() + 1);
+  Reference reference = ControlsReference(scenario_, controls);
+  const ShortenGuard undone = GuardShortening(scenario_, t.result.controls, t.result.reference, &controls, &reference, set, 2);
+  EXPECT_EQ(undone.trials, 10);
+  EXPECT_EQ(undone.searched_successes, searched);
+  EXPECT_EQ(undone.shortened_successes, 0);
+  EXPECT_TRUE(undone.reverted);
+  ASSERT_EQ(controls.size(), t.result.controls.size()) << "the searched plan is back";
+  for (std::size_t i = 0; i < controls.size(); ++i) EXPECT_EQ(controls[i].q_target_rad, t.result.controls[i].q_target_rad);
+  EXPECT_EQ(reference.points.size(), t.result.reference.points.size());
+
+  // The searched plan against itself: a tie, which keeps the "shortened" plan.
+  const ShortenGuard tie = GuardShortening(scenario_, t.result.controls, t.result.reference, &controls, &reference, set, 1);
+  EXPECT_EQ(tie.searched_successes, searched);
+  EXPECT_EQ(tie.shortened_successes, searched);
+  EXPECT_FALSE(tie.reverted);
+
+  // The set: draws of the method's belief distribution on a stream of its own, the same every
+  // time; EST's is empty (its one nominal particle is the belief the pass keeps in the goal).
+  const std::vector<ModelParams> again = GuardSet(scenario_, req, 0, 10);
+  for (std::size_t i = 0; i < set.size(); ++i) EXPECT_EQ(again[i].offset_x_m, set[i].offset_x_m);
+  const CounterRng shr(11, ShortenStream(0));
+  EXPECT_NE(PlanningParams(scenario_, Uncertainty::kGraspOffset, *req.validation_scale, shr, 0).offset_x_m,
+            set[0].offset_x_m);
+  for (const ModelParams& p : set) EXPECT_EQ(p.friction, scenario_.config().friction.nominal) << "B-EST: offsets only";
+  EXPECT_NE(GuardSet(scenario_, req, 1, 10)[0].offset_x_m, set[0].offset_x_m) << "each trajectory its own";
+  req.method = Method::kEst;
+  EXPECT_TRUE(GuardSet(scenario_, req, 0, 10).empty());
 }
 
 }  // namespace

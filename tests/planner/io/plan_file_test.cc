@@ -204,6 +204,7 @@ TEST(PlanFileTest, RoundTripsEveryHeaderFieldMetricAndParticle) {
   h.validation_rounds = 5;
   h.estimate_particles = 123;
   h.shorten_checks = 9;
+  h.shorten_guard = 77;
   h.config_text = "[planner]\nmax_iterations = 3456\n";
   h.execution = "goal-held";
   h.shard = Shard{2, 3};
@@ -215,7 +216,7 @@ TEST(PlanFileTest, RoundTripsEveryHeaderFieldMetricAndParticle) {
     p.metrics.goal_fraction = 0.25 + 0.125 * p.index;
     p.metrics.grid_cells = 29 + p.index;
     for (int r = 1; r < static_cast<int>(Rejection::kCount); ++r) p.metrics.rejected[r] = 10 * r + p.index;
-    p.metrics.shorten = ShortenRecord{4, 2, 3.75, 40, 37, 38};
+    p.metrics.shorten = ShortenRecord{4, 2, 3.75, 40, 37, 38, 100, 61, 60, true};
     // Distinct values in every field of every particle.
     for (std::size_t i = 0; i < p.particles.size(); ++i) {
       p.particles[i].stiffness_Nm_per_rad = 10.0 + i + p.index;
@@ -238,6 +239,7 @@ TEST(PlanFileTest, RoundTripsEveryHeaderFieldMetricAndParticle) {
   EXPECT_EQ(g.validation_rounds, h.validation_rounds);
   EXPECT_EQ(g.estimate_particles, h.estimate_particles);
   EXPECT_EQ(g.shorten_checks, 9);
+  EXPECT_EQ(g.shorten_guard, 77);
   EXPECT_EQ(g.config_text, h.config_text);
   EXPECT_EQ(g.execution, "goal-held");
   EXPECT_EQ(g.shard, h.shard);
@@ -259,6 +261,10 @@ TEST(PlanFileTest, RoundTripsEveryHeaderFieldMetricAndParticle) {
     EXPECT_EQ(b.metrics.shorten.check_trials, 40);
     EXPECT_EQ(b.metrics.shorten.check_successes_before, 37);
     EXPECT_EQ(b.metrics.shorten.check_successes_after, 38);
+    EXPECT_EQ(b.metrics.shorten.guard_trials, 100);
+    EXPECT_EQ(b.metrics.shorten.guard_successes_searched, 61);
+    EXPECT_EQ(b.metrics.shorten.guard_successes_shortened, 60);
+    EXPECT_TRUE(b.metrics.shorten.reverted);
     ASSERT_EQ(b.particles.size(), a.particles.size());
     for (std::size_t k = 0; k < a.particles.size(); ++k) {
       EXPECT_EQ(b.particles[k].offset_x_m, a.particles[k].offset_x_m) << "particle " << k;
@@ -287,6 +293,7 @@ PlanFileHeader WriterHeader() {
   h.validation_rounds = 2;
   h.estimate_particles = 100;
   h.shorten_checks = 3;
+  h.shorten_guard = 50;
   h.config_text = "particles = 4\n";
   h.shard = Shard{2, 3};
   h.trajectories_total = 9;
@@ -373,6 +380,7 @@ TEST(PlanWriterTest, ResumeRefusesATmpOfAnotherRunNamingTheAttribute) {
       {"validation_rounds", [](PlanFileHeader& x) { x.validation_rounds = 3; }},
       {"estimate_particles", [](PlanFileHeader& x) { x.estimate_particles = 99; }},
       {"shorten_checks", [](PlanFileHeader& x) { x.shorten_checks = 0; }},
+      {"shorten_guard", [](PlanFileHeader& x) { x.shorten_guard = 7; }},
       {"config", [](PlanFileHeader& x) { x.config_text = "particles = 5\n"; }},
       {"execution", [](PlanFileHeader& x) { x.execution = "goal-held"; }},
       {"trajectories_total", [](PlanFileHeader& x) { x.trajectories_total = 10; }},
@@ -407,12 +415,13 @@ TEST(PlanFileTest, RunFieldsKeepTheirOrderAndText) {
   h.seed = 0xfedcba9876543210ull;
   h.time_budget_s = 0.1;
   h.shorten_checks = -1;
+  h.shorten_guard = -1;
   h.execution = "goal-held";
   const auto fields = PlanRunFields(h);
   const std::vector<std::string> names = {
       "scenario", "scenario_ini", "model_fingerprint_fnv1a64", "rcap_version", "mujoco_version", "method",
       "particles", "seed", "time_budget_s", "max_iterations", "draw_scale", "design", "validation_particles",
-      "validation_scale", "validation_rounds", "estimate_particles", "shorten_checks", "config", "execution",
+      "validation_scale", "validation_rounds", "estimate_particles", "shorten_checks", "shorten_guard", "config", "execution",
       "trajectories_total", "shard_count"};
   ASSERT_EQ(fields.size(), names.size());
   std::map<std::string, std::string> text;
@@ -439,6 +448,8 @@ TEST(PlanFileTest, RunFieldsKeepTheirOrderAndText) {
   EXPECT_EQ(f.header.seed, h.seed);
   EXPECT_EQ(f.header.shorten_checks, -1);
   EXPECT_FALSE(h5::OpenFile(path).HasAttr("shorten_checks"));  // not recorded: absent
+  EXPECT_EQ(f.header.shorten_guard, -1);
+  EXPECT_FALSE(h5::OpenFile(path).HasAttr("shorten_guard"));
   EXPECT_EQ(PlanRunFields(f.header), fields);
 }
 

@@ -245,6 +245,7 @@ const BadCase kBadCases[] = {
     {"belief_design_unknown", "design = random", "design = sobol", "belief.design", "particle design must be random or lhs"},
     {"validation_bar_range", "bar = 0.95", "bar = 1.5", "validation.bar", "must be in [0, 1], got 1.5"},
     {"shorten_checks_integer", "checks = 60", "checks = 6.5", "shorten.checks", "must be an integer"},
+    {"shorten_guard_range", "checks = 60", "checks = 60\nguard = -3", "shorten.guard", "must be in [0, 100000], got -3"},
     {"keep_goal_not_bool", "contact_force_max_N = 150", "contact_force_max_N = 150\nkeep_goal = yes", "validity.keep_goal",
      "must be true or false, got 'yes'"},
 };
@@ -385,6 +386,7 @@ TEST_F(ScenarioTest, TheDumpReadsBackToTheSameConfig) {
   edited.validity.keep_goal = true;
   edited.belief.design = Design::kLatinHypercube;
   edited.shorten.particles = 7;
+  edited.shorten.guard = 0;
   edited.controller.stiffness_Nm_per_rad << 210, 220, 230, 240, 250, 260, 270.5;
   edited.validation.scale = DrawScale::kUniform;
   edited.selection.progress_entry_height_m = 0.0123;
@@ -409,6 +411,7 @@ TEST_F(ScenarioTest, TheDumpReadsBackToTheSameConfig) {
   EXPECT_TRUE(back.validity.keep_goal);
   EXPECT_EQ(back.belief.design, Design::kLatinHypercube);
   EXPECT_EQ(back.shorten.particles, 7);
+  EXPECT_EQ(back.shorten.guard, 0);
   EXPECT_EQ(back.controller.stiffness_Nm_per_rad[6], 270.5);
   EXPECT_EQ(back.validation.scale, DrawScale::kUniform);
   EXPECT_EQ(back.selection.progress_entry_height_m, 0.0123);
