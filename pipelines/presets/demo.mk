@@ -15,11 +15,12 @@ BINS := 12
 BOOTSTRAP := 500
 SEED := 1
 MBEST_DRAW_SCALE := log-uniform
-# 20 shortening candidates per plan, not peg.ini's 60: with 60 the pass took 8 of the demo's 12.6 min
-# (MB-EST plans replayed at about 0.65 candidates/s) and kept 3-6 of them. A guard of 30 held-out
-# draws, not peg.ini's 100: with 100 the guard (two replays of each plan per draw) took the demo from
-# about 10 to 14.4 min (docs/ROBUSTNESS.md, "The demo").
-PLAN_FLAGS := --shorten 20 --shorten-guard 30
+# No shortening pass (peg.ini's 60 candidates and 100-draw guard): the demo shows the headline, and
+# the pass with its guard took it from 9.0 to 12.4 min (20 candidates, 30 guard draws) or 14.4 min
+# (guard 100). Without it the same searches gave MB-EST 91.5 %, B-EST 67.2 %, EST 18.2 % in 9 min;
+# plans are longer (MB-EST median 122 s of motion). The robustness and benchmark presets keep the
+# pass (docs/ROBUSTNESS.md, "The demo").
+PLAN_FLAGS := --shorten 0
 # Fig. 8 ablation: MB-EST with 1 and 3 particles next to the main N = 5 (2 plans each).
 ABLATION_PARTICLES := 1 3
 ABLATION_TRAJECTORIES := 2

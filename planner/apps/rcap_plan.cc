@@ -286,11 +286,11 @@ int main(int argc, char** argv) {
           const rcap::ShortenRecord& sh = p.metrics.shorten;
           line += rcap::cli::Format(" (searched %.1f s; %d of %d shortenings kept", sh.duration_before_s, sh.accepted,
                                     sh.checks);
-          if (sh.guard_trials > 0) {
-            line += rcap::cli::Format(sh.reverted ? ", undone by the guard: %d/%d held-out against the searched %d/%d"
+          if (sh.guard.trials > 0) {
+            line += rcap::cli::Format(sh.guard.reverted ? ", undone by the guard: %d/%d held-out against the searched %d/%d"
                                                   : ", guard %d/%d held-out against the searched %d/%d",
-                                      sh.guard_successes_shortened, sh.guard_trials, sh.guard_successes_searched,
-                                      sh.guard_trials);
+                                      sh.guard.shortened_successes, sh.guard.trials, sh.guard.searched_successes,
+                                      sh.guard.trials);
           }
           line += ")";
         }

@@ -94,20 +94,24 @@ std::vector<Failure> PlanReplayer::Replay(const Reference& plan, const std::vect
 
 HeldOutValidator::HeldOutValidator(const Scenario& s, const PlanRequest& resolved, std::uint64_t k, int threads)
     : scenario_(s),
-      uncertainty_(MethodUncertainty(resolved.method)),
-      scale_(resolved.validation_scale.value_or(resolved.scale.value_or(DrawScale::kUniform))),
-      seed_(resolved.seed),
+      request_(resolved),
       k_(k),
       size_(resolved.validation_particles.value_or(0)),
       replayer_(s, threads) {
   if (size_ < 1) throw std::invalid_argument("a validator needs at least one validation particle");
 }
 
-std::vector<ModelParams> HeldOutValidator::Set(int round) const {
-  const CounterRng rng(seed_, ValidationStream(k_, round));
+std::vector<ModelParams> HeldOutDraws(const Scenario& s, const PlanRequest& resolved, std::uint64_t stream, int n) {
+  const CounterRng rng(resolved.seed, stream);
+  const Uncertainty uncertainty = MethodUncertainty(resolved.method);
+  const DrawScale scale = resolved.validation_scale.value_or(resolved.scale.value_or(DrawScale::kUniform));
   std::vector<ModelParams> out;
-  for (int i = 0; i < size_; ++i) out.push_back(PlanningParams(scenario_, uncertainty_, scale_, rng, i));
+  for (int i = 0; i < n; ++i) out.push_back(PlanningParams(s, uncertainty, scale, rng, i));
   return out;
+}
+
+std::vector<ModelParams> HeldOutValidator::Set(int round) const {
+  return HeldOutDraws(scenario_, request_, ValidationStream(k_, round), size_);
 }
 
 PlanValidator::Result HeldOutValidator::Validate(const Reference& plan, int round) {
@@ -151,12 +155,8 @@ ShortenGuard GuardShortening(const Scenario& s, const std::vector<Control>& sear
 }
 
 std::vector<ModelParams> GuardSet(const Scenario& s, const PlanRequest& resolved, std::uint64_t k, int n) {
-  std::vector<ModelParams> out;
-  if (resolved.method == Method::kEst) return out;
-  const CounterRng rng(resolved.seed, GuardStream(k));
-  const DrawScale scale = resolved.validation_scale.value_or(resolved.scale.value_or(DrawScale::kUniform));
-  for (int i = 0; i < n; ++i) out.push_back(PlanningParams(s, MethodUncertainty(resolved.method), scale, rng, i));
-  return out;
+  if (resolved.method == Method::kEst) return {};
+  return HeldOutDraws(s, resolved, GuardStream(k), n);
 }
 
 RobustnessEstimate EstimateRobustness(const Scenario& s, const Reference& plan, int n, std::uint64_t seed,
@@ -483,13 +483,9 @@ PlannedTrajectory PlanTrajectory(const Scenario& s, const PlanRequest& request, 
   const std::size_t planned = t.result.plan_particles > 0 ? static_cast<std::size_t>(t.result.plan_particles) : belief.size();
   for (std::size_t i = 0; i < std::min(planned, belief.size()); ++i) t.particles.push_back(belief[i].params);
   if (t.result.status == PlannerStatus::kExactSolution && *req.shorten_checks > 0) {
-    std::vector<ModelParams> check_set;
-    if (req.method != Method::kEst) {
-      const CounterRng rng(req.seed, ShortenStream(k));
-      for (int i = 0; i < s.config().shorten.particles; ++i) {
-        check_set.push_back(PlanningParams(s, MethodUncertainty(req.method), *req.validation_scale, rng, i));
-      }
-    }
+    const std::vector<ModelParams> check_set = req.method == Method::kEst
+                                                   ? std::vector<ModelParams>{}
+                                                   : HeldOutDraws(s, req, ShortenStream(k), s.config().shorten.particles);
     const auto shorten_t0 = std::chrono::steady_clock::now();
     SearchProgress sp;
     sp.iterations = t.result.metrics.iterations;
@@ -528,12 +524,9 @@ PlannedTrajectory PlanTrajectory(const Scenario& s, const PlanRequest& request, 
         sp.guard_trials = static_cast<int>(guard_set.size());
         progress(sp);
       }
-      const ShortenGuard g = GuardShortening(s, searched_controls, searched_reference, &t.result.controls,
-                                             &t.result.reference, guard_set, req.threads);
-      rec.guard_trials = g.trials;
-      rec.guard_successes_searched = g.searched_successes;
-      rec.guard_successes_shortened = g.shortened_successes;
-      rec.reverted = g.reverted;
+      rec.guard = GuardShortening(s, searched_controls, searched_reference, &t.result.controls, &t.result.reference,
+                                  guard_set, req.threads);
+      if (rec.guard.reverted) rec.check_successes_after = rec.check_successes_before;
     }
     // The belief at the plan's end (the plan's record of each particle).
     ParticlePropagator propagator(s, req.threads);

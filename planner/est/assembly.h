@@ -82,19 +82,17 @@ class PlanReplayer {
 /// replayed on the same fresh held-out draws (`set`), and the shortened plan stands only if it
 /// succeeds for at least as many of them. Otherwise the searched plan (`searched_controls`,
 /// `searched`) is put back into `controls` and `reference`. An empty set changes nothing.
-struct ShortenGuard {
-  int trials = 0;
-  int searched_successes = 0;
-  int shortened_successes = 0;
-  bool reverted = false;
-};
 ShortenGuard GuardShortening(const Scenario& s, const std::vector<Control>& searched_controls, const Reference& searched,
                              std::vector<Control>* controls, Reference* reference, const std::vector<ModelParams>& set,
                              int threads);
 
-/// The guard's set of trajectory k: draws 0..n-1 of the method's belief distribution (its
-/// uncertainty, the validation scale) keyed (seed, GuardStream(k)); empty for EST (its belief is the
-/// nominal particle, which the pass keeps in the goal).
+/// Held-out draws 0..n-1 of the method's belief distribution (its uncertainty, the validation scale,
+/// the planning intervals) keyed (resolved.seed, stream): the one source of the validation sets, the
+/// shortening check set and the guard's set, which differ only in their stream.
+std::vector<ModelParams> HeldOutDraws(const Scenario& s, const PlanRequest& resolved, std::uint64_t stream, int n);
+
+/// The guard's set of trajectory k: HeldOutDraws keyed GuardStream(k); empty for EST (its belief is
+/// the nominal particle, which the pass keeps in the goal).
 std::vector<ModelParams> GuardSet(const Scenario& s, const PlanRequest& resolved, std::uint64_t k, int n);
 
 /// The validation sets of trajectory k: round r's set is draws 0..size-1 of the method's belief
@@ -111,9 +109,8 @@ class HeldOutValidator final : public PlanValidator {
 
  private:
   const Scenario& scenario_;
-  Uncertainty uncertainty_;
-  DrawScale scale_;
-  std::uint64_t seed_, k_;
+  PlanRequest request_;
+  std::uint64_t k_;
   int size_;
   PlanReplayer replayer_;
 };

@@ -95,7 +95,18 @@ struct RobustnessEstimate {
   double rate() const { return trials > 0 ? static_cast<double>(successes) / trials : std::numeric_limits<double>::quiet_NaN(); }
 };
 
-/// What the shortening pass did to a solved plan (checks 0: it did not run).
+/// The shortening guard's verdict (scenario shorten.guard): its held-out set's size (0: no guard
+/// ran), the successes of the searched and of the shortened plan on it, and whether the searched
+/// plan was restored.
+struct ShortenGuard {
+  int trials = 0;
+  int searched_successes = 0;
+  int shortened_successes = 0;
+  bool reverted = false;
+};
+
+/// What the shortening pass did to a solved plan (checks 0: it did not run). When the guard undid
+/// the pass, check_successes_after is the restored (searched) plan's, check_successes_before.
 struct ShortenRecord {
   int checks = 0;
   int accepted = 0;
@@ -103,12 +114,7 @@ struct ShortenRecord {
   int check_trials = 0;               ///< the held-out check set's size
   int check_successes_before = 0;
   int check_successes_after = 0;
-  /// The guard (scenario shorten.guard): its held-out set's size (0: no guard ran), the successes of
-  /// the searched and of the shortened plan on it, and whether the searched plan was restored.
-  int guard_trials = 0;
-  int guard_successes_searched = 0;
-  int guard_successes_shortened = 0;
-  bool reverted = false;
+  ShortenGuard guard;
 };
 
 struct PlannerMetrics {

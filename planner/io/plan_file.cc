@@ -128,11 +128,11 @@ const std::vector<PlanField> kPlanFields = [] {
       {"shorten_check_trials", RCAP_PLAN(I, metrics.shorten.check_trials), kAttribute, 2, true},
       {"shorten_check_successes_before", RCAP_PLAN(I, metrics.shorten.check_successes_before), kAttribute, 2, true},
       {"shorten_check_successes_after", RCAP_PLAN(I, metrics.shorten.check_successes_after), kAttribute, 2, true},
-      {"shorten_guard_trials", RCAP_PLAN(I, metrics.shorten.guard_trials), kAttribute, 2, true},
-      {"shorten_guard_successes_searched", RCAP_PLAN(I, metrics.shorten.guard_successes_searched), kAttribute, 2, true},
-      {"shorten_guard_successes_shortened", RCAP_PLAN(I, metrics.shorten.guard_successes_shortened), kAttribute, 2,
+      {"shorten_guard_trials", RCAP_PLAN(I, metrics.shorten.guard.trials), kAttribute, 2, true},
+      {"shorten_guard_successes_searched", RCAP_PLAN(I, metrics.shorten.guard.searched_successes), kAttribute, 2, true},
+      {"shorten_guard_successes_shortened", RCAP_PLAN(I, metrics.shorten.guard.shortened_successes), kAttribute, 2,
        true},
-      {"shorten_reverted", RCAP_PLAN(std::uint8_t, metrics.shorten.reverted), kBoth, 2, true},
+      {"shorten_reverted", RCAP_PLAN(std::uint8_t, metrics.shorten.guard.reverted), kBoth, 2, true},
   };
   // One count per reason; files written before a reason existed lack it: none were counted.
   for (const RejectionReason& reason : kRejectionReasons) {

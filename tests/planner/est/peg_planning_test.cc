@@ -146,12 +146,16 @@ TEST_F(PegPlanningTest, SameSeedSamePlanForOneAndTwoThreads) {
   EXPECT_EQ(one.result.metrics.shorten.accepted, two.result.metrics.shorten.accepted);
   EXPECT_GT(one.result.metrics.particles_added, 0) << "augmentation ran";
   ASSERT_GT(one.result.metrics.shorten.accepted, 0) << "the pass kept a change, so its guard ran";
-  EXPECT_EQ(one.result.metrics.shorten.guard_trials, 12);
-  EXPECT_EQ(one.result.metrics.shorten.guard_successes_searched, two.result.metrics.shorten.guard_successes_searched);
-  EXPECT_EQ(one.result.metrics.shorten.guard_successes_shortened, two.result.metrics.shorten.guard_successes_shortened);
-  EXPECT_EQ(one.result.metrics.shorten.reverted, two.result.metrics.shorten.reverted);
-  EXPECT_EQ(one.result.metrics.shorten.reverted,
-            one.result.metrics.shorten.guard_successes_shortened < one.result.metrics.shorten.guard_successes_searched);
+  EXPECT_EQ(one.result.metrics.shorten.guard.trials, 12);
+  EXPECT_EQ(one.result.metrics.shorten.guard.searched_successes, two.result.metrics.shorten.guard.searched_successes);
+  EXPECT_EQ(one.result.metrics.shorten.guard.shortened_successes, two.result.metrics.shorten.guard.shortened_successes);
+  EXPECT_EQ(one.result.metrics.shorten.guard.reverted, two.result.metrics.shorten.guard.reverted);
+  EXPECT_EQ(one.result.metrics.shorten.guard.reverted,
+            one.result.metrics.shorten.guard.shortened_successes < one.result.metrics.shorten.guard.searched_successes);
+  if (one.result.metrics.shorten.guard.reverted) {
+    EXPECT_EQ(one.result.metrics.shorten.check_successes_after, one.result.metrics.shorten.check_successes_before)
+        << "an undone pass records the restored plan's check successes";
+  }
   EXPECT_EQ(one.estimate.successes, two.estimate.successes);
   EXPECT_EQ(one.estimate.trials, two.estimate.trials);
   EXPECT_EQ(one.result.status, two.result.status);

@@ -216,7 +216,7 @@ TEST(PlanFileTest, RoundTripsEveryHeaderFieldMetricAndParticle) {
     p.metrics.goal_fraction = 0.25 + 0.125 * p.index;
     p.metrics.grid_cells = 29 + p.index;
     for (int r = 1; r < static_cast<int>(Rejection::kCount); ++r) p.metrics.rejected[r] = 10 * r + p.index;
-    p.metrics.shorten = ShortenRecord{4, 2, 3.75, 40, 37, 38, 100, 61, 60, true};
+    p.metrics.shorten = ShortenRecord{4, 2, 3.75, 40, 37, 38, ShortenGuard{100, 61, 60, true}};
     // Distinct values in every field of every particle.
     for (std::size_t i = 0; i < p.particles.size(); ++i) {
       p.particles[i].stiffness_Nm_per_rad = 10.0 + i + p.index;
@@ -261,10 +261,10 @@ TEST(PlanFileTest, RoundTripsEveryHeaderFieldMetricAndParticle) {
     EXPECT_EQ(b.metrics.shorten.check_trials, 40);
     EXPECT_EQ(b.metrics.shorten.check_successes_before, 37);
     EXPECT_EQ(b.metrics.shorten.check_successes_after, 38);
-    EXPECT_EQ(b.metrics.shorten.guard_trials, 100);
-    EXPECT_EQ(b.metrics.shorten.guard_successes_searched, 61);
-    EXPECT_EQ(b.metrics.shorten.guard_successes_shortened, 60);
-    EXPECT_TRUE(b.metrics.shorten.reverted);
+    EXPECT_EQ(b.metrics.shorten.guard.trials, 100);
+    EXPECT_EQ(b.metrics.shorten.guard.searched_successes, 61);
+    EXPECT_EQ(b.metrics.shorten.guard.shortened_successes, 60);
+    EXPECT_TRUE(b.metrics.shorten.guard.reverted);
     ASSERT_EQ(b.particles.size(), a.particles.size());
     for (std::size_t k = 0; k < a.particles.size(); ++k) {
       EXPECT_EQ(b.particles[k].offset_x_m, a.particles[k].offset_x_m) << "particle " << k;
@@ -545,7 +545,7 @@ TEST(PlanFileTest, AFileReadAndWrittenAgainIsTheSame) {
   std::vector<StoredPlan> plans = {SamplePlan(2, 3, 2500), SamplePlan(3, 1, 7)};
   for (StoredPlan& p : plans) {
     for (int r = 1; r < static_cast<int>(Rejection::kCount); ++r) p.metrics.rejected[r] = 7 * r + p.index;
-    p.metrics.shorten = ShortenRecord{4, 2, 3.75, 40, 37, 38};
+    p.metrics.shorten = ShortenRecord{4, 2, 3.75, 40, 37, 38, ShortenGuard{}};
   }
   plans[1].estimate = RobustnessEstimate{};  // trials 0: NaN bounds
   const std::string first = Temp("again_1.h5"), second = Temp("again_2.h5");
