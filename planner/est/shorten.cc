@@ -19,12 +19,15 @@ namespace {
 class Shortener {
  public:
   Shortener(const Scenario& s, const std::vector<ModelParams>& belief, const std::vector<ModelParams>& check_set,
-            int threads)
-      : s_(s), belief_(static_cast<int>(belief.size())) {
+            int threads, ShortenOrder order)
+      : s_(s), belief_(static_cast<int>(belief.size())), reorder_(order == ShortenOrder::kByLosses) {
     params_ = belief;
     params_.insert(params_.end(), check_set.begin(), check_set.end());
     const int n = threads > 0 ? threads : omp_get_max_threads();
     for (int i = 0; i < n; ++i) workers_.push_back(std::make_unique<ParticleSimulator>(s));
+    order_.resize(params_.size());
+    for (std::size_t p = 0; p < order_.size(); ++p) order_[p] = static_cast<int>(p);
+    lost_.assign(params_.size(), 0);
   }
 
   struct Run {
@@ -34,11 +37,14 @@ class Shortener {
     std::vector<std::vector<char>> valid;
     std::vector<char> success;
     int belief_failures = 0, check_failures = 0;
+    int executed = 0;       ///< particles simulated: the first `executed` of the order
     bool complete = false;  ///< every particle simulated (else it stopped early)
   };
 
-  // Executes `controls` from boundary `first` for every particle (batches of 2 x threads; stops
-  // once a set has more failures than allowed). Boundary 0 is b0.
+  // Executes `controls` from boundary `first` for every particle (batches of one particle per thread; stops
+  // once a set has more failures than allowed). Boundary 0 is b0. The particles go in the order of
+  // Reorder(). The order decides only how soon a failing candidate stops, never whether it is kept
+  // (that needs every particle run), so the pass keeps the same changes in any order.
   Run Execute(const std::vector<Control>& controls, int first, int allowed_belief, int allowed_check) {
     std::vector<Reference> segments;
     for (std::size_t k = first; k < controls.size(); ++k) segments.push_back(Segment(controls, static_cast<int>(k)));
@@ -50,10 +56,11 @@ class Shortener {
     run.states.resize(n);
     run.valid.resize(n);
     run.success.assign(n, 0);
-    const int batch = 2 * static_cast<int>(workers_.size());
+    const int batch = static_cast<int>(workers_.size());
     for (int begin = 0; begin < n; begin += batch) {
       const int end = std::min(n, begin + batch);
-      ParallelFor(begin, end, static_cast<int>(workers_.size()), [&](std::int64_t p, int thread) {
+      ParallelFor(begin, end, static_cast<int>(workers_.size()), [&](std::int64_t at, int thread) {
+        const int p = order_[at];
         ParticleSimulator& sim = *workers_[thread];
         Particle particle{first == 0 ? b0_ : states_[p][first - 1], params_[p]};
         bool valid = first == 0 || valid_[p][first - 1];
@@ -71,7 +78,9 @@ class Shortener {
           run.success[p] = Assess(r, s_.config().validity, s_.config().goal) == Failure::kNone;
         }
       });
-      for (int p = begin; p < end; ++p) {
+      run.executed += end - begin;
+      for (int at = begin; at < end; ++at) {
+        const int p = order_[at];
         if (run.success[p]) continue;
         (p < belief_ ? run.belief_failures : run.check_failures) += 1;
       }
@@ -79,6 +88,28 @@ class Shortener {
     }
     run.complete = true;
     return run;
+  }
+
+  // After a candidate that was not kept: the particles it lost (success under the current plan,
+  // failure under the candidate) move up the order.
+  void Rejected(const Run& run) {
+    for (int at = 0; at < run.executed; ++at) {
+      const int p = order_[at];
+      if (success_[p] && !run.success[p]) ++lost_[p];
+    }
+    Reorder();
+  }
+
+  // The order that finds a failing candidate out soonest: a candidate is turned down once a set has
+  // one failure more than the current plan, so first the particles the current plan fails (they
+  // mostly fail again), then those that lost the most earlier candidates, then by index.
+  void Reorder() {
+    if (!reorder_) return;
+    std::sort(order_.begin(), order_.end(), [&](int a, int b) {
+      if (success_[a] != success_[b]) return !success_[a];
+      if (lost_[a] != lost_[b]) return lost_[a] > lost_[b];
+      return a < b;
+    });
   }
 
   // Keeps a run of the controls from `first` on as the current plan's boundaries.
@@ -92,6 +123,8 @@ class Shortener {
       states_[p].insert(states_[p].end(), run.states[p].begin(), run.states[p].end());
       valid_[p].insert(valid_[p].end(), run.valid[p].begin(), run.valid[p].end());
     }
+    success_ = run.success;
+    Reorder();
   }
 
   Reference Segment(const std::vector<Control>& controls, int k) const {
@@ -107,11 +140,15 @@ class Shortener {
  private:
   const Scenario& s_;
   int belief_;
+  bool reorder_;
   std::vector<ModelParams> params_;
   std::vector<std::unique_ptr<ParticleSimulator>> workers_;
   SimState b0_;
   std::vector<std::vector<SimState>> states_;  ///< [particle][boundary - 1]
   std::vector<std::vector<char>> valid_;
+  std::vector<char> success_;  ///< the current plan's verdict per particle
+  std::vector<int> order_;     ///< the order in which Execute runs the particles
+  std::vector<int> lost_;      ///< per particle: candidates it failed that the current plan did not
 };
 
 double Duration(const Scenario& s, const std::vector<Control>& controls) { return ControlsReference(s, controls).duration_s(); }
@@ -131,16 +168,17 @@ Reference ControlsReference(const Scenario& s, const std::vector<Control>& contr
 
 ShortenStats ShortenPlan(const Scenario& s, const std::vector<ModelParams>& belief,
                          const std::vector<ModelParams>& check_set, int max_checks, int threads,
-                         std::vector<Control>* controls, const ShortenProgress& progress) {
+                         std::vector<Control>* controls, const ShortenProgress& progress, ShortenOrder order) {
   if (controls->size() < 2 || !controls->back().settle) {
     throw std::invalid_argument("ShortenPlan: a solved plan ends with its settle hold");
   }
   ShortenStats stats;
-  Shortener sh(s, belief, check_set, threads);
+  Shortener sh(s, belief, check_set, threads, order);
   sh.set_b0(InitialState(s));
   const int big = 1 << 30;
   Shortener::Run base = sh.Execute(*controls, 0, big, big);
   sh.Accept(base, 0);
+  stats.particle_executions += base.executed;
   stats.duration_before_s = stats.duration_after_s = Duration(s, *controls);
   stats.belief_successes_before = sh.belief() - base.belief_failures;
   stats.check_successes_before = sh.checks() - base.check_failures;
@@ -160,6 +198,7 @@ ShortenStats ShortenPlan(const Scenario& s, const std::vector<ModelParams>& beli
     if (stats.checks >= max_checks) return false;
     ++stats.checks;
     const Shortener::Run run = sh.Execute(candidate, first, belief_failures, check_failures);
+    stats.particle_executions += run.executed;
     const bool kept = run.complete && run.belief_failures <= belief_failures && run.check_failures <= check_failures;
     if (kept) {
       sh.Accept(run, first);
@@ -167,6 +206,8 @@ ShortenStats ShortenPlan(const Scenario& s, const std::vector<ModelParams>& beli
       belief_failures = run.belief_failures;
       check_failures = run.check_failures;
       ++stats.accepted;
+    } else {
+      sh.Rejected(run);
     }
     if (progress) progress(stats, max_checks);
     return kept;

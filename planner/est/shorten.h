@@ -3,6 +3,7 @@
 // a solved plan's segments; every change is re-checked on the belief and on a held-out check set,
 // so the plan's robustness does not fall.
 
+#include <cstdint>
 #include <functional>
 #include <vector>
 
@@ -19,6 +20,10 @@ struct ShortenStats {
   double duration_after_s = 0.0;
   int belief_successes_before = 0, belief_successes_after = 0;
   int check_successes_before = 0, check_successes_after = 0;
+  /// Particle executions the pass ran (a candidate stops at the first batch that sinks it): its
+  /// cost. The kept changes do not depend on the thread count; this count does (batches are
+  /// one particle per thread).
+  std::int64_t particle_executions = 0;
 };
 
 /// Reports the shortening pass's progress after every candidate: the stats so far and `max_checks`.
@@ -37,8 +42,16 @@ Reference ControlsReference(const Scenario& s, const std::vector<Control>& contr
 /// from the state before its first changed segment; it is kept when neither set has more failures
 /// than the current plan, and the pass stops after `max_checks` candidates. Deterministic for any
 /// thread count. `progress`, if set, is called after every candidate.
+///
+/// Particles run in batches, and a candidate stops at the batch that sinks it. With
+/// `ShortenOrder::kByLosses` they run in the order most likely to sink it soon: first the particles
+/// the current plan fails, then those that lost the most earlier candidates (succeeded under the
+/// plan, failed under the candidate). `kByIndex` (belief, then check set, as given) keeps the same
+/// changes at a higher cost (ShortenStats::particle_executions).
+enum class ShortenOrder { kByLosses, kByIndex };
 ShortenStats ShortenPlan(const Scenario& s, const std::vector<ModelParams>& belief,
                          const std::vector<ModelParams>& check_set, int max_checks, int threads,
-                         std::vector<Control>* controls, const ShortenProgress& progress = {});
+                         std::vector<Control>* controls, const ShortenProgress& progress = {},
+                         ShortenOrder order = ShortenOrder::kByLosses);
 
 }  // namespace rcap

@@ -38,6 +38,30 @@ class RobustnessTest : public testing::MujocoTest {
         sim.Simulate(Particle{InitialState(scenario_), p}, WithHold(plan, scenario_.config().goal.settle_time_s));
     return Assess(r, scenario_.config().validity, scenario_.config().goal);
   }
+
+  // A solved EST plan (seed 11) behind a 6 s detour (up, sideways, back over the start), its belief,
+  // and `n` check particles (grasp offsets).
+  void DetourPlan(int n, std::vector<Control>* controls, std::vector<ModelParams>* belief,
+                  std::vector<ModelParams>* checks) {
+    const PlannedTrajectory t = PlanTrajectory(scenario_, Request(Method::kEst, 1, 11, 3000), 0);
+    ASSERT_EQ(t.result.status, PlannerStatus::kExactSolution);
+    IkSolver ik(scenario_.model(), scenario_.tip_site());
+    Pose start = ik.Forward(scenario_.config().initial_q_rad);
+    for (const Eigen::Vector3d& d : {Eigen::Vector3d(0, 0, 0.01), Eigen::Vector3d(0.015, 0.01, 0.01), Eigen::Vector3d(0, 0, 0)}) {
+      Pose p = start;
+      p.position_m += d;
+      Control u;
+      const IkResult r = ik.Solve(p, controls->empty() ? scenario_.config().initial_q_rad : controls->back().q_target_rad);
+      ASSERT_TRUE(r.converged);
+      u.q_target_rad = r.q;
+      u.duration_s = 2.0;
+      controls->push_back(u);
+    }
+    controls->insert(controls->end(), t.result.controls.begin(), t.result.controls.end());
+    *belief = t.particles;
+    const CounterRng rng(5, 9);
+    for (int i = 0; i < n; ++i) checks->push_back(PlanningParams(scenario_, Uncertainty::kGraspOffset, DrawScale::kUniform, rng, i));
+  }
 };
 
 // An unset N is the scenario's belief.particles; a given one stays; EST's is always 1.
@@ -118,27 +142,9 @@ TEST_F(RobustnessTest, EstimateAndValidationCountTheExecutionsThatFail) {
 // Shortening a plan with a detour removes it; the belief still reaches the goal and the check set
 // fails no more often; the result is the same for 1 and 2 threads.
 TEST_F(RobustnessTest, ShorteningDropsADetourWithoutLosingSuccesses) {
-  const PlannedTrajectory t = PlanTrajectory(scenario_, Request(Method::kEst, 1, 11, 3000), 0);
-  ASSERT_EQ(t.result.status, PlannerStatus::kExactSolution);
-  // A detour first: up, sideways, back over the start.
   std::vector<Control> controls;
-  IkSolver ik(scenario_.model(), scenario_.tip_site());
-  Pose start = ik.Forward(scenario_.config().initial_q_rad);
-  for (const Eigen::Vector3d& d : {Eigen::Vector3d(0, 0, 0.01), Eigen::Vector3d(0.015, 0.01, 0.01), Eigen::Vector3d(0, 0, 0)}) {
-    Pose p = start;
-    p.position_m += d;
-    Control u;
-    const IkResult r = ik.Solve(p, controls.empty() ? scenario_.config().initial_q_rad : controls.back().q_target_rad);
-    ASSERT_TRUE(r.converged);
-    u.q_target_rad = r.q;
-    u.duration_s = 2.0;
-    controls.push_back(u);
-  }
-  controls.insert(controls.end(), t.result.controls.begin(), t.result.controls.end());
-  const std::vector<ModelParams> belief = t.particles;
-  std::vector<ModelParams> checks;
-  const CounterRng rng(5, 9);
-  for (int i = 0; i < 6; ++i) checks.push_back(PlanningParams(scenario_, Uncertainty::kGraspOffset, DrawScale::kUniform, rng, i));
+  std::vector<ModelParams> belief, checks;
+  ASSERT_NO_FATAL_FAILURE(DetourPlan(6, &controls, &belief, &checks));
 
   std::vector<Control> one = controls, two = controls;
   std::vector<ShortenStats> reported;
@@ -176,6 +182,38 @@ TEST_F(RobustnessTest, ShorteningDropsADetourWithoutLosingSuccesses) {
   int successes = 0;
   for (const ModelParams& p : checks) successes += Execute(ref, p) == Failure::kNone;
   EXPECT_EQ(successes, a.check_successes_after);
+}
+
+// The pass runs first the particles that sank earlier candidates: it keeps exactly the changes the
+// index order keeps, for any thread count, and runs fewer particle executions to find them.
+TEST_F(RobustnessTest, ShorteningTriesTheParticlesThatSankEarlierCandidatesFirst) {
+  std::vector<Control> controls;
+  std::vector<ModelParams> belief, checks;
+  ASSERT_NO_FATAL_FAILURE(DetourPlan(40, &controls, &belief, &checks));
+  std::vector<Control> by_index = controls, by_losses = controls, by_losses_two = controls;
+  // The offsets as the belief and the plan's own nominal particle as the check set, last in the index
+  // order: the candidates that only it fails are found out at the end of every index-order run.
+  const ShortenStats a = ShortenPlan(scenario_, checks, belief, 25, 1, &by_index, {}, ShortenOrder::kByIndex);
+  const ShortenStats b = ShortenPlan(scenario_, checks, belief, 25, 1, &by_losses, {}, ShortenOrder::kByLosses);
+  const ShortenStats c = ShortenPlan(scenario_, checks, belief, 25, 2, &by_losses_two);
+  ASSERT_GT(a.checks - a.accepted, 2) << "candidates are turned down, or there is nothing to order";
+  for (const ShortenStats* st : {&b, &c}) {
+    EXPECT_EQ(st->checks, a.checks);
+    EXPECT_EQ(st->accepted, a.accepted);
+    EXPECT_EQ(st->check_successes_after, a.check_successes_after);
+    EXPECT_EQ(st->belief_successes_after, a.belief_successes_after);
+    EXPECT_EQ(st->duration_after_s, a.duration_after_s);
+  }
+  for (const std::vector<Control>* kept : {&by_losses, &by_losses_two}) {
+    ASSERT_EQ(kept->size(), by_index.size());
+    for (std::size_t i = 0; i < kept->size(); ++i) {
+      EXPECT_EQ((*kept)[i].q_target_rad, by_index[i].q_target_rad);
+      EXPECT_EQ((*kept)[i].duration_s, by_index[i].duration_s);
+    }
+  }
+  const std::int64_t all = static_cast<std::int64_t>(a.checks + 1) * (belief.size() + checks.size());
+  EXPECT_LT(a.particle_executions, all) << "a failing candidate stops at the batch that sinks it";
+  EXPECT_LT(b.particle_executions, a.particle_executions) << "the particles that sank candidates go first";
 }
 
 // The shortening guard replays the searched and the shortened plan on the same held-out draws: a
