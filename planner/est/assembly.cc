@@ -139,7 +139,7 @@ PlanValidator::Result HeldOutValidator::Validate(const Reference& plan, int roun
 
 ShortenGuard GuardShortening(const Scenario& s, const std::vector<Control>& searched_controls, const Reference& searched,
                              std::vector<Control>* controls, Reference* reference, const std::vector<ModelParams>& set,
-                             int threads) {
+                             int threads, ShortenRecord* record) {
   ShortenGuard g;
   g.trials = static_cast<int>(set.size());
   if (set.empty()) return g;
@@ -150,7 +150,9 @@ ShortenGuard GuardShortening(const Scenario& s, const std::vector<Control>& sear
     g.reverted = true;
     *controls = searched_controls;
     *reference = searched;
+    record->check_successes_after = record->check_successes_before;
   }
+  record->guard = g;
   return g;
 }
 
@@ -524,9 +526,8 @@ PlannedTrajectory PlanTrajectory(const Scenario& s, const PlanRequest& request, 
         sp.guard_trials = static_cast<int>(guard_set.size());
         progress(sp);
       }
-      rec.guard = GuardShortening(s, searched_controls, searched_reference, &t.result.controls, &t.result.reference,
-                                  guard_set, req.threads);
-      if (rec.guard.reverted) rec.check_successes_after = rec.check_successes_before;
+      GuardShortening(s, searched_controls, searched_reference, &t.result.controls, &t.result.reference, guard_set,
+                      req.threads, &rec);
     }
     // The belief at the plan's end (the plan's record of each particle).
     ParticlePropagator propagator(s, req.threads);

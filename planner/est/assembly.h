@@ -81,10 +81,12 @@ class PlanReplayer {
 /// change that costs robustness can pass it by luck; so the searched and the shortened plan are
 /// replayed on the same fresh held-out draws (`set`), and the shortened plan stands only if it
 /// succeeds for at least as many of them. Otherwise the searched plan (`searched_controls`,
-/// `searched`) is put back into `controls` and `reference`. An empty set changes nothing.
+/// `searched`) is put back into `controls` and `reference`, and the pass's record says so: its
+/// `guard` is the verdict, and its `check_successes_after` becomes the restored plan's
+/// (`check_successes_before`). An empty set changes nothing. Returns the verdict.
 ShortenGuard GuardShortening(const Scenario& s, const std::vector<Control>& searched_controls, const Reference& searched,
                              std::vector<Control>* controls, Reference* reference, const std::vector<ModelParams>& set,
-                             int threads);
+                             int threads, ShortenRecord* record);
 
 /// Held-out draws 0..n-1 of the method's belief distribution (its uncertainty, the validation scale,
 /// the planning intervals) keyed (resolved.seed, stream): the one source of the validation sets, the

@@ -232,7 +232,16 @@ TEST_F(RobustnessTest, TheShorteningGuardUndoesAShortenedPlanThatFailsMore) {
   // Only the first move of the plan: it never reaches the hole.
   std::vector<Control> controls(t.result.controls.begin(), t.result.controls.begin() + 1);
   Reference reference = ControlsReference(scenario_, controls);
-  const ShortenGuard undone = GuardShortening(scenario_, t.result.controls, t.result.reference, &controls, &reference, set, 2);
+  // The pass's record: its last candidate held 5 of 7 check particles, the searched plan 3.
+  ShortenRecord record;
+  record.check_trials = 7;
+  record.check_successes_before = 3;
+  record.check_successes_after = 5;
+  const ShortenGuard undone =
+      GuardShortening(scenario_, t.result.controls, t.result.reference, &controls, &reference, set, 2, &record);
+  EXPECT_EQ(record.guard.reverted, undone.reverted);
+  EXPECT_EQ(record.guard.shortened_successes, undone.shortened_successes);
+  EXPECT_EQ(record.check_successes_after, 3) << "an undone pass records the restored plan's check successes";
   EXPECT_EQ(undone.trials, 10);
   EXPECT_EQ(undone.searched_successes, searched);
   EXPECT_EQ(undone.shortened_successes, 0);
@@ -242,10 +251,14 @@ TEST_F(RobustnessTest, TheShorteningGuardUndoesAShortenedPlanThatFailsMore) {
   EXPECT_EQ(reference.points.size(), t.result.reference.points.size());
 
   // The searched plan against itself: a tie, which keeps the "shortened" plan.
-  const ShortenGuard tie = GuardShortening(scenario_, t.result.controls, t.result.reference, &controls, &reference, set, 1);
+  record.check_successes_after = 5;
+  const ShortenGuard tie =
+      GuardShortening(scenario_, t.result.controls, t.result.reference, &controls, &reference, set, 1, &record);
   EXPECT_EQ(tie.searched_successes, searched);
   EXPECT_EQ(tie.shortened_successes, searched);
   EXPECT_FALSE(tie.reverted);
+  EXPECT_FALSE(record.guard.reverted);
+  EXPECT_EQ(record.check_successes_after, 5) << "a pass that stands keeps its own count";
 
   // The set: draws of the method's belief distribution on a stream of its own, the same every
   // time; EST's is empty (its one nominal particle is the belief the pass keeps in the goal).
