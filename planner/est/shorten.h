@@ -29,6 +29,13 @@ struct ShortenStats {
 /// Reports the shortening pass's progress after every candidate: the stats so far and `max_checks`.
 using ShortenProgress = std::function<void(const ShortenStats& so_far, int max_checks)>;
 
+/// The order in which the shortening pass runs its particles. `kByLosses`: the order most likely to
+/// sink a candidate soon, first the particles the current plan fails, then those that lost the most
+/// earlier candidates (succeeded under the plan, failed under the candidate), then by index.
+/// `kByIndex` (belief, then check set, as given) keeps the same changes at a higher cost
+/// (ShortenStats::particle_executions).
+enum class ShortenOrder { kByLosses, kByIndex };
+
 /// The reference of a control sequence: rest-to-rest segments from the scenario's initial
 /// configuration through each control's joint target with its duration (the search's segments).
 Reference ControlsReference(const Scenario& s, const std::vector<Control>& controls);
@@ -43,12 +50,8 @@ Reference ControlsReference(const Scenario& s, const std::vector<Control>& contr
 /// than the current plan, and the pass stops after `max_checks` candidates. Deterministic for any
 /// thread count. `progress`, if set, is called after every candidate.
 ///
-/// Particles run in batches, and a candidate stops at the batch that sinks it. With
-/// `ShortenOrder::kByLosses` they run in the order most likely to sink it soon: first the particles
-/// the current plan fails, then those that lost the most earlier candidates (succeeded under the
-/// plan, failed under the candidate). `kByIndex` (belief, then check set, as given) keeps the same
-/// changes at a higher cost (ShortenStats::particle_executions).
-enum class ShortenOrder { kByLosses, kByIndex };
+/// Particles run in batches, and a candidate stops at the batch that sinks it; `order` says in
+/// which order (ShortenOrder).
 ShortenStats ShortenPlan(const Scenario& s, const std::vector<ModelParams>& belief,
                          const std::vector<ModelParams>& check_set, int max_checks, int threads,
                          std::vector<Control>* controls, const ShortenProgress& progress = {},
