@@ -44,7 +44,9 @@ enum Slot : std::size_t {
   kTime,
   kHolding,  // goal-held execution: the controller's hold flag and position (ImpedanceState)
   kHoldQ,    // 7
-  kSlots = kHoldQ + 7
+  kHeldSteps = kHoldQ + 7,
+  kEnded,
+  kSlots
 };
 
 double* Values(ob::State* s) { return s->as<ob::RealVectorStateSpace::StateType>()->values; }
@@ -208,6 +210,8 @@ BeliefNode Codec::Node(const ob::State* state) const {
   p.state.controller.steps_until_design = static_cast<int>(x[kRedesign]);
   p.state.controller.holding = x[kHolding] != 0.0;
   for (int i = 0; i < 7; ++i) p.state.controller.hold_q_rad[i] = x[kHoldQ + i];
+  p.state.controller.held_steps = static_cast<int>(x[kHeldSteps]);
+  p.state.controller.ended = x[kEnded] != 0.0;
   p.params = nominal_;
   node.particles.push_back(std::move(p));
   for (int i = 0; i < 7; ++i) node.q_reference_rad[i] = x[kReference + i];
@@ -230,6 +234,8 @@ void Codec::Encode(const SimState& end, const Vector7& q_reference_rad, const Pr
   x[kRedesign] = end.controller.steps_until_design;
   x[kHolding] = end.controller.holding ? 1.0 : 0.0;
   for (int i = 0; i < 7; ++i) x[kHoldQ + i] = end.controller.hold_q_rad[i];
+  x[kHeldSteps] = end.controller.held_steps;
+  x[kEnded] = end.controller.ended ? 1.0 : 0.0;
   for (int i = 0; i < 7; ++i) x[kReference + i] = q_reference_rad[i];
   const PropagationResult none;
   const PropagationResult& p = r ? *r : none;
@@ -253,6 +259,8 @@ PropagationResult Codec::Result(const ob::State* state) const {
   r.end_state.controller.steps_until_design = static_cast<int>(x[kRedesign]);
   r.end_state.controller.holding = x[kHolding] != 0.0;
   for (int i = 0; i < 7; ++i) r.end_state.controller.hold_q_rad[i] = x[kHoldQ + i];
+  r.end_state.controller.held_steps = static_cast<int>(x[kHeldSteps]);
+  r.end_state.controller.ended = x[kEnded] != 0.0;
   for (int i = 0; i < 3; ++i) r.tip_position_m[i] = x[kTip + i];
   r.goal_distance_m = x[kGoalDistance];
   r.peak_torque_ratio = x[kTorque];

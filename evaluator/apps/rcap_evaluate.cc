@@ -1,7 +1,9 @@
 // rcap-evaluate: replay stored plans open loop under drawn model parameters, into HDF5.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <vector>
 
 #include "evaluator/model_check.h"
 #include "evaluator/replay.h"
@@ -161,6 +163,8 @@ int main(int argc, char** argv) {
     const std::int64_t start = writer.completed();
     const std::int64_t mine = h.total;
     std::int64_t successes = 0, steps = 0;
+    std::vector<double> cycle_s;  // per successful execution of this run: its simulated time
+    const double dt = s.model().opt.timestep;
     while (writer.completed() < mine) {
       const std::int64_t begin = writer.completed();
       std::int64_t end = std::min(mine, begin + block);
@@ -176,6 +180,7 @@ int main(int argc, char** argv) {
         for (const rcap::ExecutionOutcome& o : part) {
           successes += o.success;
           steps += o.steps;
+          if (o.success) cycle_s.push_back(static_cast<double>(o.steps) * dt);
         }
         rows.insert(rows.end(), part.begin(), part.end());
         const std::int64_t done = begin + static_cast<std::int64_t>(rows.size());
@@ -211,6 +216,22 @@ int main(int argc, char** argv) {
                    static_cast<long long>(writer.completed() - start), static_cast<long long>(steps), seconds,
                    (writer.completed() - start) / std::max(seconds, 1e-9), steps / std::max(seconds, 1e-9),
                    evaluator.threads());
+    }
+    if (!cycle_s.empty()) {
+      // What a cell spends per successful execution: a goal-held one ends at its confirmed insertion
+      // (goal.end_when_held), an open-loop one runs the whole plan and its settle hold.
+      auto quantile = [&](double q) {
+        const std::size_t k = std::min(cycle_s.size() - 1, static_cast<std::size_t>(q * (cycle_s.size() - 1) + 0.5));
+        std::nth_element(cycle_s.begin(), cycle_s.begin() + static_cast<std::ptrdiff_t>(k), cycle_s.end());
+        return cycle_s[k];
+      };
+      const double median = quantile(0.5), p90 = quantile(0.9);
+      std::printf("cycle time of the %zu successful executions (until each ended: %s): median %.1f s, 90th percentile "
+                  "%.1f s\n",
+                  cycle_s.size(),
+                  s.config().goal.hold && s.config().goal.end_when_held ? "at the confirmed insertion"
+                                                                         : "the whole plan and its settle hold",
+                  median, p90);
     }
     return rcap::cli::kExitOk;
   }, mj_versionString());

@@ -29,6 +29,10 @@ struct ImpedanceState {
   /// controller holds `hold_q_rad`, the reference position commanded at that step, at rest.
   bool holding = false;
   Vector7 hold_q_rad = Vector7::Zero();
+  /// Steps held so far; with goal.end_when_held the execution ends (`ended`) at the first step at
+  /// which they span goal.settle_time_s and the part is in the goal (rcap::ParticleSimulator).
+  int held_steps = 0;
+  bool ended = false;
 };
 
 /// Immutable controller description; per-particle state lives in ImpedanceState.

@@ -71,7 +71,8 @@ bool BitwiseEqual(const SimState& a, const SimState& b) {
          std::memcmp(a.controller.damping_Nms_per_rad.data(), b.controller.damping_Nms_per_rad.data(),
                      sizeof(double) * kArmDof * kArmDof) == 0 &&
          a.controller.steps_until_design == b.controller.steps_until_design &&
-         a.controller.holding == b.controller.holding &&
+         a.controller.holding == b.controller.holding && a.controller.held_steps == b.controller.held_steps &&
+         a.controller.ended == b.controller.ended &&
          std::memcmp(a.controller.hold_q_rad.data(), b.controller.hold_q_rad.data(), sizeof(double) * kArmDof) == 0;
 }
 
@@ -110,9 +111,24 @@ PropagationResult ParticleSimulator::Simulate(const Particle& particle, const Re
   const bool hold = scenario_.config().goal.hold;
   ReferencePoint held;  // the setpoint of a holding particle: hold_q_rad at rest
   held.q = ctrl.hold_q_rad;
+  // Held this many steps and in the goal, a particle's execution ends (goal.end_when_held).
+  const GoalConfig& goal = scenario_.config().goal;
+  const int end_steps =
+      hold && goal.end_when_held ? std::max(1, static_cast<int>(std::ceil(goal.settle_time_s / m.opt.timestep - 1e-9))) : 0;
   PropagationResult r;
+  const int total = static_cast<int>(ref.points.size());
+  const double start_s = d->time;
+  // The execution is over (goal.end_when_held): the remaining steps only advance the clock.
+  auto end_execution = [&] {
+    for (int k = r.steps; k < total; ++k) d->time += m.opt.timestep;
+    r.ended_steps = total - r.steps;
+  };
+  const bool ended_before = end_steps > 0 && ctrl.ended;
+  if (ended_before) end_execution();
   for (const ReferencePoint& point : ref.points) {
+    if (ended_before) break;
     const double t = d->time;
+    const bool was_holding = ctrl.holding;
     mj_step1(&m, d);
     const double ratio = controller.Apply(m, d, ctrl.holding ? held : point, &ctrl);
     if (!(ratio <= r.peak_torque_ratio)) r.peak_torque_ratio = std::isnan(ratio) ? INFINITY : ratio;
@@ -142,12 +158,20 @@ PropagationResult ParticleSimulator::Simulate(const Particle& particle, const Re
     r.instability = CheckWarnings(*d);
     if (!std::isfinite(r.peak_torque_ratio)) r.instability |= kNonFinite;
     if (r.instability != kStable) break;
+    // Ended: held for the settle time and in the goal (a part still settling back into it is held on).
+    if (was_holding && end_steps > 0 && ++ctrl.held_steps >= end_steps && scenario_.GoalDistance(*d) < threshold) {
+      ctrl.ended = true;
+      end_execution();
+      break;
+    }
   }
   if (r.instability == kStable) {
     mj_kinematics(&m, d);
     r.goal_distance_m = scenario_.GoalDistance(*d);
     r.tip_position_m = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * scenario_.tip_site());
-    if (std::isnan(r.first_goal_time_s) && r.goal_distance_m < threshold) r.first_goal_time_s = d->time;
+    if (std::isnan(r.first_goal_time_s) && r.goal_distance_m < threshold) {
+      r.first_goal_time_s = ended_before ? start_s : d->time;
+    }
   }
   r.end_state.Capture(m, *d, ctrl);
   return r;

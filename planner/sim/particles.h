@@ -58,6 +58,7 @@ struct PropagationResult {
   Eigen::Vector3d tip_position_m = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   double first_goal_time_s = std::numeric_limits<double>::quiet_NaN();  ///< first dist < d*, or NaN
   int steps = 0;                       ///< steps simulated
+  int ended_steps = 0;                 ///< steps not simulated after the execution ended (goal.end_when_held)
   bool stable() const { return instability == kStable; }
 };
 

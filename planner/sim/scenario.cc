@@ -78,6 +78,7 @@ void VisitFields(Config& c, Visitor& v) {
            Bound{0.0, 1.0, false, true, " (more than gamma of the particles must reach the goal)"});
   v.Number("goal.settle_time_s", c.goal.settle_time_s, Bound::In(0.0, 60.0));
   v.Flag("goal.hold", c.goal.hold);
+  v.Flag("goal.end_when_held", c.goal.end_when_held);
   v.Number("validity.torque_ratio_max", c.validity.torque_ratio_max, Bound::In(1e-3, 1.0));
   v.Number("validity.penetration_max_m", c.validity.penetration_max_m, Bound::Positive());
   v.Number("validity.contact_force_max_N", c.validity.contact_force_max_N, Bound::Positive());

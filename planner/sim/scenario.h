@@ -48,6 +48,12 @@ struct GoalConfig {
   /// the reference position of that step at rest for the rest of the plan, in planning, validation,
   /// shortening and replays alike (a cell that senses the insertion and stops). Off: open loop.
   bool hold = false;
+  /// Goal-held executions end at the insertion: once a particle has been held for settle_time_s
+  /// and its part is in the goal, its execution is over (a cell that senses the insertion, confirms
+  /// it for the settle time and stops; a part still settling back into the goal is held on), and
+  /// its remaining steps are not simulated; its clock still advances to the reference's end. The
+  /// verdict is the one at that step. False: held to the plan's end (rcap before 2026-12-21).
+  bool end_when_held = true;
 };
 
 struct ValidityConfig {

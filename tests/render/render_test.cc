@@ -150,8 +150,12 @@ TEST_F(RenderTest, RenderedReplayIsTheEvaluatorsSimulation) {
   EXPECT_EQ(r.result.max_penetration_m, direct.max_penetration_m);
   EXPECT_EQ(r.result.goal_distance_m, direct.goal_distance_m);
   EXPECT_EQ(r.outcome.success, Classify(scenario_, direct).success);
-  const int expected_frames = 2 + static_cast<int>(std::floor(ref.points.size() * 0.005 * 5 + 1e-9)) -
-                              (static_cast<int>(ref.points.size()) % 40 == 0 ? 1 : 0);
+  // peg.ini's goal-held execution ends once the part has been held in the goal for the settle
+  // time (goal.end_when_held): the video ends with it, one frame per 40 simulated steps.
+  EXPECT_GT(direct.ended_steps, 0);
+  EXPECT_EQ(r.result.ended_steps, direct.ended_steps);
+  const int expected_frames = 2 + static_cast<int>(std::floor(direct.steps * 0.005 * 5 + 1e-9)) -
+                              (direct.steps % 40 == 0 ? 1 : 0);
   EXPECT_EQ(r.frames, expected_frames);
   EXPECT_EQ(testing::DirEntries(dir).size(), static_cast<std::size_t>(r.frames));
   EXPECT_TRUE(testing::DirEntries(dir).count("frame_00000.png"));

@@ -1,4 +1,5 @@
 // rcap-evaluate: resume equals a clean run, pandas reads its output, named conditions, bad inputs.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -331,6 +332,47 @@ TEST_F(EvaluateCliTest, NamedConditionsGiveATableOneI) {
   r = Shell(Evaluate("--plans " + plans + " --conditions " + materials + " --vary friction --out " + Temp("x.h5")));
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("--conditions fixes the friction"), std::string::npos) << r.output;
+}
+
+// The cycle-time line: open loop, every successful execution runs the whole plan and its settle
+// hold; goal-held (goal.end_when_held), executions end at their confirmed insertion, sooner.
+double CycleMedian(const std::string& output) {
+  const std::size_t at = output.find("successful executions (until each ended: ");
+  EXPECT_NE(at, std::string::npos) << output;
+  if (at == std::string::npos) return NAN;
+  const std::size_t m = output.find("median ", at);
+  return std::stod(output.substr(m + 7));
+}
+
+TEST_F(EvaluateCliTest, CycleTimeIsTheWholePlanOpenLoopAndEndsAtTheInsertionGoalHeld) {
+  const std::string plans = Plans("cycle");
+  const PlanFile file = ReadPlanFile(plans);
+  ASSERT_EQ(file.plans.size(), 1u);
+  ASSERT_TRUE(file.plans[0].solved());
+  const double settle = LoadScenario("peg").config().goal.settle_time_s;
+  const double whole = file.plans[0].reference.duration_s() + settle;
+  const std::string open = Temp("cycle_open.h5"), held = Temp("cycle_held.h5");
+  fs::remove(open);
+  fs::remove(held);
+  const std::string common = "--plans " + plans + " --vary friction --executions 16 --seed 5 ";
+  ShellResult r = Shell(Evaluate(common + "--out " + open));  // as planned: open loop
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("(until each ended: the whole plan and its settle hold)"), std::string::npos) << r.output;
+  EXPECT_NEAR(CycleMedian(r.output), whole, 0.051) << r.output;
+  r = Shell(Evaluate(common + "--execution goal-held --out " + held));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("(until each ended: at the confirmed insertion)"), std::string::npos) << r.output;
+  const double median = CycleMedian(r.output);
+  // At least the insertion plus the settle hold of the median success, and less than the whole plan.
+  const OutcomeTable t = ReadOutcomeFile(held);
+  std::vector<double> inserted;
+  for (const ExecutionOutcome& o : t.rows) {
+    if (o.success) inserted.push_back(o.first_goal_time_s + settle);
+  }
+  ASSERT_GE(inserted.size(), 4u) << "the check needs successful executions";
+  std::sort(inserted.begin(), inserted.end());
+  EXPECT_GE(median + 0.051, inserted[(inserted.size() - 1) / 2]) << r.output;
+  EXPECT_LT(median, whole - 1.0) << r.output;
 }
 
 // Replaying plans on geometry they were not made for is refused, naming both fingerprints and the

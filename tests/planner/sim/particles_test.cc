@@ -118,6 +118,72 @@ TEST_F(ParticlesTest, AHeldParticleStaysInTheGoalWhenThePlanMovesOn) {
   EXPECT_FALSE(BitwiseEqual(changed, in.end_state));
 }
 
+// goal.end_when_held (peg.ini's default): a held execution is over once it has been held for the
+// settle time. Until then it is the full simulation bit for bit; afterwards no step is simulated,
+// the clock still runs to the reference's end, and a later reference leaves the state as it was.
+TEST_F(ParticlesTest, AGoalHeldExecutionEndsOnceHeldForTheSettleTime) {
+  ScenarioConfig c = scenario_.config();
+  ASSERT_TRUE(c.goal.hold && c.goal.end_when_held) << "peg.ini's default";
+  const Scenario ending(c);
+  c.goal.end_when_held = false;
+  const Scenario to_the_end(c);
+  const double dt = scenario_.config().timestep_s;
+  const int settle_steps = static_cast<int>(std::llround(scenario_.config().goal.settle_time_s / dt));
+  const Reference plan = WithHold(insertion_, 5.0);
+  const int n = static_cast<int>(plan.points.size());
+  const Particle start{InitialState(scenario_), scenario_.NominalParams()};
+  ParticleSimulator a(ending), b(to_the_end);
+  const PropagationResult ended = a.Simulate(start, plan);
+  const PropagationResult full = b.Simulate(start, plan);
+  ASSERT_TRUE(full.end_state.controller.holding) << "the insertion must insert";
+  EXPECT_EQ(full.steps, n);
+  EXPECT_EQ(full.ended_steps, 0);
+  EXPECT_EQ(ended.first_goal_time_s, full.first_goal_time_s);
+  // Sensed at step k (held from k + 1), held for at least the settle time, and ended at the first
+  // step after it at which the part is in the goal.
+  const int k = static_cast<int>(std::llround(full.first_goal_time_s / dt));
+  EXPECT_GE(ended.steps, k + 1 + settle_steps);
+  EXPECT_TRUE(ended.end_state.controller.ended);
+  EXPECT_EQ(ended.end_state.controller.held_steps, ended.steps - k - 1);
+  EXPECT_EQ(ended.steps + ended.ended_steps, n);
+  EXPECT_GT(ended.ended_steps, static_cast<int>(4.0 / dt)) << "most of the 5 s hold is not simulated";
+  EXPECT_EQ(ended.end_state.time_s(), full.end_state.time_s()) << "the clock runs to the reference's end";
+  EXPECT_FALSE(full.end_state.controller.ended);
+  // Up to its end, the ended execution is the full one: the same state as the full simulation
+  // stopped after the same number of steps (but for the clock).
+  Reference head = plan;
+  head.points.resize(static_cast<std::size_t>(ended.steps));
+  const PropagationResult cut = b.Simulate(start, head);
+  const mjModel& m = scenario_.model();
+  EXPECT_EQ(std::memcmp(cut.end_state.mj.data() + 1, ended.end_state.mj.data() + 1, sizeof(double) * (m.nq + m.nv)), 0);
+  EXPECT_EQ(ended.goal_distance_m, cut.goal_distance_m);
+  EXPECT_EQ(ended.peak_contact_force_N, cut.peak_contact_force_N);
+  EXPECT_LT(ended.goal_distance_m, scenario_.config().goal.threshold_m);
+
+  // A later reference (the search's next segment) does not move an ended particle.
+  Reference later = MakeSegment(insertion_.points.back().q, scenario_.config().initial_q_rad, 1.0,
+                                scenario_.config().joint_limits, dt);
+  const PropagationResult next = a.Simulate(Particle{ended.end_state, start.params}, later);
+  EXPECT_EQ(next.steps, 0);
+  EXPECT_EQ(next.ended_steps, static_cast<int>(later.points.size()));
+  EXPECT_EQ(std::memcmp(next.end_state.mj.data() + 1, ended.end_state.mj.data() + 1,
+                        sizeof(double) * (next.end_state.mj.size() - 1)), 0);
+  EXPECT_NEAR(next.end_state.time_s(), ended.end_state.time_s() + later.duration_s(), 1e-9);
+  EXPECT_EQ(next.first_goal_time_s, ended.end_state.time_s()) << "in the goal since the reference's start";
+  EXPECT_EQ(next.goal_distance_m, ended.goal_distance_m);
+  // Without end_when_held the same retreat is simulated (the hold keeps the part in).
+  const PropagationResult moved = b.Simulate(Particle{full.end_state, start.params}, later);
+  EXPECT_EQ(moved.steps, static_cast<int>(later.points.size()));
+
+  // BitwiseEqual sees the held-step count and the end.
+  SimState changed = ended.end_state;
+  changed.controller.held_steps -= 1;
+  EXPECT_FALSE(BitwiseEqual(changed, ended.end_state));
+  changed = ended.end_state;
+  changed.controller.ended = false;
+  EXPECT_FALSE(BitwiseEqual(changed, ended.end_state));
+}
+
 TEST_F(ParticlesTest, OneAndTwoThreadsGiveBitwiseIdenticalResults) {
   const std::vector<Particle> set =
       MakeParticles(scenario_, DrawPlanningParams(scenario_, 7, 3, Uncertainty::kOffsetAndModel));
