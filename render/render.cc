@@ -237,9 +237,11 @@ ReplayRender RenderReplay(const Scenario& s, const ModelParams& params, const Re
   ReplayRender out;
   out.frames_csv = "frame,time_s,step,tip_x_mm,tip_y_mm,tip_z_mm,goal_distance_mm\n";
   int last_rendered_step = -1;
-  const auto frame = [&](const mjData& d, int step) {
+  // `time_s`: the frame's time (an execution that ended at its insertion has its clock run on to the
+  // reference's end; its last frame shows the time at which it ended).
+  const auto frame = [&](const mjData& d, int step, double time_s) {
     char label[160];
-    std::snprintf(label, sizeof(label), "t = %.2f s\nfriction %.3g\noffset %.2f, %.2f mm", d.time, params.friction,
+    std::snprintf(label, sizeof(label), "t = %.2f s\nfriction %.3g\noffset %.2f, %.2f mm", time_s, params.friction,
                   1e3 * params.offset_x_m, 1e3 * params.offset_y_m);
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<unsigned char>& rgb = renderer.Render(d, label);
@@ -252,7 +254,7 @@ ReplayRender RenderReplay(const Scenario& s, const ModelParams& params, const Re
     out.png_ms += Ms(t1);
     const Eigen::Vector3d tip = 1e3 * TipInGoalFrame(s, renderer.data());
     char line[200];
-    std::snprintf(line, sizeof(line), "%d,%.6f,%d,%.6f,%.6f,%.6f,%.6f\n", out.frames, d.time, step, tip.x(), tip.y(),
+    std::snprintf(line, sizeof(line), "%d,%.6f,%d,%.6f,%.6f,%.6f,%.6f\n", out.frames, time_s, step, tip.x(), tip.y(),
                   tip.z(), 1e3 * s.GoalDistance(renderer.data()));
     out.frames_csv += line;
     last_rendered_step = step;
@@ -265,17 +267,19 @@ ReplayRender RenderReplay(const Scenario& s, const ModelParams& params, const Re
     UniqueMjData d0 = MakeData(s.model());
     ImpedanceState unused;
     b0.Restore(s.model(), d0.get(), &unused);
-    frame(*d0, 0);
+    frame(*d0, 0, d0->time);
   }
   int next = 1;
   ParticleSimulator sim(s);
+  double last_time_s = b0.time_s();
   out.result = sim.Simulate(Particle{b0, params}, ref, [&](const mjModel&, const mjData& d, int steps) {
+    last_time_s = d.time;
     if (steps * dt * fps + 1e-9 >= next) {
-      frame(d, steps);
+      frame(d, steps, d.time);
       while (steps * dt * fps + 1e-9 >= next) ++next;
     }
   });
-  if (last_rendered_step != out.result.steps) frame(sim.data(), out.result.steps);
+  if (last_rendered_step != out.result.steps) frame(sim.data(), out.result.steps, last_time_s);
   out.outcome = Classify(s, out.result);
   return out;
 }
@@ -312,10 +316,10 @@ std::vector<TraceSeries> TracePlan(const Scenario& s, const Reference& plan_ref,
   ParallelFor(0, static_cast<std::int64_t>(series.size()), n, [&](std::int64_t i, int thread) {
     TraceSeries& t = series[i];
     mjData* v = scratch[thread].get();
-    const auto sample = [&](const mjModel& m, const mjData& d) {
+    const auto sample = [&](const mjModel& m, const mjData& d, double time_s) {
       std::copy(d.qpos, d.qpos + m.nq, v->qpos);
       mj_kinematics(&m, v);
-      t.time_s.push_back(d.time);
+      t.time_s.push_back(time_s);
       t.tip_goal_m.push_back(TipInGoalFrame(s, *v));
     };
     {
@@ -324,13 +328,17 @@ std::vector<TraceSeries> TracePlan(const Scenario& s, const Reference& plan_ref,
       UniqueMjData d0 = MakeData(*m);
       ImpedanceState unused;
       b0.Restore(*m, d0.get(), &unused);
-      sample(*m, *d0);
+      sample(*m, *d0, d0->time);
     }
     const Reference& ref = t.kind == "replay" ? executed_ref : plan_ref;
+    double last_time_s = b0.time_s();
     const PropagationResult r = workers[thread]->Simulate(Particle{b0, t.params}, ref,
         [&](const mjModel& m, const mjData& d, int steps) {
-          if (steps % every == 0 || steps == static_cast<int>(ref.points.size())) sample(m, d);
+          last_time_s = d.time;
+          if (steps % every == 0 || steps == static_cast<int>(ref.points.size())) sample(m, d, d.time);
         });
+    // An execution that ended at its insertion (goal.end_when_held): its last state, at the time it ended.
+    if (r.ended_steps > 0 && r.steps % every != 0) sample(workers[thread]->model(), workers[thread]->data(), last_time_s);
     const ExecutionOutcome o = Classify(s, r);
     t.success = t.kind == "replay" ? o.success : InGoal(r, s.config().goal);
     t.failure = t.kind == "replay" ? o.failure : (t.success ? Failure::kNone : o.failure);

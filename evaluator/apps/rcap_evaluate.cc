@@ -226,7 +226,7 @@ int main(int argc, char** argv) {
         return cycle_s[k];
       };
       const double median = quantile(0.5), p90 = quantile(0.9);
-      std::printf("cycle time of the %zu successful executions (until each ended: %s): median %.1f s, 90th percentile "
+      std::printf("cycle time of this run's %zu successful executions (until each ended: %s): median %.1f s, 90th percentile "
                   "%.1f s\n",
                   cycle_s.size(),
                   s.config().goal.hold && s.config().goal.end_when_held ? "at the confirmed insertion"

@@ -158,11 +158,15 @@ PropagationResult ParticleSimulator::Simulate(const Particle& particle, const Re
     r.instability = CheckWarnings(*d);
     if (!std::isfinite(r.peak_torque_ratio)) r.instability |= kNonFinite;
     if (r.instability != kStable) break;
-    // Ended: held for the settle time and in the goal (a part still settling back into it is held on).
-    if (was_holding && end_steps > 0 && ++ctrl.held_steps >= end_steps && scenario_.GoalDistance(*d) < threshold) {
-      ctrl.ended = true;
-      end_execution();
-      break;
+    // Ended: held for the settle time and in the goal (a part still settling back into it is held on),
+    // judged on the state after this step, the one the verdict sees (the next step recomputes it).
+    if (was_holding && end_steps > 0 && ++ctrl.held_steps >= end_steps) {
+      mj_kinematics(&m, d);
+      if (scenario_.GoalDistance(*d) < threshold) {
+        ctrl.ended = true;
+        end_execution();
+        break;
+      }
     }
   }
   if (r.instability == kStable) {

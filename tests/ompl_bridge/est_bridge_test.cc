@@ -95,6 +95,8 @@ TEST(OmplBridgeTest, StatesCarryTheGoalHold) {
   SimState held = pr.root.particles[0].state;
   held.controller.holding = true;
   for (int i = 0; i < kArmDof; ++i) held.controller.hold_q_rad[i] = 0.1 * (i + 1);
+  held.controller.held_steps = 37;  // and the end of a goal-held execution (goal.end_when_held)
+  held.controller.ended = true;
   ompl::base::State* x = pr.si->allocState();
   pr.codec->Encode(held, pr.root.q_reference_rad, nullptr, false, 2, 1.5, x);
   EXPECT_TRUE(BitwiseEqual(pr.codec->Result(x).end_state, held));

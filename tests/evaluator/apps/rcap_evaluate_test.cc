@@ -337,7 +337,7 @@ TEST_F(EvaluateCliTest, NamedConditionsGiveATableOneI) {
 // The cycle-time line: open loop, every successful execution runs the whole plan and its settle
 // hold; goal-held (goal.end_when_held), executions end at their confirmed insertion, sooner.
 double CycleMedian(const std::string& output) {
-  const std::size_t at = output.find("successful executions (until each ended: ");
+  const std::size_t at = output.find("successful executions (until each ended: ");  // this run's
   EXPECT_NE(at, std::string::npos) << output;
   if (at == std::string::npos) return NAN;
   const std::size_t m = output.find("median ", at);
