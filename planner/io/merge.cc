@@ -61,6 +61,7 @@ Fields RunFields(const OutcomeFileHeader& h) {
                      {"executions_per_condition", std::to_string(h.executions_per_condition)},
                      {"settle_time_s", Exact(h.settle_time_s)},
                      {"execution", h.execution},
+                     {"execution_ends_at_insertion", std::to_string(h.ends_at_insertion)},
                      {"parameters", intervals},
                      {"executions_total", std::to_string(h.executions_total)},
                      {"shard_count", std::to_string(h.shard.count)}});

@@ -88,6 +88,7 @@ void WriteHeader(const h5::Node& f, const OutcomeFileHeader& h) {
   f.SetAttr("executions_per_condition", h.executions_per_condition);
   f.SetAttr("settle_time_s", h.settle_time_s);
   f.SetAttr("execution", h.execution);
+  f.SetAttr("execution_ends_at_insertion", h.ends_at_insertion);
   f.SetAttr("total", h.total);
   f.SetAttr("shard_index", h.shard.index);
   f.SetAttr("shard_count", h.shard.count);
@@ -134,6 +135,7 @@ OutcomeFileHeader ReadHeader(const h5::Node& f) {
   h.executions_per_condition = f.IntAttr("executions_per_condition");
   h.settle_time_s = f.DoubleAttr("settle_time_s");
   h.execution = ReadExecution(f);
+  h.ends_at_insertion = ReadEndsAtInsertion(f);
   h.total = f.IntAttr("total");
   h.executions_total = h.total;
   if (f.HasAttr("shard_count")) {  // optional: files without them are whole runs
@@ -201,6 +203,7 @@ OutcomeWriter::OutcomeWriter(const std::string& path, const OutcomeFileHeader& h
     same(old.conditions == h.conditions, "conditions");
     same(old.settle_time_s == h.settle_time_s, "settle_time_s");
     same(old.execution == h.execution, "execution");
+    same(old.ends_at_insertion == h.ends_at_insertion, "execution_ends_at_insertion");
     same(old.total == h.total, "total");
     same(old.shard == h.shard, "shard_index");
     same(old.first_execution == h.first_execution, "first_execution");

@@ -79,4 +79,16 @@ std::string ReadExecution(const h5::Node& root) {
   return e;
 }
 
+std::int64_t ReadEndsAtInsertion(const h5::Node& root) {
+  if (!root.HasAttr("execution_ends_at_insertion")) return 0;
+  const std::int64_t v = root.IntAttr("execution_ends_at_insertion");
+  if (v != 0 && v != 1) {
+    root.Fail("attribute 'execution_ends_at_insertion' must be 0 or 1, got " + std::to_string(v));
+  }
+  if (v == 1 && ReadExecution(root) != ExecutionName(Execution::kGoalHeld)) {
+    root.Fail("attribute 'execution_ends_at_insertion' is 1, but 'execution' is not goal-held");
+  }
+  return v;
+}
+
 }  // namespace rcap

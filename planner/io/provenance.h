@@ -41,4 +41,10 @@ bool IsModelFingerprint(const std::string& s);
 /// absent (files from before goal-held execution). Throws naming the file and attribute.
 std::string ReadExecution(const h5::Node& root);
 
+/// The root attribute `execution_ends_at_insertion` both files record: 1 when goal-held executions
+/// ended at the confirmed insertion (goal.end_when_held), else 0; 0 when it is absent (files from
+/// before executions could end, which held to the plan's end). Must be 0 or 1, and 0 when the
+/// file's `execution` is open-loop. Throws naming the file and attribute.
+std::int64_t ReadEndsAtInsertion(const h5::Node& root);
+
 }  // namespace rcap

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "planner/base/hash.h"
+#include "planner/io/h5.h"
 #include "planner/io/outcome_file.h"
 #include "planner/io/plan_file.h"
 #include "planner/sim/model_source.h"
@@ -373,6 +374,28 @@ TEST_F(EvaluateCliTest, CycleTimeIsTheWholePlanOpenLoopAndEndsAtTheInsertionGoal
   std::sort(inserted.begin(), inserted.end());
   EXPECT_GE(median + 0.051, inserted[(inserted.size() - 1) / 2]) << r.output;
   EXPECT_LT(median, whole - 1.0) << r.output;
+  // The outcomes say how the executions ended.
+  EXPECT_EQ(ReadOutcomeFile(open).header.ends_at_insertion, 0);
+  EXPECT_EQ(t.header.ends_at_insertion, 1);
+  EXPECT_EQ(file.header.ends_at_insertion, 0);  // planned open loop
+  EXPECT_EQ(r.output.find("warning"), std::string::npos) << r.output;
+  // Goal-held plans from before executions could end (no attribute: held to the plan's end) are
+  // replayed as the scenario says today, with a warning naming the file.
+  const std::string old_plans = Temp("cycle_old_goal_held_plans.h5"), replayed = Temp("cycle_old.h5");
+  fs::remove(replayed);
+  fs::copy_file(plans, old_plans, fs::copy_options::overwrite_existing);
+  h5::OpenFile(old_plans, /*writable=*/true).SetAttr("execution", std::string("goal-held"));
+  ASSERT_EQ(ReadPlanFile(old_plans).header.ends_at_insertion, 0);
+  r = Shell(Evaluate("--plans " + old_plans + " --vary friction --executions 16 --seed 5 --out " + replayed));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("rcap-evaluate: warning: " + old_plans + " was planned with goal-held executions held to "
+                          "the plan's end; replaying them with executions that end at the confirmed insertion "
+                          "(goal.end_when_held = true)"),
+            std::string::npos) << r.output;
+  const OutcomeTable again = ReadOutcomeFile(replayed);
+  EXPECT_EQ(again.header.ends_at_insertion, 1);
+  ASSERT_EQ(again.rows.size(), t.rows.size());
+  for (std::size_t i = 0; i < t.rows.size(); ++i) EXPECT_EQ(again.rows[i].success, t.rows[i].success) << i;
 }
 
 // Replaying plans on geometry they were not made for is refused, naming both fingerprints and the

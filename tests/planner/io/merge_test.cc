@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "planner/io/h5.h"
 #include "planner/io/outcome_file.h"
 #include "planner/io/plan_file.h"
 #include "tests/support/shell.h"
@@ -177,6 +178,23 @@ TEST_F(MergeTest, RefusesWhatIsNotOneCompleteRunNamingTheFile) {
   EXPECT_NE(r.output.find(foreign + ": not a shard of the same run: its 'plans_hash_fnv1a64' differs"),
             std::string::npos)
       << r.output;
+  // Shards whose goal-held executions ended otherwise (one ended at the insertion, one held to the
+  // plan's end) are not one run.
+  const std::string o2 = dir_ + "/o2.h5", ended = dir_ + "/ended.h5";
+  RunOk(kEvaluate + " --plans " + dir_ + "/plans.h5 --shard 2/2 --out " + o2);
+  std::filesystem::copy_file(o2, ended);
+  // peg.ini's executions end at the insertion, and both files say so.
+  EXPECT_EQ(ReadPlanFile(dir_ + "/plans.h5").header.ends_at_insertion, 1);
+  EXPECT_EQ(ReadOutcomeHeader(o1).ends_at_insertion, 1);
+  for (const std::string& path : {o1, ended}) h5::OpenFile(path, true).SetAttr("execution", std::string("goal-held"));
+  h5::OpenFile(o1, true).SetAttr("execution_ends_at_insertion", std::int64_t{1});
+  h5::OpenFile(ended, true).SetAttr("execution_ends_at_insertion", std::int64_t{0});
+  const ShellResult how = Shell(Merge(dir_ + "/merged.h5", {o1, ended}));
+  EXPECT_EQ(how.code, 1) << how.output;
+  EXPECT_NE(how.output.find(ended + ": not a shard of the same run: its 'execution_ends_at_insertion' differs"),
+            std::string::npos)
+      << how.output;
+  EXPECT_FALSE(std::filesystem::exists(dir_ + "/merged.h5"));
   // The output may not be one of the shards.
   const ShellResult self = Shell(Merge(p1, {p1, p2, p3}));
   EXPECT_EQ(self.code, 2) << self.output;

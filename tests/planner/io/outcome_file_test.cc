@@ -109,6 +109,7 @@ TEST(OutcomeFileTest, RoundTripsEveryHeaderFieldAndColumn) {
   h.executions_per_condition = 3;
   h.settle_time_s = 0.75;
   h.execution = "goal-held";
+  h.ends_at_insertion = 1;
   h.total = 7;
   h.shard = Shard{2, 3};
   h.first_execution = 7;
@@ -146,6 +147,7 @@ TEST(OutcomeFileTest, RoundTripsEveryHeaderFieldAndColumn) {
   EXPECT_EQ(g.executions_per_condition, h.executions_per_condition);
   EXPECT_EQ(g.settle_time_s, h.settle_time_s);
   EXPECT_EQ(g.execution, h.execution);
+  EXPECT_EQ(g.ends_at_insertion, 1);
   EXPECT_EQ(g.total, h.total);
   EXPECT_EQ(g.shard, h.shard);
   EXPECT_EQ(g.first_execution, h.first_execution);
@@ -325,6 +327,65 @@ TEST(OutcomeFileTest, TheExecutionModeIsReadCheckedAndDefaultsToOpenLoop) {
     ASSERT_GE(H5Adelete(f.id(), "execution"), 0);
   }
   EXPECT_EQ(ReadOutcomeFile(path).header.execution, "open-loop");
+}
+
+// Whether goal-held executions ended at the insertion: recorded, compared on resume, checked on read
+// (0 or 1, and 1 only with goal-held), and 0 when absent (files from before executions could end).
+TEST(OutcomeFileTest, WhetherExecutionsEndedAtTheInsertionIsRecordedCheckedAndComparedOnResume) {
+  OutcomeFileHeader h;
+  h.provenance = SampleProvenance();
+  h.plans_model_fingerprint = h.provenance.model.fingerprint;
+  h.total = 2;
+  h.execution = "goal-held";
+  h.ends_at_insertion = 1;
+  h.intervals = {{"friction", 0.5, 0.0625, 4.0}};
+  const std::string path = Temp("ends_at_insertion.h5");
+  fs::remove(path);
+  {
+    OutcomeWriter w(path, h, false);
+    w.Append({Row(0)});  // interrupted: OUT.tmp stays
+  }
+  OutcomeFileHeader held_to_end = h;
+  held_to_end.ends_at_insertion = 0;
+  try {
+    OutcomeWriter resumed(path, held_to_end, /*resume=*/true);
+    ADD_FAILURE() << "a resume with executions that end otherwise must be refused";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot resume: 'execution_ends_at_insertion' differs"), std::string::npos)
+        << e.what();
+  }
+  {
+    OutcomeWriter resumed(path, h, /*resume=*/true);
+    resumed.Append({Row(1)});
+    resumed.Finish();
+  }
+  EXPECT_EQ(ReadOutcomeFile(path).header.ends_at_insertion, 1);
+  auto refused = [&](const std::string& what) {
+    try {
+      ReadOutcomeFile(path);
+      ADD_FAILURE() << what << ": read";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("attribute 'execution_ends_at_insertion' " + what), std::string::npos)
+          << e.what();
+    }
+  };
+  h5::OpenFile(path, /*writable=*/true).SetAttr("execution_ends_at_insertion", std::int64_t{2});
+  refused("must be 0 or 1, got 2");
+  {
+    const h5::Node f = h5::OpenFile(path, /*writable=*/true);
+    f.SetAttr("execution_ends_at_insertion", std::int64_t{1});
+    f.SetAttr("execution", std::string("open-loop"));
+  }
+  refused("is 1, but 'execution' is not goal-held");
+  {
+    const h5::Node f = h5::OpenFile(path, /*writable=*/true);
+    f.SetAttr("execution", std::string("goal-held"));
+    f.RemoveAttr("execution_ends_at_insertion");
+  }
+  const OutcomeFileHeader old = ReadOutcomeFile(path).header;
+  EXPECT_EQ(old.execution, "goal-held");
+  EXPECT_EQ(old.ends_at_insertion, 0);  // written before executions could end: held to the plan's end
 }
 
 // docs/FORMATS.md lists every dataset the outcomes file writes.

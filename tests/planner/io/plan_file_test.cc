@@ -383,6 +383,7 @@ TEST(PlanWriterTest, ResumeRefusesATmpOfAnotherRunNamingTheAttribute) {
       {"shorten_guard", [](PlanFileHeader& x) { x.shorten_guard = 7; }},
       {"config", [](PlanFileHeader& x) { x.config_text = "particles = 5\n"; }},
       {"execution", [](PlanFileHeader& x) { x.execution = "goal-held"; }},
+      {"execution_ends_at_insertion", [](PlanFileHeader& x) { x.ends_at_insertion = 1; }},
       {"trajectories_total", [](PlanFileHeader& x) { x.trajectories_total = 10; }},
       {"shard_count", [](PlanFileHeader& x) { x.shard = Shard{2, 4}; }},
       {"shard_index", [](PlanFileHeader& x) { x.shard = Shard{3, 3}; }},
@@ -417,12 +418,13 @@ TEST(PlanFileTest, RunFieldsKeepTheirOrderAndText) {
   h.shorten_checks = -1;
   h.shorten_guard = -1;
   h.execution = "goal-held";
+  h.ends_at_insertion = 1;
   const auto fields = PlanRunFields(h);
   const std::vector<std::string> names = {
       "scenario", "scenario_ini", "model_fingerprint_fnv1a64", "rcap_version", "mujoco_version", "method",
       "particles", "seed", "time_budget_s", "max_iterations", "draw_scale", "design", "validation_particles",
       "validation_scale", "validation_rounds", "estimate_particles", "shorten_checks", "shorten_guard", "config", "execution",
-      "trajectories_total", "shard_count"};
+      "execution_ends_at_insertion", "trajectories_total", "shard_count"};
   ASSERT_EQ(fields.size(), names.size());
   std::map<std::string, std::string> text;
   for (std::size_t i = 0; i < names.size(); ++i) {
@@ -439,6 +441,7 @@ TEST(PlanFileTest, RunFieldsKeepTheirOrderAndText) {
   EXPECT_EQ(text["shorten_checks"], "-1");
   EXPECT_EQ(text["config"], "particles = 4\n");
   EXPECT_EQ(text["execution"], "goal-held");
+  EXPECT_EQ(text["execution_ends_at_insertion"], "1");
   EXPECT_EQ(text["trajectories_total"], "9");
   EXPECT_EQ(text["shard_count"], "3");
 
@@ -765,17 +768,20 @@ TEST(PlanFileTest, RootAttributesAddedWithoutAVersionStepMayBeAbsent) {
   h.validation_scale = "uniform";
   h.shorten_checks = 5;
   h.execution = "goal-held";
+  h.ends_at_insertion = 1;
   const std::string path = Temp("optional_root.h5");
   auto without = [&](const std::vector<std::string>& names) {
     WritePlanFile(path, h, {SamplePlan(0, 2, 10)});
     const h5::Node f = h5::OpenFile(path, /*writable=*/true);
     for (const std::string& name : names) f.RemoveAttr(name);
   };
-  without({"validation_scale", "shorten_checks", "execution", "shard_index", "shard_count", "trajectories_total"});
+  without({"validation_scale", "shorten_checks", "execution", "execution_ends_at_insertion", "shard_index",
+           "shard_count", "trajectories_total"});
   const PlanFileHeader old = ReadPlanFile(path).header;
   EXPECT_EQ(old.validation_scale, "");
   EXPECT_EQ(old.shorten_checks, -1);
   EXPECT_EQ(old.execution, "open-loop");
+  EXPECT_EQ(old.ends_at_insertion, 0);
   EXPECT_EQ(old.shard, Shard{});
   EXPECT_EQ(old.trajectories_total, 1);
   EXPECT_EQ(old.method, "mbest");
