@@ -88,7 +88,7 @@ void WriteHeader(const h5::Node& f, const OutcomeFileHeader& h) {
   f.SetAttr("executions_per_condition", h.executions_per_condition);
   f.SetAttr("settle_time_s", h.settle_time_s);
   f.SetAttr("execution", h.execution);
-  f.SetAttr("execution_ends_at_insertion", h.ends_at_insertion);
+  if (h.ends_at_insertion >= 0) f.SetAttr("execution_ends_at_insertion", h.ends_at_insertion);  // -1: not recorded
   f.SetAttr("total", h.total);
   f.SetAttr("shard_index", h.shard.index);
   f.SetAttr("shard_count", h.shard.count);

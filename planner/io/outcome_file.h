@@ -70,7 +70,8 @@ struct OutcomeFileHeader {
   /// its part is in the goal; scenario key goal.hold). Files without the attribute: "open-loop".
   std::string execution = "open-loop";
   /// 1: goal-held executions ended at the confirmed insertion (goal.end_when_held); 0: open loop, or
-  /// held to the plan's end (files without the attribute: 0, as they were made).
+  /// held to the plan's end; -1: not recorded (a goal-held file written before 2026-12-22), and then
+  /// not written either.
   std::int64_t ends_at_insertion = 0;
   std::int64_t total = 0;  ///< executions (rows) in the finished file
   /// Which share of the run this file holds (docs/SCALE.md): shard I/N replays the executions

@@ -279,8 +279,9 @@ const std::vector<HeaderField> kHeaderFields = [] {
       {"config", RCAP_HEADER(S, config_text)},
       {"execution", RCAP_HEADER(S, execution), kStoredAndCompared, 1, kOptional, {},
        [](const h5::Node& f, PlanFileHeader& h) { h.execution = ReadExecution(f); }},  // checked; absent: open-loop
-      {"execution_ends_at_insertion", RCAP_HEADER(I, ends_at_insertion), kStoredAndCompared, 1, kOptional, {},
-       [](const h5::Node& f, PlanFileHeader& h) { h.ends_at_insertion = ReadEndsAtInsertion(f); }},  // absent: 0
+      {"execution_ends_at_insertion", RCAP_HEADER(I, ends_at_insertion), kStoredAndCompared, 1, kOptional,
+       [](const PlanFileHeader& h) { return h.ends_at_insertion >= 0; },  // -1: not recorded
+       [](const h5::Node& f, PlanFileHeader& h) { h.ends_at_insertion = ReadEndsAtInsertion(f); }},
       // A resumed run must have the same shard_index too (PlanWriter::OpenForResume); shards of one
       // run differ in it (rcap-merge).
       {"shard_index", RCAP_HEADER(I, shard.index), kStored, 1, kWithShard},

@@ -54,8 +54,8 @@ struct PlanFileHeader {
   /// were simulated so). Files without the attribute: "open-loop".
   std::string execution = "open-loop";
   /// 1: the goal-held executions ended at the confirmed insertion (goal.end_when_held); 0: open loop,
-  /// or goal-held executions held to the plan's end. Files without the attribute (written before
-  /// executions could end): 0, which is how they were made.
+  /// or goal-held executions held to the plan's end; -1: not recorded (a goal-held file written
+  /// before 2026-12-22; ReadEndsAtInsertion), and then not written either.
   std::int64_t ends_at_insertion = 0;
   /// Which share of the run this file holds (docs/SCALE.md): shard I/N plans the trajectories
   /// ShardRange(trajectories_total, shard); 1/1 for an unsharded (or merged) file. Files without

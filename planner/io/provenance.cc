@@ -80,7 +80,10 @@ std::string ReadExecution(const h5::Node& root) {
 }
 
 std::int64_t ReadEndsAtInsertion(const h5::Node& root) {
-  if (!root.HasAttr("execution_ends_at_insertion")) return 0;
+  if (!root.HasAttr("execution_ends_at_insertion")) {
+    // Open loop nothing ends early; goal-held files of older binaries did not say which way they ended.
+    return ReadExecution(root) == ExecutionName(Execution::kGoalHeld) ? -1 : 0;
+  }
   const std::int64_t v = root.IntAttr("execution_ends_at_insertion");
   if (v != 0 && v != 1) {
     root.Fail("attribute 'execution_ends_at_insertion' must be 0 or 1, got " + std::to_string(v));

@@ -42,9 +42,11 @@ bool IsModelFingerprint(const std::string& s);
 std::string ReadExecution(const h5::Node& root);
 
 /// The root attribute `execution_ends_at_insertion` both files record: 1 when goal-held executions
-/// ended at the confirmed insertion (goal.end_when_held), else 0; 0 when it is absent (files from
-/// before executions could end, which held to the plan's end). Must be 0 or 1, and 0 when the
-/// file's `execution` is open-loop. Throws naming the file and attribute.
+/// ended at the confirmed insertion (goal.end_when_held), else 0. When it is absent (files written
+/// before 2026-12-22): 0 for open-loop files, -1 (not recorded) for goal-held ones, since binaries
+/// before 2026-12-21 held to the plan's end and those of 2026-12-21 ended at the insertion. Must be 0
+/// or 1 when present, and 0 when the file's `execution` is open-loop. Throws naming the file and
+/// attribute.
 std::int64_t ReadEndsAtInsertion(const h5::Node& root);
 
 }  // namespace rcap

@@ -379,7 +379,7 @@ TEST_F(EvaluateCliTest, CycleTimeIsTheWholePlanOpenLoopAndEndsAtTheInsertionGoal
   EXPECT_EQ(t.header.ends_at_insertion, 1);
   EXPECT_EQ(file.header.ends_at_insertion, 0);  // planned open loop
   EXPECT_EQ(r.output.find("warning"), std::string::npos) << r.output;
-  // Goal-held plans from before executions could end (no attribute: held to the plan's end) are
+  // Goal-held plans whose executions were held to the plan's end (goal.end_when_held = false) are
   // replayed as the scenario says today, with a warning naming the file.
   const std::string old_plans = Temp("cycle_old_goal_held_plans.h5"), replayed = Temp("cycle_old.h5");
   fs::remove(replayed);
@@ -396,6 +396,17 @@ TEST_F(EvaluateCliTest, CycleTimeIsTheWholePlanOpenLoopAndEndsAtTheInsertionGoal
   EXPECT_EQ(again.header.ends_at_insertion, 1);
   ASSERT_EQ(again.rows.size(), t.rows.size());
   for (std::size_t i = 0; i < t.rows.size(); ++i) EXPECT_EQ(again.rows[i].success, t.rows[i].success) << i;
+  // A goal-held plans file written before the attribute does not say how its executions ended.
+  h5::OpenFile(old_plans, /*writable=*/true).RemoveAttr("execution_ends_at_insertion");
+  ASSERT_EQ(ReadPlanFile(old_plans).header.ends_at_insertion, -1);
+  fs::remove(replayed);
+  r = Shell(Evaluate("--plans " + old_plans + " --vary friction --executions 16 --seed 5 --out " + replayed));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("rcap-evaluate: warning: " + old_plans + " does not record how its goal-held executions "
+                          "ended (a file written before 2026-12-22); replaying them with executions that end at the "
+                          "confirmed insertion (goal.end_when_held = true)"),
+            std::string::npos) << r.output;
+  EXPECT_EQ(ReadOutcomeFile(replayed).header.ends_at_insertion, 1);
 }
 
 // Replaying plans on geometry they were not made for is refused, naming both fingerprints and the

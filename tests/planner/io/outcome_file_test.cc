@@ -330,7 +330,8 @@ TEST(OutcomeFileTest, TheExecutionModeIsReadCheckedAndDefaultsToOpenLoop) {
 }
 
 // Whether goal-held executions ended at the insertion: recorded, compared on resume, checked on read
-// (0 or 1, and 1 only with goal-held), and 0 when absent (files from before executions could end).
+// (0 or 1, and 1 only with goal-held); when absent, 0 open loop and -1 (not recorded) goal-held, and
+// a header that does not record it writes no attribute.
 TEST(OutcomeFileTest, WhetherExecutionsEndedAtTheInsertionIsRecordedCheckedAndComparedOnResume) {
   OutcomeFileHeader h;
   h.provenance = SampleProvenance();
@@ -385,7 +386,22 @@ TEST(OutcomeFileTest, WhetherExecutionsEndedAtTheInsertionIsRecordedCheckedAndCo
   }
   const OutcomeFileHeader old = ReadOutcomeFile(path).header;
   EXPECT_EQ(old.execution, "goal-held");
-  EXPECT_EQ(old.ends_at_insertion, 0);  // written before executions could end: held to the plan's end
+  EXPECT_EQ(old.ends_at_insertion, -1);  // written before 2026-12-22: not recorded
+  h5::OpenFile(path, /*writable=*/true).SetAttr("execution", std::string("open-loop"));
+  EXPECT_EQ(ReadOutcomeFile(path).header.ends_at_insertion, 0);  // open loop nothing ends early
+  // A header that does not record it is written without the attribute, and read back so.
+  const std::string unrecorded = Temp("ends_unrecorded.h5");
+  fs::remove(unrecorded);
+  OutcomeFileHeader u = h;
+  u.ends_at_insertion = -1;
+  u.total = 1;
+  {
+    OutcomeWriter w(unrecorded, u, false);
+    w.Append({Row(0)});
+    w.Finish();
+  }
+  EXPECT_FALSE(h5::OpenFile(unrecorded).HasAttr("execution_ends_at_insertion"));
+  EXPECT_EQ(ReadOutcomeFile(unrecorded).header.ends_at_insertion, -1);
 }
 
 // docs/FORMATS.md lists every dataset the outcomes file writes.

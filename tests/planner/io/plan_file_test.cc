@@ -783,6 +783,16 @@ TEST(PlanFileTest, RootAttributesAddedWithoutAVersionStepMayBeAbsent) {
   EXPECT_EQ(old.execution, "open-loop");
   EXPECT_EQ(old.ends_at_insertion, 0);
   EXPECT_EQ(old.shard, Shard{});
+  // Goal-held without it: not recorded (-1), and a header that does not record it writes no attribute.
+  without({"execution_ends_at_insertion"});
+  EXPECT_EQ(ReadPlanFile(path).header.ends_at_insertion, -1);
+  {
+    PlanFileHeader unrecorded = h;
+    unrecorded.ends_at_insertion = -1;
+    WritePlanFile(path, unrecorded, {SamplePlan(0, 2, 10)});
+    EXPECT_FALSE(h5::OpenFile(path).HasAttr("execution_ends_at_insertion"));
+    EXPECT_EQ(ReadPlanFile(path).header.ends_at_insertion, -1);
+  }
   EXPECT_EQ(old.trajectories_total, 1);
   EXPECT_EQ(old.method, "mbest");
   without({"shard_count"});  // shard_index and trajectories_total alone are not looked at
