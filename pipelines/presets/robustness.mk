@@ -1,5 +1,5 @@
 # Robustness study (docs/ROBUSTNESS.md): 10 plans per method with the scenario's N for the belief
-# planners (belief.particles: PEG 20, the others 10), 1000 replays per plan over the whole evaluation
+# planners (belief.particles: PEG, GEAR and PUZZLE 20, ELASTIC 10), 1000 replays per plan over the whole evaluation
 # range, on a seed drawn at random (never used while tuning; 1795826931, drawn 2026-12-18 when PEG's
 # defaults became the goal-held configuration; the N = 10 open-loop study of docs/ROBUSTNESS.md used
 # 273586428). Iteration budgets: the same plans on every machine. PEG: about 3 hours on 2 cores

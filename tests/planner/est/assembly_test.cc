@@ -59,7 +59,8 @@ std::size_t MoveIndex(const Scenario& s, const std::string& name) {
 // puzzle.ini with every move a search move (in the search boxes).
 std::string SearchOnlyPuzzle() {
   return Variant("puzzle", {{"[move.uniform]\nweight = 0.4", "[move.uniform]\nweight = 0"},
-                            {"[move.plunge]\nweight = 0.1", "[move.plunge]\nweight = 0"}});
+                            {"[move.plunge]\nweight = 0.1", "[move.plunge]\nweight = 0"},
+                            {"[move.descend]\nweight = 0.15", "[move.descend]\nweight = 0"}});
 }
 
 class AssemblySamplerTest : public testing::MujocoTest {};

@@ -88,9 +88,20 @@ TEST_F(PuzzlePhysicsTest, RigidKeyMakesAFourteenDimensionalState) {
 }
 
 TEST_F(PuzzlePhysicsTest, ThreeJoinReferenceReachesTheGoal) {
-  ParticleSimulator sim(scenario_);
   const Reference ref = Solution(4);
-  const PropagationResult r = sim.Simulate(Particle{InitialState(scenario_), scenario_.NominalParams()}, ref);
+  // As shipped (goal-held, since 2026-12-22) the execution ends at the confirmed insertion, before
+  // the reference's end; open loop the reference brings the foot to B's bottom.
+  {
+    ParticleSimulator held(scenario_);
+    ASSERT_TRUE(scenario_.config().goal.hold);
+    const PropagationResult r = held.Simulate(Particle{InitialState(scenario_), scenario_.NominalParams()}, ref);
+    ASSERT_TRUE(r.stable());
+    EXPECT_LT(r.goal_distance_m, scenario_.config().goal.threshold_m);
+    EXPECT_GT(r.ended_steps, 0);
+  }
+  const Scenario open_loop = LoadScenario("puzzle", Execution::kOpenLoop);
+  ParticleSimulator sim(open_loop);
+  const PropagationResult r = sim.Simulate(Particle{InitialState(open_loop), open_loop.NominalParams()}, ref);
   ASSERT_TRUE(r.stable());
   EXPECT_LT(r.goal_distance_m, scenario_.config().goal.threshold_m);
   EXPECT_LT(r.max_penetration_m, 1e-4);
