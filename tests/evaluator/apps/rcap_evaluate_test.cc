@@ -382,16 +382,21 @@ TEST_F(EvaluateCliTest, CycleTimeIsTheWholePlanOpenLoopAndEndsAtTheInsertionGoal
   // Goal-held plans whose executions were held to the plan's end (goal.end_when_held = false) are
   // replayed as the scenario says today, with a warning naming the file.
   const std::string old_plans = Temp("cycle_old_goal_held_plans.h5"), replayed = Temp("cycle_old.h5");
-  fs::remove(replayed);
+  // Replays old_plans as the scenario says today, expecting the warning `why` then "; replaying them
+  // with executions that end at the confirmed insertion (goal.end_when_held = true)".
+  auto replay_warning = [&](const std::string& why) {
+    fs::remove(replayed);
+    const ShellResult e =
+        Shell(Evaluate("--plans " + old_plans + " --vary friction --executions 16 --seed 5 --out " + replayed));
+    ASSERT_EQ(e.code, 0) << e.output;
+    EXPECT_NE(e.output.find("rcap-evaluate: warning: " + old_plans + " " + why + "; replaying them with executions "
+                            "that end at the confirmed insertion (goal.end_when_held = true)"),
+              std::string::npos) << e.output;
+  };
   fs::copy_file(plans, old_plans, fs::copy_options::overwrite_existing);
   h5::OpenFile(old_plans, /*writable=*/true).SetAttr("execution", std::string("goal-held"));
   ASSERT_EQ(ReadPlanFile(old_plans).header.ends_at_insertion, 0);
-  r = Shell(Evaluate("--plans " + old_plans + " --vary friction --executions 16 --seed 5 --out " + replayed));
-  ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("rcap-evaluate: warning: " + old_plans + " was planned with goal-held executions held to "
-                          "the plan's end; replaying them with executions that end at the confirmed insertion "
-                          "(goal.end_when_held = true)"),
-            std::string::npos) << r.output;
+  replay_warning("was planned with goal-held executions held to the plan's end");
   const OutcomeTable again = ReadOutcomeFile(replayed);
   EXPECT_EQ(again.header.ends_at_insertion, 1);
   ASSERT_EQ(again.rows.size(), t.rows.size());
@@ -399,13 +404,7 @@ TEST_F(EvaluateCliTest, CycleTimeIsTheWholePlanOpenLoopAndEndsAtTheInsertionGoal
   // A goal-held plans file written before the attribute does not say how its executions ended.
   h5::OpenFile(old_plans, /*writable=*/true).RemoveAttr("execution_ends_at_insertion");
   ASSERT_EQ(ReadPlanFile(old_plans).header.ends_at_insertion, -1);
-  fs::remove(replayed);
-  r = Shell(Evaluate("--plans " + old_plans + " --vary friction --executions 16 --seed 5 --out " + replayed));
-  ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("rcap-evaluate: warning: " + old_plans + " does not record how its goal-held executions "
-                          "ended (a file written before 2026-12-22); replaying them with executions that end at the "
-                          "confirmed insertion (goal.end_when_held = true)"),
-            std::string::npos) << r.output;
+  replay_warning("does not record how its goal-held executions ended (a file written before 2026-12-22)");
   EXPECT_EQ(ReadOutcomeFile(replayed).header.ends_at_insertion, 1);
 }
 

@@ -282,21 +282,26 @@ TEST(OutcomeFileTest, VersionThreeIsReadWithoutAModel) {
   EXPECT_EQ(t.rows[0].peak_contact_force_N, Row(0).peak_contact_force_N);
 }
 
-// The execution mode: files from before goal-held execution read as open loop; an unknown mode is
-// refused naming the attribute; a resume under another mode is refused.
-TEST(OutcomeFileTest, TheExecutionModeIsReadCheckedAndDefaultsToOpenLoop) {
+// A goal-held run of two executions, interrupted after the first (PATH.tmp stays); returns its header.
+OutcomeFileHeader InterruptedGoalHeldRun(const std::string& path, std::int64_t ends_at_insertion) {
   OutcomeFileHeader h;
   h.provenance = SampleProvenance();
   h.plans_model_fingerprint = h.provenance.model.fingerprint;
   h.total = 2;
   h.execution = "goal-held";
+  h.ends_at_insertion = ends_at_insertion;
   h.intervals = {{"friction", 0.5, 0.0625, 4.0}};
-  const std::string path = Temp("execution.h5");
   fs::remove(path);
-  {
-    OutcomeWriter w(path, h, false);
-    w.Append({Row(0)});  // interrupted: OUT.tmp stays
-  }
+  OutcomeWriter w(path, h, false);
+  w.Append({Row(0)});
+  return h;
+}
+
+// The execution mode: files from before goal-held execution read as open loop; an unknown mode is
+// refused naming the attribute; a resume under another mode is refused.
+TEST(OutcomeFileTest, TheExecutionModeIsReadCheckedAndDefaultsToOpenLoop) {
+  const std::string path = Temp("execution.h5");
+  const OutcomeFileHeader h = InterruptedGoalHeldRun(path, 0);
   OutcomeFileHeader other = h;
   other.execution = "open-loop";
   try {
@@ -333,19 +338,8 @@ TEST(OutcomeFileTest, TheExecutionModeIsReadCheckedAndDefaultsToOpenLoop) {
 // (0 or 1, and 1 only with goal-held); when absent, 0 open loop and -1 (not recorded) goal-held, and
 // a header that does not record it writes no attribute.
 TEST(OutcomeFileTest, WhetherExecutionsEndedAtTheInsertionIsRecordedCheckedAndComparedOnResume) {
-  OutcomeFileHeader h;
-  h.provenance = SampleProvenance();
-  h.plans_model_fingerprint = h.provenance.model.fingerprint;
-  h.total = 2;
-  h.execution = "goal-held";
-  h.ends_at_insertion = 1;
-  h.intervals = {{"friction", 0.5, 0.0625, 4.0}};
   const std::string path = Temp("ends_at_insertion.h5");
-  fs::remove(path);
-  {
-    OutcomeWriter w(path, h, false);
-    w.Append({Row(0)});  // interrupted: OUT.tmp stays
-  }
+  const OutcomeFileHeader h = InterruptedGoalHeldRun(path, 1);
   OutcomeFileHeader held_to_end = h;
   held_to_end.ends_at_insertion = 0;
   try {
