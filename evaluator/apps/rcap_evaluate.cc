@@ -142,25 +142,19 @@ int main(int argc, char** argv) {
     }
     h.settle_time_s = config.settle_time_s;
     h.execution = rcap::ExecutionName(rcap::ExecutionOf(s.config().goal.hold));
-    h.ends_at_insertion = s.config().goal.hold && s.config().goal.end_when_held ? 1 : 0;
+    h.ends_at_insertion = rcap::EndsAtInsertion(s.config().goal) ? 1 : 0;
     // Goal-held both ways, but planned with executions that ended otherwise than they are replayed
     // (a scenario INI with another goal.end_when_held), or a plans file that does not say how they
     // ended (written before 2026-12-22): said, not refused.
     if (h.execution == file.header.execution && h.ends_at_insertion != file.header.ends_at_insertion) {
-      const char* now = h.ends_at_insertion ? "that end at the confirmed insertion" : "held to the plan's end";
-      if (file.header.ends_at_insertion < 0) {
-        std::fprintf(stderr,
-                     "rcap-evaluate: warning: %s does not record how its goal-held executions ended (a file "
-                     "written before 2026-12-22); replaying them with executions %s (goal.end_when_held = %s)\n",
-                     plans_path.c_str(), now, h.ends_at_insertion ? "true" : "false");
-      } else {
-        std::fprintf(stderr,
-                     "rcap-evaluate: warning: %s was planned with goal-held executions %s; replaying them with "
-                     "executions %s (goal.end_when_held = %s)\n",
-                     plans_path.c_str(),
-                     file.header.ends_at_insertion ? "that end at the confirmed insertion" : "held to the plan's end",
-                     now, h.ends_at_insertion ? "true" : "false");
-      }
+      const char* how = file.header.ends_at_insertion < 0
+                            ? "does not record how its goal-held executions ended (a file written before 2026-12-22)"
+                        : file.header.ends_at_insertion ? "was planned with goal-held executions that end at the confirmed insertion"
+                                                        : "was planned with goal-held executions held to the plan's end";
+      std::fprintf(stderr, "rcap-evaluate: warning: %s %s; replaying them with executions %s (goal.end_when_held = %s)\n",
+                   plans_path.c_str(), how,
+                   h.ends_at_insertion ? "that end at the confirmed insertion" : "held to the plan's end",
+                   h.ends_at_insertion ? "true" : "false");
     }
     const auto [first, last] = rcap::ShardRange(evaluator.total(), shard);
     h.shard = shard;
@@ -249,7 +243,7 @@ int main(int argc, char** argv) {
       std::printf("cycle time of this run's %zu successful executions (until each ended: %s): median %.1f s, 90th percentile "
                   "%.1f s\n",
                   cycle_s.size(),
-                  s.config().goal.hold && s.config().goal.end_when_held ? "at the confirmed insertion"
+                  rcap::EndsAtInsertion(s.config().goal) ? "at the confirmed insertion"
                                                                          : "the whole plan and its settle hold",
                   median, p90);
     }

@@ -199,7 +199,7 @@ int main(int argc, char** argv) {
     h.shorten_checks = *req.shorten_checks;
     h.shorten_guard = *req.shorten_guard;
     h.execution = rcap::ExecutionName(rcap::ExecutionOf(s.config().goal.hold));
-    h.ends_at_insertion = s.config().goal.hold && s.config().goal.end_when_held ? 1 : 0;
+    h.ends_at_insertion = rcap::EndsAtInsertion(s.config().goal) ? 1 : 0;
     for (int i = 0; i < argc; ++i) h.provenance.command_line += (i ? " " : "") + rcap::SanitizeUtf8(argv[i]);
     h.config_text = config_text;
     h.shard = shard;

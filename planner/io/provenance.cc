@@ -94,4 +94,15 @@ std::int64_t ReadEndsAtInsertion(const h5::Node& root) {
   return v;
 }
 
+void CheckEndsAtInsertion(const std::string& execution, std::int64_t ends_at_insertion) {
+  if (ends_at_insertion < -1 || ends_at_insertion > 1) {
+    throw std::invalid_argument("execution_ends_at_insertion must be -1 (not recorded), 0 or 1, not " +
+                                std::to_string(ends_at_insertion));
+  }
+  if (ends_at_insertion == 1 && execution != ExecutionName(Execution::kGoalHeld)) {
+    throw std::invalid_argument("execution_ends_at_insertion is 1 (executions ended at the confirmed insertion), "
+                                "but the execution is '" + execution + "', not goal-held");
+  }
+}
+
 }  // namespace rcap

@@ -49,4 +49,9 @@ std::string ReadExecution(const h5::Node& root);
 /// attribute.
 std::int64_t ReadEndsAtInsertion(const h5::Node& root);
 
+/// What the writers check before they write `execution_ends_at_insertion` (-1: not written): -1, 0
+/// or 1, and 1 only with a goal-held `execution`, so no tool writes a file ReadEndsAtInsertion
+/// refuses. Throws std::invalid_argument.
+void CheckEndsAtInsertion(const std::string& execution, std::int64_t ends_at_insertion);
+
 }  // namespace rcap

@@ -114,7 +114,7 @@ PropagationResult ParticleSimulator::Simulate(const Particle& particle, const Re
   // Held this many steps and in the goal, a particle's execution ends (goal.end_when_held).
   const GoalConfig& goal = scenario_.config().goal;
   const int end_steps =
-      hold && goal.end_when_held ? std::max(1, static_cast<int>(std::ceil(goal.settle_time_s / m.opt.timestep - 1e-9))) : 0;
+      EndsAtInsertion(goal) ? std::max(1, static_cast<int>(std::ceil(goal.settle_time_s / m.opt.timestep - 1e-9))) : 0;
   PropagationResult r;
   const int total = static_cast<int>(ref.points.size());
   const double start_s = d->time;

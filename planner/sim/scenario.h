@@ -56,6 +56,10 @@ struct GoalConfig {
   bool end_when_held = true;
 };
 
+/// Whether executions under `goal` end at their confirmed insertion: goal-held and end_when_held.
+/// What plans and outcomes files record as `execution_ends_at_insertion` (docs/FORMATS.md).
+inline bool EndsAtInsertion(const GoalConfig& goal) { return goal.hold && goal.end_when_held; }
+
 struct ValidityConfig {
   double torque_ratio_max = 1.0;       ///< reject when max_i |tau_i| / tau_max_i exceeds this
   double penetration_max_m = 0.001;    ///< reject when any contact penetrates deeper

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include <omp.h>
@@ -60,13 +61,32 @@ std::pair<double, double> ParseOffset(const std::string& text) {
   return {x, y};
 }
 
-// The scenario a plans file was made on, checked as rcap-evaluate checks it.
-rcap::Scenario ScenarioOf(const std::string& plans_path, const rcap::PlanFile& file, const std::string& explicit_name) {
+// The scenario a plans file was made on, checked as rcap-evaluate checks it. Re-creating a recorded
+// execution (`replayed`: its outcomes file), the scenario its executions were replayed with: their
+// execution mode (rcap-evaluate --execution), their INI text (rcap-evaluate --scenario) and how
+// goal-held executions ended (goal.end_when_held), each refused by name when it differs.
+rcap::Scenario ScenarioOf(const std::string& plans_path, const rcap::PlanFile& file, const std::string& explicit_name,
+                          const std::string& outcomes_path = "", const rcap::OutcomeFileHeader* replayed = nullptr) {
   const rcap::Provenance& made = file.header.provenance;
-  rcap::Scenario s = rcap::LoadScenario(explicit_name.empty() ? made.scenario : explicit_name);
-  if (explicit_name.empty() && s.config().ini_text != made.scenario_ini) {
+  std::optional<rcap::Execution> execution;
+  if (replayed) execution = rcap::ParseExecution(replayed->execution);
+  rcap::Scenario s = rcap::LoadScenario(explicit_name.empty() ? made.scenario : explicit_name, execution);
+  if (explicit_name.empty() && replayed && s.config().ini_text != replayed->provenance.scenario_ini) {
+    throw std::runtime_error(outcomes_path + ": its executions were replayed with a different version of scenario '" +
+                             replayed->provenance.scenario + "' than " + s.config().ini_path +
+                             " (its INI text differs; rcap-evaluate --scenario?): pass --scenario with that INI");
+  }
+  if (explicit_name.empty() && !replayed && s.config().ini_text != made.scenario_ini) {
     throw std::runtime_error(plans_path + ": the plans were made with a different version of scenario '" + made.scenario +
                              "' (its INI text differs); pass --scenario to render anyway");
+  }
+  const int ends = rcap::EndsAtInsertion(s.config().goal) ? 1 : 0;
+  if (replayed && replayed->ends_at_insertion >= 0 && replayed->ends_at_insertion != ends) {
+    throw std::runtime_error(outcomes_path + ": its goal-held executions " +
+                             (replayed->ends_at_insertion ? "ended at the confirmed insertion" : "were held to the plan's end") +
+                             " (execution_ends_at_insertion = " + std::to_string(replayed->ends_at_insertion) +
+                             "), but scenario " + s.config().ini_path + " says goal.end_when_held = " +
+                             (s.config().goal.end_when_held ? "true" : "false"));
   }
   const rcap::ModelCheck check = rcap::CheckPlansModel(plans_path, file.header, rcap::ScenarioModelSource(s));
   if (check.result == rcap::ModelCheck::Result::kDifferent) throw std::runtime_error(check.message);
@@ -188,7 +208,8 @@ int main(int argc, char** argv) {
       }
     }
     const rcap::PlanFile file = rcap::ReadPlanFile(plans_path);
-    const rcap::Scenario s = ScenarioOf(plans_path, file, scenario_name);
+    const rcap::Scenario s = from_outcomes ? ScenarioOf(plans_path, file, scenario_name, outcomes_path, &table.header)
+                                           : ScenarioOf(plans_path, file, scenario_name);
 
     if (tracing) {
       std::string csv;
@@ -267,6 +288,8 @@ int main(int argc, char** argv) {
       const int later = std::max(1, r.frames - 1);
       std::ostringstream info;
       info << "scenario: " << s.name() << "\n"
+           << "execution_mode: " << rcap::ExecutionName(rcap::ExecutionOf(s.config().goal.hold)) << "\n"
+           << "ends_at_insertion: " << (rcap::EndsAtInsertion(s.config().goal) ? 1 : 0) << "\n"
            << "plans: " << plans_path << "\n"
            << "trajectory: " << plan->index << "\n";
       if (row) info << "outcomes: " << outcomes_path << "\nexecution: " << execution << "\n";

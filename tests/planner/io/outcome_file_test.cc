@@ -396,6 +396,17 @@ TEST(OutcomeFileTest, WhetherExecutionsEndedAtTheInsertionIsRecordedCheckedAndCo
   }
   EXPECT_FALSE(h5::OpenFile(unrecorded).HasAttr("execution_ends_at_insertion"));
   EXPECT_EQ(ReadOutcomeFile(unrecorded).header.ends_at_insertion, -1);
+  // What the reader refuses is not written: 1 with open loop, or a value other than -1, 0, 1;
+  // refused before any file is touched.
+  const std::string never = Temp("ends_never_written.h5");
+  fs::remove(never);
+  for (auto [execution, ends] : {std::pair<const char*, std::int64_t>{"open-loop", 1}, {"goal-held", 2}, {"goal-held", -2}}) {
+    OutcomeFileHeader bad = u;
+    bad.execution = execution;
+    bad.ends_at_insertion = ends;
+    EXPECT_THROW(OutcomeWriter(never, bad, false), std::invalid_argument) << execution << " " << ends;
+    EXPECT_FALSE(fs::exists(never) || fs::exists(never + ".tmp")) << execution << " " << ends;
+  }
 }
 
 // docs/FORMATS.md lists every dataset the outcomes file writes.

@@ -295,6 +295,8 @@ PlanFileHeader WriterHeader() {
   h.shorten_checks = 3;
   h.shorten_guard = 50;
   h.config_text = "particles = 4\n";
+  h.execution = "goal-held";
+  h.ends_at_insertion = 0;  // held to the plan's end
   h.shard = Shard{2, 3};
   h.trajectories_total = 9;
   return h;
@@ -382,7 +384,7 @@ TEST(PlanWriterTest, ResumeRefusesATmpOfAnotherRunNamingTheAttribute) {
       {"shorten_checks", [](PlanFileHeader& x) { x.shorten_checks = 0; }},
       {"shorten_guard", [](PlanFileHeader& x) { x.shorten_guard = 7; }},
       {"config", [](PlanFileHeader& x) { x.config_text = "particles = 5\n"; }},
-      {"execution", [](PlanFileHeader& x) { x.execution = "goal-held"; }},
+      {"execution", [](PlanFileHeader& x) { x.execution = "open-loop"; }},
       {"execution_ends_at_insertion", [](PlanFileHeader& x) { x.ends_at_insertion = 1; }},
       {"trajectories_total", [](PlanFileHeader& x) { x.trajectories_total = 10; }},
       {"shard_count", [](PlanFileHeader& x) { x.shard = Shard{2, 4}; }},
@@ -406,6 +408,24 @@ TEST(PlanWriterTest, ResumeRefusesATmpOfAnotherRunNamingTheAttribute) {
   PlanFileHeader typed = h;
   typed.provenance.command_line += " --resume";
   EXPECT_EQ(PlanWriter(path, typed, /*resume=*/true).resumed(), 1);
+}
+
+// What the reader refuses is not written: execution_ends_at_insertion 1 with open loop, or a value
+// other than -1, 0, 1; refused before any file is touched.
+TEST(PlanWriterTest, RefusesAnEndingTheReaderWouldRefuse) {
+  const std::string path = Temp("writer_bad_ending.h5");
+  fs::remove(path);
+  for (auto [execution, ends] : {std::pair<const char*, std::int64_t>{"open-loop", 1}, {"goal-held", 2}, {"goal-held", -2}}) {
+    PlanFileHeader h = WriterHeader();
+    h.execution = execution;
+    h.ends_at_insertion = ends;
+    EXPECT_THROW(PlanWriter(path, h, /*resume=*/false), std::invalid_argument) << execution << " " << ends;
+    EXPECT_FALSE(fs::exists(path) || fs::exists(path + ".tmp")) << execution << " " << ends;
+  }
+  PlanFileHeader ok = WriterHeader();
+  ok.ends_at_insertion = 1;  // goal-held
+  WritePlanFile(path, ok, {SamplePlan(3, 3, 5), SamplePlan(4, 2, 4), SamplePlan(5, 1, 3)});
+  EXPECT_EQ(ReadPlanFile(path).header.ends_at_insertion, 1);
 }
 
 // The run fields rcap-merge and --resume compare, in the order they name the first that differs, as

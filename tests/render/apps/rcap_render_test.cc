@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include "planner/base/cli.h"
 #include "planner/io/outcome_file.h"
+#include "planner/io/plan_file.h"
 #include "tests/support/mujoco_guard.h"
 #include "tests/support/shell.h"
 
@@ -104,6 +106,81 @@ TEST_F(RenderCliTest, RendersAPlanAndReCreatesARecordedExecution) {
   }
   EXPECT_GT(particle, 10);
   EXPECT_GT(replay, 2 * 10);
+}
+
+// A recorded execution is re-created as it was replayed: open loop when rcap-evaluate --execution
+// open-loop replayed goal-held plans, and held to the plan's end when the outcomes' scenario said so
+// (rcap-evaluate --scenario with goal.end_when_held = false). An outcomes file replayed with another
+// INI than the scenario's own is refused naming it, and so is a --scenario whose ending differs.
+TEST_F(RenderCliTest, ReCreatesAnExecutionAsItWasReplayed) {
+  const std::string plans = PlanFile("replayed.h5", 2500);
+  ASSERT_EQ(ReadPlanFile(plans).header.execution, "goal-held") << "peg.ini's default";
+  const std::string dir = testing::FreshTempDir("rcap_render_test", "replayed");
+  // A copy of the scenario whose goal-held executions are held to the plan's end.
+  fs::create_directories(dir + "/scenarios");
+  fs::copy(std::string(RCAP_TEST_DATA_DIR) + "/scenarios/peg", dir + "/scenarios/peg", fs::copy_options::recursive);
+  fs::copy(std::string(RCAP_TEST_DATA_DIR) + "/robots", dir + "/robots", fs::copy_options::recursive);
+  const std::string copy = dir + "/scenarios/peg";
+  {
+    std::stringstream ini;
+    ini << std::ifstream(copy + "/peg.ini").rdbuf();
+    std::string text = ini.str();
+    const std::size_t at = text.find("\nhold = true\n");
+    ASSERT_NE(at, std::string::npos);
+    text.insert(at + 13, "end_when_held = false\n");
+    std::ofstream(copy + "/peg.ini") << text;
+  }
+  const std::string common = std::string(RCAP_EVALUATE_EXE) + " --plans " + plans + " --vary friction --executions 16 --seed 5 ";
+  const std::string held = dir + "/held.h5", open = dir + "/open.h5", to_end = dir + "/to_end.h5";
+  ASSERT_EQ(Shell(common + "--out " + held).code, 0);
+  ASSERT_EQ(Shell(common + "--execution open-loop --out " + open).code, 0);
+  ASSERT_EQ(Shell(common + "--scenario " + copy + " --out " + to_end).code, 0);
+  const OutcomeTable h = ReadOutcomeFile(held), o = ReadOutcomeFile(open), t = ReadOutcomeFile(to_end);
+  ASSERT_EQ(o.header.execution, "open-loop");
+  ASSERT_EQ(t.header.ends_at_insertion, 0);
+  // A row whose record differs between the three ways of replaying it (one that inserted).
+  int e = -1;
+  for (std::size_t i = 0; i < h.rows.size() && e < 0; ++i) {
+    if (h.rows[i].success && h.rows[i].goal_distance_m != o.rows[i].goal_distance_m &&
+        h.rows[i].goal_distance_m != t.rows[i].goal_distance_m) {
+      e = static_cast<int>(i);
+    }
+  }
+  ASSERT_GE(e, 0) << "the check needs an execution that inserted";
+  auto render = [&](const std::string& outcomes, const std::string& extra, const std::string& name) {
+    return Shell(Render("--outcomes " + outcomes + " --execution " + std::to_string(e) + extra +
+                        " --fps 2 --size 96x72 --no-video --out " + dir + "/" + name));
+  };
+  auto expect_row = [&](const std::string& name, const ExecutionOutcome& row, const char* mode, const char* ends) {
+    const std::map<std::string, std::string> info = ReadInfo(dir + "/" + name + "/render.txt");
+    EXPECT_EQ(info.at("execution_mode"), mode) << name;
+    EXPECT_EQ(info.at("ends_at_insertion"), ends) << name;
+    EXPECT_EQ(info.at("success"), row.success ? "1" : "0") << name;
+    EXPECT_EQ(info.at("goal_distance_mm"), rcap::cli::Format("%.6f", 1e3 * row.goal_distance_m)) << name;
+  };
+  ShellResult r = render(held, "", "held");
+  ASSERT_EQ(r.code, 0) << r.output;
+  expect_row("held", h.rows[e], "goal-held", "1");
+  r = render(open, "", "open");
+  ASSERT_EQ(r.code, 0) << r.output;
+  expect_row("open", o.rows[e], "open-loop", "0");
+  // Replayed with the copy's INI: refused without it, named; re-created with it.
+  r = render(to_end, "", "refused");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find(to_end + ": its executions were replayed with a different version of scenario 'peg'"),
+            std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir + "/refused") || fs::exists(dir + "/refused.tmp"));
+  r = render(to_end, " --scenario " + copy, "to_end");
+  ASSERT_EQ(r.code, 0) << r.output;
+  expect_row("to_end", t.rows[e], "goal-held", "0");
+  // A --scenario whose executions end otherwise than the outcomes' is refused, naming both.
+  r = render(to_end, " --scenario peg", "other");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find(to_end + ": its goal-held executions were held to the plan's end "
+                                   "(execution_ends_at_insertion = 0), but scenario "),
+            std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("says goal.end_when_held = true"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir + "/other") || fs::exists(dir + "/other.tmp"));
 }
 
 // --max-frames caps the frames of a long replay (a lower frame rate) and leaves a short one alone.
