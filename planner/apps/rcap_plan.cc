@@ -40,12 +40,12 @@ int main(int argc, char** argv) {
         "time-budget", po::value(&time_budget)->default_value(60.0), "wall-time budget per trajectory, s (0: none)")(
         "max-iterations", po::value(&max_iterations)->default_value(0), "iteration budget per trajectory (0: none)")(
         "draw-scale", po::value(&scale),
-        "how MB-EST spreads model parameters in their planning intervals: uniform | log-uniform (default: the "
+        "how MB-EST spreads model parameters in their planning intervals: uniform | log-uniform | mixed (default: the "
         "scenario's belief.scale)")(
         "design", po::value(&design), "how particles are placed in the planning box: random | lhs (default: the "
         "scenario's belief.design)")(
         "validation-scale", po::value(&validation_scale),
-        "how the validation and shortening check sets spread model parameters: uniform | log-uniform (default: the "
+        "how the validation and shortening check sets spread model parameters: uniform | log-uniform | mixed (default: the "
         "scenario's validation.scale, else the draw scale)")(
         "validation", po::value(&validation),
         "validation particles per candidate plan, 0: none (default: the scenario's validation.particles)")(

@@ -13,7 +13,12 @@ namespace rcap {
 namespace {
 
 double Draw(const CounterRng& rng, std::uint64_t i, std::uint64_t slot, double lo, double hi, DrawScale scale) {
-  return scale == DrawScale::kLogUniform ? rng.LogUniform(i, slot, lo, hi) : rng.Uniform(i, slot, lo, hi);
+  switch (scale) {
+    case DrawScale::kUniform: return rng.Uniform(i, slot, lo, hi);
+    case DrawScale::kLogUniform: return rng.LogUniform(i, slot, lo, hi);
+    case DrawScale::kMixed: break;
+  }
+  return DrawQuantile(scale, lo, hi, rng.Uniform01(i, slot));  // one draw per slot, as the others
 }
 
 // The design's key: apart from the random draws' (seed, stream).
@@ -23,12 +28,32 @@ constexpr int kDesignCandidates = 64;
 // One varied dimension of a design: its interval and whether it is on the log2 axis.
 struct Dimension {
   double lo, hi;
-  bool log;
+  DrawScale scale;
   double (*get)(const ModelParams&);
   void (*set)(ModelParams&, double);
 };
 
 }  // namespace
+
+double DrawQuantile(DrawScale scale, double lo, double hi, double u) {
+  if (!(u >= 0.0 && u <= 1.0)) throw std::invalid_argument("DrawQuantile: u must be in [0, 1]");
+  if (u == 0.0) return lo;  // the ends exactly, whatever the rounding
+  if (u == 1.0) return hi;
+  if (scale == DrawScale::kUniform) return lo + u * (hi - lo);
+  if (!(lo > 0.0 && lo <= hi)) throw std::invalid_argument("DrawQuantile: a log2 scale needs 0 < lo <= hi");
+  if (scale == DrawScale::kLogUniform) return std::exp2(std::log2(lo) + u * (std::log2(hi) - std::log2(lo)));
+  if (lo == hi) return lo;
+  // F is increasing from 0 at lo to 1 at hi: bisect until the bracket cannot shrink.
+  const double log_span = std::log(hi / lo);
+  auto cdf = [&](double x) { return 0.5 * (x - lo) / (hi - lo) + 0.5 * std::log(x / lo) / log_span; };
+  double a = lo, b = hi;
+  for (int k = 0; k < 200; ++k) {
+    const double m = 0.5 * (a + b);
+    if (m <= a || m >= b) break;
+    (cdf(m) < u ? a : b) = m;
+  }
+  return 0.5 * (a + b);
+}
 
 ModelParams PlanningParams(const Scenario& scenario, Uncertainty uncertainty, DrawScale scale, const CounterRng& rng,
                            std::uint64_t i) {
@@ -65,21 +90,20 @@ std::vector<ModelParams> DesignPlanningParams(const Scenario& scenario, int n, s
   std::vector<ModelParams> out(n, scenario.NominalParams());
   if (uncertainty == Uncertainty::kNominal) return out;
   const ScenarioConfig& c = scenario.config();
-  const bool log = scale == DrawScale::kLogUniform;
   std::vector<Dimension> dims = {
-      {c.grasp_offset.x_min_m, c.grasp_offset.x_max_m, false, [](const ModelParams& p) { return p.offset_x_m; },
+      {c.grasp_offset.x_min_m, c.grasp_offset.x_max_m, DrawScale::kUniform, [](const ModelParams& p) { return p.offset_x_m; },
        [](ModelParams& p, double v) { p.offset_x_m = v; }},
-      {c.grasp_offset.y_min_m, c.grasp_offset.y_max_m, false, [](const ModelParams& p) { return p.offset_y_m; },
+      {c.grasp_offset.y_min_m, c.grasp_offset.y_max_m, DrawScale::kUniform, [](const ModelParams& p) { return p.offset_y_m; },
        [](ModelParams& p, double v) { p.offset_y_m = v; }},
   };
   if (uncertainty == Uncertainty::kOffsetAndModel) {
-    dims.push_back({c.friction.plan_min, c.friction.plan_max, log, [](const ModelParams& p) { return p.friction; },
+    dims.push_back({c.friction.plan_min, c.friction.plan_max, scale, [](const ModelParams& p) { return p.friction; },
                     [](ModelParams& p, double v) { p.friction = v; }});
     if (c.stiffness_Nm_per_rad) {
-      dims.push_back({c.stiffness_Nm_per_rad->plan_min, c.stiffness_Nm_per_rad->plan_max, log,
+      dims.push_back({c.stiffness_Nm_per_rad->plan_min, c.stiffness_Nm_per_rad->plan_max, scale,
                       [](const ModelParams& p) { return p.stiffness_Nm_per_rad; },
                       [](ModelParams& p, double v) { p.stiffness_Nm_per_rad = v; }});
-      dims.push_back({c.damping_Nms_per_rad->plan_min, c.damping_Nms_per_rad->plan_max, log,
+      dims.push_back({c.damping_Nms_per_rad->plan_min, c.damping_Nms_per_rad->plan_max, scale,
                       [](const ModelParams& p) { return p.damping_Nms_per_rad; },
                       [](ModelParams& p, double v) { p.damping_Nms_per_rad = v; }});
     }
@@ -119,11 +143,7 @@ std::vector<ModelParams> DesignPlanningParams(const Scenario& scenario, int n, s
     const Dimension& dim = dims[k];
     for (int i = 0; i < n; ++i) {
       const double u = n > 1 ? static_cast<double>(best[k][i]) / (n - 1) : 0.5;
-      double v = dim.log ? std::exp2(std::log2(dim.lo) + u * (std::log2(dim.hi) - std::log2(dim.lo)))
-                         : dim.lo + u * (dim.hi - dim.lo);
-      if (u == 0.0) v = dim.lo;  // the ends exactly, whatever the rounding
-      if (u == 1.0) v = dim.hi;
-      dim.set(out[i], v);
+      dim.set(out[i], DrawQuantile(dim.scale, dim.lo, dim.hi, u));
     }
   }
   return out;

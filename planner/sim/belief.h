@@ -17,6 +17,12 @@ namespace rcap {
 /// adding a parameter never shifts another's draws.
 enum DrawSlot : std::uint64_t { kSlotOffsetX = 0, kSlotOffsetY = 1, kSlotFriction = 2, kSlotStiffness = 3, kSlotDamping = 4 };
 
+/// The u-quantile (u in [0, 1]) of `scale`'s distribution on [lo, hi] (0 < lo on the log2 scales): lo + u (hi - lo)
+/// uniform, lo (hi/lo)^u log2-uniform; kMixed inverts the mixture's distribution function
+/// F(x) = (x - lo) / (2 (hi - lo)) + log(x / lo) / (2 log(hi / lo)) by bisection to the last bit. The
+/// ends map to lo and hi exactly. What a kMixed draw and a design's lattice on any scale use.
+double DrawQuantile(DrawScale scale, double lo, double hi, double u);
+
 /// Draw i of the planning distribution of `uncertainty` from `rng`: the grasp offset uniform within
 /// its bounds, model parameters (kOffsetAndModel) in their planning intervals by `scale`, the rest
 /// nominal.
@@ -30,8 +36,8 @@ std::vector<ModelParams> DrawPlanningParams(const Scenario& scenario, int n, std
                                             std::uint64_t stream = 0);
 
 /// n particles over the planning box of `uncertainty`. kRandom: DrawPlanningParams. kLatinHypercube:
-/// every varied dimension (offset x, offset y; friction, stiffness, damping for kOffsetAndModel, on the
-/// log2 axis with kLogUniform) takes each of the n lattice values lo + (hi - lo) k / (n - 1),
+/// every varied dimension (offset x, offset y; friction, stiffness, damping for kOffsetAndModel, at the
+/// lattice's quantiles of `scale`: DrawQuantile) takes each of the n lattice values k / (n - 1),
 /// k = 0..n-1, exactly once (both ends included; n = 1 takes the middle); of 64 random permutation
 /// sets keyed by (seed, stream), the one whose closest pair of points (unit-cube coordinates) is
 /// farthest apart. Deterministic; independent of threads.

@@ -606,12 +606,20 @@ const char* MoveTypeName(MoveConfig::Type t) {
   return "?";
 }
 
-const char* DrawScaleName(DrawScale s) { return s == DrawScale::kLogUniform ? "log-uniform" : "uniform"; }
+const char* DrawScaleName(DrawScale s) {
+  switch (s) {
+    case DrawScale::kUniform: return "uniform";
+    case DrawScale::kLogUniform: return "log-uniform";
+    case DrawScale::kMixed: return "mixed";
+  }
+  return "?";
+}
 
 DrawScale ParseDrawScale(const std::string& s) {
   if (s == "uniform") return DrawScale::kUniform;
   if (s == "log-uniform") return DrawScale::kLogUniform;
-  throw std::invalid_argument("draw scale must be uniform or log-uniform, got '" + s + "'");
+  if (s == "mixed") return DrawScale::kMixed;
+  throw std::invalid_argument("draw scale must be uniform, log-uniform or mixed, got '" + s + "'");
 }
 
 const char* DesignName(Design d) { return d == Design::kLatinHypercube ? "lhs" : "random"; }

@@ -149,10 +149,11 @@ struct SelectionConfig {
 /// Which parameters vary across particles: EST (none), B-EST (grasp offset), MB-EST (all).
 enum class Uncertainty { kNominal, kGraspOffset, kOffsetAndModel };
 
-/// How model parameters are spread within their planning interval: uniformly, or log2-uniformly
-/// (the evaluation's scale).
-enum class DrawScale { kUniform, kLogUniform };
-const char* DrawScaleName(DrawScale s);           ///< "uniform", "log-uniform"
+/// How model parameters are spread within their planning interval: uniformly, log2-uniformly (the
+/// evaluation's scale), or the even mixture of the two (kMixed: half the density uniform, half
+/// log2-uniform, so both ends of a wide interval get their share: DrawQuantile).
+enum class DrawScale { kUniform, kLogUniform, kMixed };
+const char* DrawScaleName(DrawScale s);           ///< "uniform", "log-uniform", "mixed"
 DrawScale ParseDrawScale(const std::string& s);   ///< throws std::invalid_argument
 
 /// How a particle set is placed in the planning box: independent random draws, or a maximin Latin

@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -123,6 +126,67 @@ TEST_F(BeliefTest, DesignFollowsTheMethodsUncertainty) {
   EXPECT_EQ(ParseDesign("lhs"), Design::kLatinHypercube);
   EXPECT_THROW(ParseDesign("sobol"), std::invalid_argument);
   EXPECT_EQ(ParseDrawScale(DrawScaleName(DrawScale::kLogUniform)), DrawScale::kLogUniform);
+}
+
+// The mixed scale is the even mixture of the uniform and the log2-uniform distributions on the
+// interval: on PEG's planning interval [1/16, 4] a fifth of its mass lies below mu = 0.25 (uniform:
+// 4.8 %, log-uniform: 33.3 %) and a third above mu = 2 (50.8 %, 16.7 %). Reference values by hand:
+// P(mu < 0.25) = (0.1875 / 3.9375 + 2 / 6) / 2 and P(mu > 2) = (2 / 3.9375 + 1 / 6) / 2.
+TEST_F(BeliefTest, TheMixedScaleIsHalfUniformHalfLogUniform) {
+  const double lo = peg_.config().friction.plan_min, hi = peg_.config().friction.plan_max;
+  ASSERT_EQ(lo, 0.0625);
+  ASSERT_EQ(hi, 4.0);
+  const double below = (0.1875 / 3.9375 + 2.0 / 6.0) / 2.0, above = (2.0 / 3.9375 + 1.0 / 6.0) / 2.0;
+  EXPECT_NEAR(DrawQuantile(DrawScale::kMixed, lo, hi, below), 0.25, 1e-12);
+  EXPECT_NEAR(DrawQuantile(DrawScale::kMixed, lo, hi, 1.0 - above), 2.0, 1e-12);
+  // Between the two scales' quantiles, increasing, the ends exact; the other scales as their formulas.
+  double last = lo;
+  for (int k = 1; k < 100; ++k) {
+    const double u = k / 100.0, x = DrawQuantile(DrawScale::kMixed, lo, hi, u);
+    EXPECT_GT(x, last) << u;
+    EXPECT_GT(x, DrawQuantile(DrawScale::kLogUniform, lo, hi, u)) << u;
+    EXPECT_LT(x, DrawQuantile(DrawScale::kUniform, lo, hi, u)) << u;
+    last = x;
+  }
+  EXPECT_EQ(DrawQuantile(DrawScale::kMixed, lo, hi, 0.0), lo);
+  EXPECT_EQ(DrawQuantile(DrawScale::kMixed, lo, hi, 1.0), hi);
+  EXPECT_EQ(DrawQuantile(DrawScale::kLogUniform, lo, hi, 0.5), 0.5);
+  EXPECT_EQ(DrawQuantile(DrawScale::kUniform, -0.002, 0.002, 0.25), -0.001);  // offsets: any sign
+  EXPECT_THROW(DrawQuantile(DrawScale::kMixed, 0.0, hi, 0.5), std::invalid_argument);
+  EXPECT_THROW(DrawQuantile(DrawScale::kUniform, lo, hi, 1.5), std::invalid_argument);
+  // Random draws: the mixture's masses, and the offsets drawn as on the other scales (their own slots).
+  const int n = 20000;
+  const auto mixed = DrawPlanningParams(peg_, n, 11, Uncertainty::kOffsetAndModel, DrawScale::kMixed, 0);
+  const auto uniform = DrawPlanningParams(peg_, n, 11, Uncertainty::kOffsetAndModel, DrawScale::kUniform, 0);
+  int low = 0, high = 0;
+  for (int i = 0; i < n; ++i) {
+    low += mixed[i].friction < 0.25;
+    high += mixed[i].friction > 2.0;
+    ASSERT_GE(mixed[i].friction, lo);
+    ASSERT_LE(mixed[i].friction, hi);
+    ASSERT_EQ(mixed[i].offset_x_m, uniform[i].offset_x_m);
+  }
+  EXPECT_NEAR(static_cast<double>(low) / n, below, 0.01);
+  EXPECT_NEAR(static_cast<double>(high) / n, above, 0.01);
+  // A design on the mixed scale takes each of the mixture's lattice quantiles once, both ends included.
+  const int m = 9;
+  const auto design = DesignPlanningParams(peg_, m, 7, Uncertainty::kOffsetAndModel, DrawScale::kMixed, 0,
+                                           Design::kLatinHypercube);
+  std::vector<double> got, want;
+  for (int i = 0; i < m; ++i) {
+    got.push_back(design[i].friction);
+    want.push_back(DrawQuantile(DrawScale::kMixed, lo, hi, static_cast<double>(i) / (m - 1)));
+  }
+  std::sort(got.begin(), got.end());
+  EXPECT_EQ(got, want);
+  EXPECT_EQ(ParseDrawScale("mixed"), DrawScale::kMixed);
+  EXPECT_STREQ(DrawScaleName(DrawScale::kMixed), "mixed");
+  try {
+    ParseDrawScale("sobol");
+    ADD_FAILURE() << "an unknown scale must be refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("uniform, log-uniform or mixed"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
