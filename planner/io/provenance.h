@@ -49,9 +49,11 @@ std::string ReadExecution(const h5::Node& root);
 /// attribute.
 std::int64_t ReadEndsAtInsertion(const h5::Node& root);
 
-/// What the writers check before they write `execution_ends_at_insertion` (-1: not written): -1, 0
-/// or 1, and 1 only with a goal-held `execution`, so no tool writes a file ReadEndsAtInsertion
-/// refuses. Throws std::invalid_argument.
+/// What the writers check before they touch a file: `execution` a known mode, and
+/// `execution_ends_at_insertion` -1 (not recorded, not written), 0 or 1, and other than 0 only with a
+/// goal-held `execution` (an open-loop file reads back as 0), so no tool writes a file that
+/// ReadEndsAtInsertion refuses or that reads back otherwise. Throws std::invalid_argument; the
+/// writers rethrow it naming their file.
 void CheckEndsAtInsertion(const std::string& execution, std::int64_t ends_at_insertion);
 
 }  // namespace rcap

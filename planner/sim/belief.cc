@@ -25,7 +25,7 @@ double Draw(const CounterRng& rng, std::uint64_t i, std::uint64_t slot, double l
 constexpr std::uint64_t kDesignTag = 0x6c68730000000000ULL;  // "lhs"
 constexpr int kDesignCandidates = 64;
 
-// One varied dimension of a design: its interval and whether it is on the log2 axis.
+// One varied dimension of a design: its interval and the scale of its lattice quantiles.
 struct Dimension {
   double lo, hi;
   DrawScale scale;
@@ -37,13 +37,16 @@ struct Dimension {
 
 double DrawQuantile(DrawScale scale, double lo, double hi, double u) {
   if (!(u >= 0.0 && u <= 1.0)) throw std::invalid_argument("DrawQuantile: u must be in [0, 1]");
+  if (scale != DrawScale::kUniform && !(lo > 0.0 && lo <= hi)) {
+    throw std::invalid_argument("DrawQuantile: a log2 scale needs 0 < lo <= hi");
+  }
   if (u == 0.0) return lo;  // the ends exactly, whatever the rounding
   if (u == 1.0) return hi;
   if (scale == DrawScale::kUniform) return lo + u * (hi - lo);
-  if (!(lo > 0.0 && lo <= hi)) throw std::invalid_argument("DrawQuantile: a log2 scale needs 0 < lo <= hi");
   if (scale == DrawScale::kLogUniform) return std::exp2(std::log2(lo) + u * (std::log2(hi) - std::log2(lo)));
   if (lo == hi) return lo;
-  // F is increasing from 0 at lo to 1 at hi: bisect until the bracket cannot shrink.
+  // F is increasing from 0 at lo to 1 at hi: bisect until the bracket cannot shrink (at most 200
+  // halvings: to the last bit whenever hi/lo < 2^100, as every scenario's intervals are).
   const double log_span = std::log(hi / lo);
   auto cdf = [&](double x) { return 0.5 * (x - lo) / (hi - lo) + 0.5 * std::log(x / lo) / log_span; };
   double a = lo, b = hi;

@@ -19,7 +19,8 @@ enum DrawSlot : std::uint64_t { kSlotOffsetX = 0, kSlotOffsetY = 1, kSlotFrictio
 
 /// The u-quantile (u in [0, 1]) of `scale`'s distribution on [lo, hi] (0 < lo on the log2 scales): lo + u (hi - lo)
 /// uniform, lo (hi/lo)^u log2-uniform; kMixed inverts the mixture's distribution function
-/// F(x) = (x - lo) / (2 (hi - lo)) + log(x / lo) / (2 log(hi / lo)) by bisection to the last bit. The
+/// F(x) = (x - lo) / (2 (hi - lo)) + log(x / lo) / (2 log(hi / lo)) by bisection (to the last bit
+/// when hi/lo < 2^100). The
 /// ends map to lo and hi exactly. What a kMixed draw and a design's lattice on any scale use.
 double DrawQuantile(DrawScale scale, double lo, double hi, double u);
 

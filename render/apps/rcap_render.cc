@@ -61,15 +61,15 @@ std::pair<double, double> ParseOffset(const std::string& text) {
   return {x, y};
 }
 
-// The scenario a plans file was made on, checked as rcap-evaluate checks it. Re-creating a recorded
-// execution (`replayed`: its outcomes file), the scenario its executions were replayed with: their
-// execution mode (rcap-evaluate --execution), their INI text (rcap-evaluate --scenario) and how
+// The scenario a plans file was made on, checked as rcap-evaluate checks it, its plans executed as
+// they were made (the file's `execution`, as rcap-evaluate replays them by default). Re-creating a
+// recorded execution (`replayed`: its outcomes file), the scenario its executions were replayed with:
+// their execution mode (rcap-evaluate --execution), their INI text (rcap-evaluate --scenario) and how
 // goal-held executions ended (goal.end_when_held), each refused by name when it differs.
 rcap::Scenario ScenarioOf(const std::string& plans_path, const rcap::PlanFile& file, const std::string& explicit_name,
                           const std::string& outcomes_path = "", const rcap::OutcomeFileHeader* replayed = nullptr) {
   const rcap::Provenance& made = file.header.provenance;
-  std::optional<rcap::Execution> execution;
-  if (replayed) execution = rcap::ParseExecution(replayed->execution);
+  const rcap::Execution execution = rcap::ParseExecution(replayed ? replayed->execution : file.header.execution);
   rcap::Scenario s = rcap::LoadScenario(explicit_name.empty() ? made.scenario : explicit_name, execution);
   if (explicit_name.empty() && replayed && s.config().ini_text != replayed->provenance.scenario_ini) {
     throw std::runtime_error(outcomes_path + ": its executions were replayed with a different version of scenario '" +

@@ -400,11 +400,17 @@ TEST(OutcomeFileTest, WhetherExecutionsEndedAtTheInsertionIsRecordedCheckedAndCo
   // refused before any file is touched.
   const std::string never = Temp("ends_never_written.h5");
   fs::remove(never);
-  for (auto [execution, ends] : {std::pair<const char*, std::int64_t>{"open-loop", 1}, {"goal-held", 2}, {"goal-held", -2}}) {
+  for (auto [execution, ends] : {std::pair<const char*, std::int64_t>{"open-loop", 1}, {"open-loop", -1}, {"goal-held", 2}, {"goal-held", -2},
+                               {"goal_held", 0}}) {
     OutcomeFileHeader bad = u;
     bad.execution = execution;
     bad.ends_at_insertion = ends;
-    EXPECT_THROW(OutcomeWriter(never, bad, false), std::invalid_argument) << execution << " " << ends;
+    try {
+      OutcomeWriter w(never, bad, false);
+      ADD_FAILURE() << execution << " " << ends << ": written";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(never + ": execution", 0), 0u) << e.what();  // the file, then the field
+    }
     EXPECT_FALSE(fs::exists(never) || fs::exists(never + ".tmp")) << execution << " " << ends;
   }
 }

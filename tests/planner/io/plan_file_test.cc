@@ -415,11 +415,17 @@ TEST(PlanWriterTest, ResumeRefusesATmpOfAnotherRunNamingTheAttribute) {
 TEST(PlanWriterTest, RefusesAnEndingTheReaderWouldRefuse) {
   const std::string path = Temp("writer_bad_ending.h5");
   fs::remove(path);
-  for (auto [execution, ends] : {std::pair<const char*, std::int64_t>{"open-loop", 1}, {"goal-held", 2}, {"goal-held", -2}}) {
+  for (auto [execution, ends] : {std::pair<const char*, std::int64_t>{"open-loop", 1}, {"open-loop", -1}, {"goal-held", 2}, {"goal-held", -2},
+                               {"goal_held", 0}}) {
     PlanFileHeader h = WriterHeader();
     h.execution = execution;
     h.ends_at_insertion = ends;
-    EXPECT_THROW(PlanWriter(path, h, /*resume=*/false), std::invalid_argument) << execution << " " << ends;
+    try {
+      PlanWriter w(path, h, /*resume=*/false);
+      ADD_FAILURE() << execution << " " << ends << ": written";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(path + ": execution", 0), 0u) << e.what();  // the file, then the field
+    }
     EXPECT_FALSE(fs::exists(path) || fs::exists(path + ".tmp")) << execution << " " << ends;
   }
   PlanFileHeader ok = WriterHeader();

@@ -153,6 +153,7 @@ TEST_F(BeliefTest, TheMixedScaleIsHalfUniformHalfLogUniform) {
   EXPECT_EQ(DrawQuantile(DrawScale::kLogUniform, lo, hi, 0.5), 0.5);
   EXPECT_EQ(DrawQuantile(DrawScale::kUniform, -0.002, 0.002, 0.25), -0.001);  // offsets: any sign
   EXPECT_THROW(DrawQuantile(DrawScale::kMixed, 0.0, hi, 0.5), std::invalid_argument);
+  EXPECT_THROW(DrawQuantile(DrawScale::kLogUniform, -1.0, hi, 0.0), std::invalid_argument);  // even at an end
   EXPECT_THROW(DrawQuantile(DrawScale::kUniform, lo, hi, 1.5), std::invalid_argument);
   // Random draws: the mixture's masses, and the offsets drawn as on the other scales (their own slots).
   const int n = 20000;

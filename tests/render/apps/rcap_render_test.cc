@@ -23,12 +23,12 @@ using testing::ShellResult;
 std::string Temp(const std::string& name) { return testing::TempPath("rcap_render_test", name); }
 std::string Render(const std::string& args) { return std::string(RCAP_RENDER_EXE) + " " + args; }
 
-std::string PlanFile(const std::string& name, int max_iterations) {
+std::string PlanFile(const std::string& name, int max_iterations, const std::string& extra = "") {
   const std::string path = Temp(name);
   fs::remove(path);
   const ShellResult r = Shell(std::string(RCAP_PLAN_EXE) + " --method est --particles 1 --seed 3 --trajectories 1 " +
                               "--validation 0 --estimate 0 --shorten 0 --time-budget 0 --max-iterations " +
-                              std::to_string(max_iterations) + " --out " + path);
+                              std::to_string(max_iterations) + extra + " --out " + path);
   EXPECT_EQ(r.code, 0) << r.output;
   return path;
 }
@@ -181,6 +181,14 @@ TEST_F(RenderCliTest, ReCreatesAnExecutionAsItWasReplayed) {
             std::string::npos) << r.output;
   EXPECT_NE(r.output.find("says goal.end_when_held = true"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir + "/other") || fs::exists(dir + "/other.tmp"));
+  // A plan is rendered as it was made to be executed, as rcap-evaluate replays it by default.
+  const std::string open_plans = PlanFile("replayed_open.h5", 2500, " --execution open-loop");
+  for (const auto& [plans_file, mode] : {std::pair{plans, "goal-held"}, {open_plans, "open-loop"}}) {
+    const std::string name = std::string("plan_") + mode;
+    r = Shell(Render("--plans " + plans_file + " --fps 2 --size 96x72 --no-video --out " + dir + "/" + name));
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(ReadInfo(dir + "/" + name + "/render.txt").at("execution_mode"), mode) << plans_file;
+  }
 }
 
 // --max-frames caps the frames of a long replay (a lower frame rate) and leaves a short one alone.
