@@ -179,11 +179,7 @@ const EvalInterval& OutcomeFileHeader::Interval(const std::string& parameter, co
 
 OutcomeWriter::OutcomeWriter(const std::string& path, const OutcomeFileHeader& h, bool resume)
     : output_(path), total_(h.total) {
-  try {  // before any file is touched
-    CheckEndsAtInsertion(h.execution, h.ends_at_insertion);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(path + ": " + e.what());
-  }
+  CheckEndsAtInsertion(path, h.execution, h.ends_at_insertion);  // before any file is touched
   if (resume && output_.TmpExists()) {
     // A .tmp that HDF5 cannot open was cut off while being created or flushed (a kill at that moment):
     // it is started over, which gives the same outcomes (draws are keyed by execution index).

@@ -669,11 +669,7 @@ std::vector<std::pair<std::string, std::string>> PlanRunFields(const PlanFileHea
 
 PlanWriter::PlanWriter(const std::string& path, const PlanFileHeader& h, bool resume) : output_(path) {
   if (h.trajectories_total < 0) throw std::logic_error("PlanWriter: trajectories_total must be set");
-  try {  // before any file is touched
-    CheckEndsAtInsertion(h.execution, h.ends_at_insertion);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(path + ": " + e.what());
-  }
+  CheckEndsAtInsertion(path, h.execution, h.ends_at_insertion);  // before any file is touched
   std::tie(begin_, end_) = ShardRange(h.trajectories_total, h.shard);
   if (output_.TmpExists()) {
     if (!resume) {

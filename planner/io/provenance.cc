@@ -94,18 +94,18 @@ std::int64_t ReadEndsAtInsertion(const h5::Node& root) {
   return v;
 }
 
-void CheckEndsAtInsertion(const std::string& execution, std::int64_t ends_at_insertion) {
+void CheckEndsAtInsertion(const std::string& path, const std::string& execution, std::int64_t ends_at_insertion) {
   try {
     ParseExecution(execution);
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("execution ") + e.what());
+    throw std::invalid_argument(path + ": execution " + e.what());
   }
   if (ends_at_insertion < -1 || ends_at_insertion > 1) {
-    throw std::invalid_argument("execution_ends_at_insertion must be -1 (not recorded), 0 or 1, not " +
+    throw std::invalid_argument(path + ": execution_ends_at_insertion must be -1 (not recorded), 0 or 1, not " +
                                 std::to_string(ends_at_insertion));
   }
   if (ends_at_insertion != 0 && execution != ExecutionName(Execution::kGoalHeld)) {
-    throw std::invalid_argument("execution_ends_at_insertion is " + std::to_string(ends_at_insertion) +
+    throw std::invalid_argument(path + ": execution_ends_at_insertion is " + std::to_string(ends_at_insertion) +
                                 ", but the execution is '" + execution + "': open-loop executions record 0");
   }
 }

@@ -52,8 +52,8 @@ std::int64_t ReadEndsAtInsertion(const h5::Node& root);
 /// What the writers check before they touch a file: `execution` a known mode, and
 /// `execution_ends_at_insertion` -1 (not recorded, not written), 0 or 1, and other than 0 only with a
 /// goal-held `execution` (an open-loop file reads back as 0), so no tool writes a file that
-/// ReadEndsAtInsertion refuses or that reads back otherwise. Throws std::invalid_argument; the
-/// writers rethrow it naming their file.
-void CheckEndsAtInsertion(const std::string& execution, std::int64_t ends_at_insertion);
+/// ReadEndsAtInsertion refuses or that reads back otherwise. Throws std::invalid_argument naming `path`
+/// (the file the writer was about to write) and the field.
+void CheckEndsAtInsertion(const std::string& path, const std::string& execution, std::int64_t ends_at_insertion);
 
 }  // namespace rcap

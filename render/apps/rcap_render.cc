@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <optional>
 #include <sstream>
 
 #include <omp.h>
@@ -81,6 +80,12 @@ rcap::Scenario ScenarioOf(const std::string& plans_path, const rcap::PlanFile& f
                              "' (its INI text differs); pass --scenario to render anyway");
   }
   const int ends = rcap::EndsAtInsertion(s.config().goal) ? 1 : 0;
+  if (replayed && replayed->ends_at_insertion < 0) {  // goal-held outcomes written before 2026-12-22
+    std::fprintf(stderr,
+                 "rcap-render: warning: %s does not record how its goal-held executions ended (a file written before "
+                 "2026-12-22); re-creating them as scenario %s says (goal.end_when_held = %s)\n",
+                 outcomes_path.c_str(), s.config().ini_path.c_str(), s.config().goal.end_when_held ? "true" : "false");
+  }
   if (replayed && replayed->ends_at_insertion >= 0 && replayed->ends_at_insertion != ends) {
     throw std::runtime_error(outcomes_path + ": its goal-held executions " +
                              (replayed->ends_at_insertion ? "ended at the confirmed insertion" : "were held to the plan's end") +

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "planner/base/cli.h"
+#include "planner/io/h5.h"
 #include "planner/io/outcome_file.h"
 #include "planner/io/plan_file.h"
 #include "tests/support/mujoco_guard.h"
@@ -181,6 +182,41 @@ TEST_F(RenderCliTest, ReCreatesAnExecutionAsItWasReplayed) {
             std::string::npos) << r.output;
   EXPECT_NE(r.output.find("says goal.end_when_held = true"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir + "/other") || fs::exists(dir + "/other.tmp"));
+  // Goal-held outcomes that do not record how they ended (written before 2026-12-22): re-created as the
+  // scenario says, with a warning naming the file.
+  const std::string unrecorded = dir + "/unrecorded.h5";
+  fs::copy_file(held, unrecorded);
+  {
+    const h5::Node f = h5::OpenFile(unrecorded, /*writable=*/true);
+    ASSERT_GE(H5Adelete(f.id(), "execution_ends_at_insertion"), 0);
+  }
+  ASSERT_EQ(ReadOutcomeFile(unrecorded).header.ends_at_insertion, -1);
+  r = render(unrecorded, "", "unrecorded");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("warning: " + unrecorded + " does not record how its goal-held executions ended"),
+            std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(goal.end_when_held = true)"), std::string::npos) << r.output;
+  expect_row("unrecorded", h.rows[e], "goal-held", "1");
+  r = render(held, "", "recorded");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(r.output.find("warning"), std::string::npos) << r.output;
+  // Rows held to the plan's end with the record stripped: -1 is neither ending, so a scenario whose
+  // executions end at the insertion is not refused for its ending; it warns, and the re-simulation,
+  // ended otherwise than the row was, is refused as differing from its record.
+  const std::string unrecorded_to_end = dir + "/unrecorded_to_end.h5";
+  fs::copy_file(to_end, unrecorded_to_end);
+  {
+    const h5::Node f = h5::OpenFile(unrecorded_to_end, /*writable=*/true);
+    ASSERT_GE(H5Adelete(f.id(), "execution_ends_at_insertion"), 0);
+  }
+  r = render(unrecorded_to_end, " --scenario peg", "unrecorded_to_end");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("warning: " + unrecorded_to_end + " does not record how its goal-held executions ended"),
+            std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(unrecorded_to_end + ": the re-simulated execution " + std::to_string(e) +
+                          " differs from its record"),
+            std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir + "/unrecorded_to_end") || fs::exists(dir + "/unrecorded_to_end.tmp"));
   // A plan is rendered as it was made to be executed, as rcap-evaluate replays it by default.
   const std::string open_plans = PlanFile("replayed_open.h5", 2500, " --execution open-loop");
   for (const auto& [plans_file, mode] : {std::pair{plans, "goal-held"}, {open_plans, "open-loop"}}) {
