@@ -32,4 +32,14 @@ struct RateDifference {
 RateDifference BootstrapRateDifference(const std::vector<PlanCount>& a, const std::vector<PlanCount>& b,
                                        int resamples, const CounterRng& rng, double confidence = 0.95);
 
+/// The paired bootstrap, for two runs whose plan j is the same trajectory (planned from the same
+/// streams, e.g. two settings of one planner) replayed on the same draws: resample r draws n = |A| =
+/// |B| plan indices with replacement, draw j index floor(n Uniform01(r, j)), and both rates are pooled
+/// over the same resampled indices, so what the plans share (how hard their trajectory's streams
+/// are) cancels: with equal trials per plan each resample is the mean of its per-plan differences.
+/// Throws as
+/// BootstrapRateDifference, and std::invalid_argument when |A| != |B|.
+RateDifference BootstrapPairedRateDifference(const std::vector<PlanCount>& a, const std::vector<PlanCount>& b,
+                                             int resamples, const CounterRng& rng, double confidence = 0.95);
+
 }  // namespace rcap

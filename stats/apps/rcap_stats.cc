@@ -5,6 +5,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "planner/io/conditions.h"
@@ -46,7 +47,7 @@ constexpr const char* kUsage =
     "  rcap-stats gate --baseline B.h5|B.csv... --current C.h5... [--alpha 0.05] [--write-counts NEW.csv]\n"
     "                            regression gate: exit 4 if any (scenario, method) success rate dropped\n"
     "                            significantly (one-sided Fisher) or is missing from the current run\n"
-    "  rcap-stats difference [--bootstrap 2000] [--seed 1] [--format text|csv|json] A.h5 B.h5\n"
+    "  rcap-stats difference [--bootstrap 2000] [--seed 1] [--paired] [--format text|csv|json] A.h5 B.h5\n"
     "                            pooled success rate of A minus B (outcomes files) with a 95 %% interval\n"
     "                            from a bootstrap that resamples whole plans\n"
     "  rcap-stats --help         this help\n";
@@ -326,17 +327,62 @@ int Gate(int argc, char** argv) {
   return result.regressed() ? kExitRegression : rcap::cli::kExitOk;
 }
 
-// rcap-stats difference: the pooled rate difference of two outcomes files, plan-bootstrap interval.
+// --paired: B's rows are A's draws (same plan, draw, condition and parameters, row by row, equal
+// value for value), so plan j of both was replayed on the same executions; else the first row that
+// differs is named, with both values.
+void RequireSameDraws(const std::string& a_path, const rcap::OutcomeTable& a, const std::string& b_path,
+                      const rcap::OutcomeTable& b) {
+  const std::string both = a_path + " and " + b_path;
+  const std::string hint = ": pairs need the same plans replayed on the same draws (rcap-evaluate with the same --seed, "
+                           "--executions and --vary)";
+  const std::size_t n = std::min(a.rows.size(), b.rows.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const rcap::ExecutionOutcome &x = a.rows[i], &y = b.rows[i];
+    auto fail = [&](const char* field, const std::string& u, const std::string& v, const std::string& more = "") {
+      throw std::runtime_error("difference --paired: " + both + " differ in '" + field + "' at execution row " +
+                               std::to_string(i) + " (" + u + " against " + v + ")" + hint + more);
+    };
+    auto number = [](double v) { return rcap::cli::Format("%.17g", v); };
+    if (x.plan != y.plan) {
+      fail("plan", std::to_string(x.plan), std::to_string(y.plan),
+           "; a trajectory solved in one run only? rcap-evaluate --include-unsolved replays every trajectory");
+    }
+    if (x.draw != y.draw) fail("draw", std::to_string(x.draw), std::to_string(y.draw));
+    if (x.condition != y.condition) fail("condition", std::to_string(x.condition), std::to_string(y.condition));
+    const std::pair<const char*, double rcap::ModelParams::*> fields[] = {
+        {"friction", &rcap::ModelParams::friction},
+        {"offset_x_m", &rcap::ModelParams::offset_x_m},
+        {"offset_y_m", &rcap::ModelParams::offset_y_m},
+        {"stiffness_Nm_per_rad", &rcap::ModelParams::stiffness_Nm_per_rad},
+        {"damping_Nms_per_rad", &rcap::ModelParams::damping_Nms_per_rad}};
+    for (const auto& [field, member] : fields) {
+      if (x.params.*member != y.params.*member) fail(field, number(x.params.*member), number(y.params.*member));
+    }
+  }
+  if (a.rows.size() != b.rows.size()) {
+    throw std::runtime_error("difference --paired: " + both + " hold " + std::to_string(a.rows.size()) + " and " +
+                             std::to_string(b.rows.size()) + " executions, the first " + std::to_string(n) +
+                             " of them alike" + hint);
+  }
+}
+
+// rcap-stats difference: the pooled rate difference of two outcomes files, plan-bootstrap interval
+// (--paired: plan j of A against plan j of B, on the same draws).
 int Difference(int argc, char** argv) {
   namespace po = boost::program_options;
   int bootstrap = 0;
   std::uint64_t seed = 0;
   std::string format;
+  bool paired = false;
   std::vector<std::string> inputs;
   po::options_description desc("Usage: rcap-stats difference [options] A.h5 B.h5\nOptions");
   desc.add_options()("help,h", "show this help")("bootstrap", po::value(&bootstrap)->default_value(2000),
                                                 "resamples of whole plans")(
       "seed", po::value(&seed)->default_value(1), "seed of the bootstrap stream")(
+      "paired", po::bool_switch(&paired),
+      "plan j of A and plan j of B are the same trajectory (planned from the same streams, e.g. two settings "
+      "of one planner) replayed on the same draws (the draws are checked): resample plan indices, both "
+      "methods together")(
       "format", po::value(&format)->default_value("text"), "text | csv | json")("outcomes", po::value(&inputs)->required(), "");
   po::variables_map vm;
   if (!rcap::cli::ParseCommandLine(argc, argv, desc, &vm, "outcomes")) return rcap::cli::kExitOk;
@@ -345,8 +391,9 @@ int Difference(int argc, char** argv) {
   if (format != "text" && format != "csv" && format != "json") throw po::error("--format must be text, csv or json");
   std::vector<std::vector<rcap::PlanCount>> sets;
   std::vector<std::string> labels;
+  std::vector<rcap::OutcomeTable> tables;  // kept for --paired's check only
   for (const std::string& path : inputs) {
-    const rcap::OutcomeTable t = rcap::ReadOutcomeFile(path);
+    rcap::OutcomeTable t = rcap::ReadOutcomeFile(path);
     std::map<std::int64_t, rcap::PlanCount> per_plan;
     for (const rcap::ExecutionOutcome& o : t.rows) {
       per_plan[o.plan].successes += o.success;
@@ -357,8 +404,12 @@ int Difference(int argc, char** argv) {
     for (const auto& [plan, count] : per_plan) plans.push_back(count);
     sets.push_back(plans);
     labels.push_back(LabelOf(t));
+    if (paired) tables.push_back(std::move(t));
   }
-  const rcap::RateDifference d = rcap::BootstrapRateDifference(sets[0], sets[1], bootstrap, rcap::CounterRng(seed, 0x64696666));
+  if (paired) RequireSameDraws(inputs[0], tables[0], inputs[1], tables[1]);
+  const rcap::CounterRng rng(seed, 0x64696666);
+  const rcap::RateDifference d = paired ? rcap::BootstrapPairedRateDifference(sets[0], sets[1], bootstrap, rng)
+                                        : rcap::BootstrapRateDifference(sets[0], sets[1], bootstrap, rng);
   if (format != "text") {
     rcap::Record rec;
     rec.Add("a", labels[0])
@@ -368,13 +419,14 @@ int Difference(int argc, char** argv) {
         .Add("difference", d.difference)
         .Add("lower", d.lower)
         .Add("upper", d.upper)
-        .Add("resamples", static_cast<long long>(d.resamples));
+        .Add("resamples", static_cast<long long>(d.resamples))
+        .Add("paired", static_cast<long long>(paired));
     std::cout << rec.Format(rcap::ParseReportFormat(format));
   } else {
-    std::printf("%s - %s: %+.2f percentage points, 95 %% plan-bootstrap interval [%+.2f, %+.2f] (%zu vs %zu plans, "
+    std::printf("%s - %s: %+.2f percentage points, 95 %% %splan-bootstrap interval [%+.2f, %+.2f] (%zu vs %zu plans, "
                 "%d resamples)\n",
-                labels[0].c_str(), labels[1].c_str(), 100 * d.difference, 100 * d.lower, 100 * d.upper, sets[0].size(),
-                sets[1].size(), d.resamples);
+                labels[0].c_str(), labels[1].c_str(), 100 * d.difference, paired ? "paired " : "", 100 * d.lower,
+                100 * d.upper, sets[0].size(), sets[1].size(), d.resamples);
   }
   return rcap::cli::kExitOk;
 }

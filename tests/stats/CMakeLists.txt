@@ -1,5 +1,5 @@
 # Tests of stats/, mirroring its layout; the CLI test runs the built rcap-stats.
-rcap_test_suite(rcap_stats_tests LIBS rcap_stats Boost::headers EXES rcap-stats SOURCES
+rcap_test_suite(rcap_stats_tests LIBS rcap_stats rcap_formats Boost::headers EXES rcap-stats SOURCES
   apps/rcap_stats_test.cc
   binning_test.cc
   bootstrap_test.cc

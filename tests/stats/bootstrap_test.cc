@@ -42,6 +42,38 @@ TEST(BootstrapTest, ResamplesWholePlans) {
   EXPECT_NE(one.lower, other.lower) << "another key, other resamples";
 }
 
+TEST(BootstrapTest, PairedResamplesPlanIndicesForBothMethodsTogether) {
+  // Two trajectories, each planned both ways: A beats B by 10 points on the first and 20 on the
+  // second. A paired resample takes plan indices {0,0}, {0,1}, {1,0} or {1,1} (1/4 each), so its
+  // differences are 0.10, 0.15 and 0.20, and the 95 % interval is [0.10, 0.20] exactly. Unpaired, A's
+  // {1,1} (rate 0.2) meets B's {0,0} (0.5) in 1/16 of the resamples: its interval reaches -0.3.
+  const std::vector<PlanCount> a = {{60, 100}, {20, 100}}, b = {{50, 100}, {0, 100}};
+  const RateDifference paired = BootstrapPairedRateDifference(a, b, 4000, CounterRng(9, 1));
+  EXPECT_NEAR(paired.difference, 0.15, 1e-15);
+  EXPECT_NEAR(paired.lower, 0.10, 1e-12);
+  EXPECT_NEAR(paired.upper, 0.20, 1e-12);
+  EXPECT_EQ(paired.resamples, 4000);
+  const RateDifference unpaired = BootstrapRateDifference(a, b, 4000, CounterRng(9, 1));
+  EXPECT_NEAR(unpaired.difference, 0.15, 1e-15);
+  EXPECT_NEAR(unpaired.lower, -0.3, 1e-12);
+  EXPECT_NEAR(unpaired.upper, 0.6, 1e-12);
+  // What the plans share cancels: the same 5-point gain on plans of 10 to 90 % gives a point interval.
+  const std::vector<PlanCount> hard_easy = {{900, 1000}, {100, 1000}, {500, 1000}, {800, 1000}},
+                               gained = {{950, 1000}, {150, 1000}, {550, 1000}, {850, 1000}};
+  const RateDifference cancel = BootstrapPairedRateDifference(gained, hard_easy, 2000, CounterRng(9, 2));
+  EXPECT_NEAR(cancel.lower, 0.05, 1e-12);
+  EXPECT_NEAR(cancel.upper, 0.05, 1e-12);
+  EXPECT_LT(BootstrapRateDifference(gained, hard_easy, 2000, CounterRng(9, 2)).lower, -0.2);
+  // A pure function of the counts and the key.
+  const std::vector<PlanCount> c = {{9, 10}, {2, 13}, {5, 17}, {10, 11}, {30, 37}, {41, 53}, {88, 91}},
+                               e = {{7, 10}, {3, 13}, {5, 17}, {6, 11}, {20, 37}, {45, 53}, {70, 91}};
+  const RateDifference once = BootstrapPairedRateDifference(c, e, 999, CounterRng(5, 1));
+  const RateDifference again = BootstrapPairedRateDifference(c, e, 999, CounterRng(5, 1));
+  EXPECT_EQ(once.lower, again.lower);
+  EXPECT_EQ(once.upper, again.upper);
+  EXPECT_NE(BootstrapPairedRateDifference(c, e, 999, CounterRng(6, 1)).lower, once.lower) << "another key";
+}
+
 TEST(BootstrapTest, RejectsBadInput) {
   const std::vector<PlanCount> ok = {{1, 2}};
   EXPECT_THROW(BootstrapRateDifference({}, ok, 10, CounterRng(1, 1)), std::invalid_argument);
@@ -49,6 +81,9 @@ TEST(BootstrapTest, RejectsBadInput) {
   EXPECT_THROW(BootstrapRateDifference(ok, {{0, 0}}, 10, CounterRng(1, 1)), std::invalid_argument);
   EXPECT_THROW(BootstrapRateDifference(ok, ok, 0, CounterRng(1, 1)), std::invalid_argument);
   EXPECT_THROW(BootstrapRateDifference(ok, ok, 10, CounterRng(1, 1), 1.0), std::invalid_argument);
+  EXPECT_THROW(BootstrapPairedRateDifference(ok, {{1, 2}, {1, 2}}, 10, CounterRng(1, 1)), std::invalid_argument);
+  EXPECT_THROW(BootstrapPairedRateDifference(ok, {{0, 0}}, 10, CounterRng(1, 1)), std::invalid_argument);
+  EXPECT_THROW(BootstrapPairedRateDifference(ok, ok, 0, CounterRng(1, 1)), std::invalid_argument);
 }
 
 }  // namespace

@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include "planner/io/outcome_file.h"
+#include "tests/planner/io/sample_provenance.h"
 #include "tests/support/shell.h"
 
 namespace rcap {
@@ -178,6 +180,77 @@ TEST(StatsCliTest, TableFromARealRobotTrialLog) {
   EXPECT_FALSE(std::filesystem::exists(md));
   r = RunStats("table");
   EXPECT_EQ(r.exit_code, 2) << r.output;
+}
+
+// An outcomes file of wins.size() plans x 4 executions; execution e of plan p succeeds when e < wins[p];
+// the draws are a function of the row, so two files written here share them unless `nudged_row`
+// moves one friction or `last_plan` renumbers the last plan.
+std::string OutcomesFile(const std::string& name, const std::string& method, const std::vector<int>& wins,
+                         int nudged_row = -1, int last_plan = -1) {
+  const std::string path = testing::TempPath("rcap_stats_test", name);
+  std::filesystem::remove(path);
+  OutcomeFileHeader h;
+  h.provenance = testing::SampleProvenance();
+  h.method = method;
+  h.particles = 10;
+  h.vary = "friction";
+  h.executions_per_plan = 4;
+  h.total = 4 * static_cast<std::int64_t>(wins.size());
+  std::vector<ExecutionOutcome> rows;
+  for (int i = 0; i < h.total; ++i) {
+    ExecutionOutcome o;
+    o.plan = i / 4;
+    o.draw = i % 4;
+    o.params = ModelParams{1e-4 * (i % 4), -1e-4 * (i % 3), 0.1 * (1 + i % 4) + (i == nudged_row ? 1e-9 : 0.0), 0, 0};
+    o.success = (i % 4) < wins[o.plan];
+    o.failure = o.success ? Failure::kNone : Failure::kNotInserted;
+    if (last_plan >= 0 && o.plan == static_cast<std::int64_t>(wins.size()) - 1) o.plan = last_plan;
+    rows.push_back(o);
+  }
+  OutcomeWriter w(path, h, false);
+  w.Append(rows);
+  w.Finish();
+  return path;
+}
+
+TEST(StatsCliTest, DifferencePairsPlansReplayedOnTheSameDraws) {
+  // Three trajectories: A wins 1, 2 and 3 of 4, B wins 2, 2 and 4. A paired resample of plan indices
+  // gains 1/4 on each pick of plan 0 or 2 and nothing on plan 1: B - A is 0 when all three picks are
+  // plan 1 (1/27 of the resamples, above 2.5 %) and 3/12 when none is (8/27), so the interval is
+  // [0, 25] points exactly. Pairing B's plans with other plans of A (a shifted order) would not give it.
+  const std::string a = OutcomesFile("diff_a.h5", "mbest", {1, 2, 3}), b = OutcomesFile("diff_b.h5", "best", {2, 2, 4});
+  CliResult r = RunStats("difference --paired " + b + " " + a);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("best_N10 - mbest_N10: +16.67 percentage points, 95 % paired plan-bootstrap interval "
+                          "[+0.00, +25.00] (3 vs 3 plans, 2000 resamples)"),
+            std::string::npos) << r.output;
+  r = RunStats("difference " + b + " " + a);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("+16.67 percentage points, 95 % plan-bootstrap interval"), std::string::npos) << r.output;
+  EXPECT_LT(NumberAfter(r.output, "plan-bootstrap", "interval ["), 0.0) << "unpaired, the plans' spread shows";
+  r = RunStats("difference --paired --format csv " + b + " " + a);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find(",2000,1\n"), std::string::npos) << r.output;
+  // Not the same draws, or not the same plans: refused, naming both files, the field, the first row
+  // that differs and both values.
+  const std::string nudged = OutcomesFile("diff_nudged.h5", "mbest", {1, 2, 3}, 11);
+  r = RunStats("difference --paired " + b + " " + nudged);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find(b + " and " + nudged + " differ in 'friction' at execution row 11 (0.40000000000000002 "
+                                                 "against 0.40000000100000005)"),
+            std::string::npos) << r.output;
+  const std::string renumbered = OutcomesFile("diff_renumbered.h5", "mbest", {1, 2, 3}, -1, 5);
+  r = RunStats("difference --paired " + b + " " + renumbered);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find(b + " and " + renumbered + " differ in 'plan' at execution row 8 (2 against 5)"),
+            std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--include-unsolved"), std::string::npos) << r.output;
+  const std::string fewer = OutcomesFile("diff_fewer.h5", "mbest", {1, 2});
+  r = RunStats("difference --paired " + b + " " + fewer);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find(b + " and " + fewer + " hold 12 and 8 executions, the first 8 of them alike"),
+            std::string::npos) << r.output;
+  EXPECT_EQ(RunStats("difference " + b + " " + fewer).exit_code, 0) << "unpaired, any two runs";
 }
 
 TEST(StatsCliTest, HelpExitsZero) {
