@@ -22,6 +22,7 @@ endfunction()
 rcap_test_suite(rcap_base_tests LIBS rcap_base Boost::headers SOURCES
   planner/base/csv_test.cc
   planner/base/intervals_test.cc
+  planner/base/model_params_test.cc
   planner/base/random_test.cc
   planner/base/reference_test.cc
   planner/base/shard_test.cc

@@ -37,8 +37,11 @@ int main(int argc, char** argv) {
         "particles", po::value(&particles), "particles N (B-EST, MB-EST; EST uses 1; default: the scenario's belief.particles)")(
         "trajectories", po::value(&trajectories)->default_value(1), "trajectories K to plan (each its own seed stream)")(
         "seed", po::value(&seed)->default_value(1), "seed; trajectory k uses streams (seed, 2k) and (seed, 2k+1)")(
-        "time-budget", po::value(&time_budget)->default_value(60.0), "wall-time budget per trajectory, s (0: none)")(
-        "max-iterations", po::value(&max_iterations)->default_value(0), "iteration budget per trajectory (0: none)")(
+        "time-budget", po::value(&time_budget),
+        "wall-time budget per trajectory, s, 0: none (default: the scenario's budget.time_s; a wall-time budget makes "
+        "the plans depend on the machine's speed and load)")(
+        "max-iterations", po::value(&max_iterations),
+        "iteration budget per trajectory, 0: none (default: the scenario's budget.max_iterations)")(
         "draw-scale", po::value(&scale),
         "how MB-EST spreads model parameters in their planning intervals: uniform | log-uniform | mixed (default: the "
         "scenario's belief.scale)")(
@@ -118,15 +121,17 @@ int main(int argc, char** argv) {
         throw po::error("--particles must be in [1, 10000]");
       }
       if (trajectories < 1 || trajectories > 100000) throw po::error("--trajectories must be in [1, 100000]");
-      rcap::cli::RequireInRange("--time-budget", time_budget, 0, 1e7);
-      if (max_iterations < 0) throw po::error("--max-iterations must be >= 0");
+      if (vm.count("time-budget")) rcap::cli::RequireInRange("--time-budget", time_budget, 0, 1e7);
+      if (vm.count("max-iterations") && max_iterations < 0) throw po::error("--max-iterations must be >= 0");
       if (stop_after < 0) throw po::error("--stop-after must be >= 0");
       rcap::cli::RequireThreads(threads);
       rcap::cli::CheckOutputPath("--out", out, {{"--config", config}});
       if (vm.count("benchmark-log")) {
         rcap::cli::CheckOutputPath("--benchmark-log", benchmark_log, {{"--config", config}, {"--out", out}});
       }
-      if (time_budget == 0 && max_iterations == 0) throw po::error("set --time-budget, --max-iterations or both");
+      if (vm.count("time-budget") && vm.count("max-iterations") && time_budget == 0 && max_iterations == 0) {
+        throw po::error("--time-budget and --max-iterations are both 0: a search needs a budget");
+      }
       try {
         shard = rcap::ParseShard(shard_text);
       } catch (const std::invalid_argument& e) {
@@ -137,8 +142,8 @@ int main(int argc, char** argv) {
       req.method = rcap::ParseMethod(method);
       if (vm.count("particles")) req.particles = particles;
       req.seed = seed;
-      req.time_budget_s = time_budget;
-      req.max_iterations = max_iterations;
+      if (vm.count("time-budget")) req.time_budget_s = time_budget;
+      if (vm.count("max-iterations")) req.max_iterations = max_iterations;
       req.threads = threads;
       try {
         if (vm.count("draw-scale")) req.scale = rcap::ParseDrawScale(scale);
@@ -188,8 +193,8 @@ int main(int argc, char** argv) {
     h.method = rcap::MethodName(req.method);
     h.particles = *req.particles;
     h.seed = seed;
-    h.time_budget_s = time_budget;
-    h.max_iterations = max_iterations;
+    h.time_budget_s = *req.time_budget_s;
+    h.max_iterations = *req.max_iterations;
     h.draw_scale = rcap::DrawScaleName(*req.scale);
     h.design = rcap::DesignName(*req.design);
     h.validation_scale = rcap::DrawScaleName(*req.validation_scale);
@@ -240,7 +245,7 @@ int main(int argc, char** argv) {
       const int planned = done - resumed;  // in this run
       auto report = [&](const rcap::SearchProgress& sp) {
         const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const double per_traj = time_budget > 0 ? time_budget : (planned > 0 ? total / planned : sp.elapsed_s * 2);
+        const double per_traj = *req.time_budget_s > 0 ? *req.time_budget_s : (planned > 0 ? total / planned : sp.elapsed_s * 2);
         if (sp.guard_trials > 0) {  // the pass's guard (one replay of each plan on its set)
           progress.Print(rcap::cli::Format("%s %s: trajectory %d/%d, guarding the shortened plan: searched and "
                                            "shortened plans replayed on %d held-out particles, %d solved",

@@ -59,6 +59,14 @@ PlanRequest ResolveRequest(const Scenario& s, PlanRequest req) {
     throw std::invalid_argument("validation and estimate sizes must be >= 0");
   }
   if (*req.validation_rounds > 255) throw std::invalid_argument("at most 255 validation rounds");
+  if (!req.time_budget_s) req.time_budget_s = c.budget.time_s;
+  if (!req.max_iterations) req.max_iterations = c.budget.max_iterations;
+  if (!(*req.time_budget_s >= 0) || *req.max_iterations < 0) throw std::invalid_argument("budgets must be >= 0");
+  if (*req.time_budget_s == 0 && *req.max_iterations == 0) {
+    throw std::invalid_argument(
+        "no search budget: the time budget and the iteration budget are both 0 (rcap-plan's --time-budget and "
+        "--max-iterations; unset, the scenario's budget.time_s and budget.max_iterations)");
+  }
   return req;
 }
 
@@ -474,7 +482,7 @@ PlannedTrajectory PlanTrajectory(const Scenario& s, const PlanRequest& request, 
     t.result.status = PlannerStatus::kInvalidStart;
     return t;
   }
-  const Budget budget(req.time_budget_s, req.max_iterations);
+  const Budget budget(*req.time_budget_s, *req.max_iterations);
   std::unique_ptr<PlanValidator> validator;
   if (*req.validation_particles > 0) validator = std::make_unique<HeldOutValidator>(s, req, k, req.threads);
   auto planner = MakeAssemblyPlanner(s, req.threads, std::move(validator), *req.validation_rounds);

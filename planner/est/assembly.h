@@ -24,13 +24,13 @@ const char* MethodName(Method m);          ///< "est", "best", "mbest"
 Method ParseMethod(const std::string& s);  ///< throws std::invalid_argument
 
 /// What to plan, in rcap-plan's terms. Unset options take the scenario's defaults ([belief],
-/// [validation] of its INI).
+/// [validation], [shorten], [budget] of its INI).
 struct PlanRequest {
   Method method = Method::kMbest;
   std::optional<int> particles;  ///< N; unset: the scenario's belief.particles; EST: always 1
   std::uint64_t seed = 1;
-  double time_budget_s = 60.0;      ///< 0: none
-  std::int64_t max_iterations = 0;  ///< 0: none
+  std::optional<double> time_budget_s;        ///< 0: none; unset: the scenario's budget.time_s
+  std::optional<std::int64_t> max_iterations; ///< 0: none; unset: the scenario's budget.max_iterations
   std::optional<DrawScale> scale;   ///< how MB-EST spreads model parameters in their planning intervals
   std::optional<DrawScale> validation_scale;  ///< the same for the validation and shortening check sets
   std::optional<Design> design;     ///< how the particles are placed in the planning box

@@ -23,12 +23,16 @@ const double kNaN = std::numeric_limits<double>::quiet_NaN();
 const char* const kPlansModelFingerprintAttr = "plans_model_fingerprint_fnv1a64";
 #define RCAP_DOUBLE(name, field, since) \
   Column<double> { #name, [](const ExecutionOutcome& o) { return o.field; }, [](ExecutionOutcome& o, double v) { o.field = v; }, since, kNaN }
+// The execution's parameters, one column per field of kModelParamFields (since version 1).
+template <std::size_t I>
+Column<double> ParamColumn() {
+  return {kModelParamFields[I].name,
+          [](const ExecutionOutcome& o) { return o.params.*(kModelParamFields[I].member); },
+          [](ExecutionOutcome& o, double v) { o.params.*(kModelParamFields[I].member) = v; }, 1, kNaN};
+}
+static_assert(kModelParamFieldCount == 5, "an outcomes column per field of kModelParamFields");
 const Column<double> kDoubles[] = {
-    RCAP_DOUBLE(offset_x_m, params.offset_x_m, 1),
-    RCAP_DOUBLE(offset_y_m, params.offset_y_m, 1),
-    RCAP_DOUBLE(friction, params.friction, 1),
-    RCAP_DOUBLE(stiffness_Nm_per_rad, params.stiffness_Nm_per_rad, 1),
-    RCAP_DOUBLE(damping_Nms_per_rad, params.damping_Nms_per_rad, 1),
+    ParamColumn<0>(), ParamColumn<1>(), ParamColumn<2>(), ParamColumn<3>(), ParamColumn<4>(),
     RCAP_DOUBLE(goal_distance_m, goal_distance_m, 1),
     RCAP_DOUBLE(peak_torque_ratio, peak_torque_ratio, 1),
     RCAP_DOUBLE(max_penetration_m, max_penetration_m, 1),

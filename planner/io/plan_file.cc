@@ -159,13 +159,18 @@ const Table<ReferencePoint> kReference = {  // the group's attribute dt_s is wri
     {"qd_rad_per_s", RCAP_ELEMENT(ReferencePoint, qd), kArmDof, true},
     {"qdd_rad_per_s2", RCAP_ELEMENT(ReferencePoint, qdd), kArmDof, true},
 };
-const Table<ModelParams> kParticles = {
-    {"offset_x_m", RCAP_FIELD(ModelParams, double, offset_x_m), 1, true},
-    {"offset_y_m", RCAP_FIELD(ModelParams, double, offset_y_m), 1, true},
-    {"friction", RCAP_FIELD(ModelParams, double, friction), 1, true},
-    {"stiffness_Nm_per_rad", RCAP_FIELD(ModelParams, double, stiffness_Nm_per_rad), 1, true},
-    {"damping_Nms_per_rad", RCAP_FIELD(ModelParams, double, damping_Nms_per_rad), 1, true},
-};
+const Table<ModelParams> kParticles = [] {  // kModelParamFields, each a finite column
+  Table<ModelParams> t;
+  for (const ModelParamField& field : kModelParamFields) {
+    const auto member = field.member;
+    t.push_back({field.name,
+                 AnyAccess<ModelParams>(Access<ModelParams, double>{
+                     [member](const ModelParams& r, int) { return r.*member; },
+                     [member](ModelParams& r, int, double v) { r.*member = v; }}),
+                 1, true});
+  }
+  return t;
+}();
 // Per particle too, but not of ModelParams: the planner's final dist(q) (of its own length, read
 // without a check, as before) and the round each particle joined in (derived, not read back).
 const char* const kParticleExtras[] = {"final_goal_distance_m", "added_in_round"};

@@ -106,6 +106,8 @@ void VisitFields(Config& c, Visitor& v) {
   v.Integer("shorten.checks", c.shorten.checks, Bound::In(0, 100000));
   v.Integer("shorten.particles", c.shorten.particles, Bound::In(0, 100000));
   v.Integer("shorten.guard", c.shorten.guard, Bound::In(0, 100000));
+  v.Integer("budget.max_iterations", c.budget.max_iterations, Bound::In(0, 1e9));
+  v.Number("budget.time_s", c.budget.time_s, Bound::In(0.0, 1e7));
   v.Number("grasp_offset.x_min_m", c.grasp_offset.x_min_m, Bound::In(-0.05, 0.05));
   v.Number("grasp_offset.x_max_m", c.grasp_offset.x_max_m, Bound::In(-0.05, 0.05));
   v.Number("grasp_offset.y_min_m", c.grasp_offset.y_min_m, Bound::In(-0.05, 0.05));
@@ -701,6 +703,9 @@ void ValidateScenarioConfig(const ScenarioConfig& c) {
   }
   if (sm.duration_min_s > sm.duration_max_s) check.Fail("sampler.duration_min_s", "min > max");
   ValidateMoves(check, sm.moves, c.timestep_s);
+  if (c.budget.max_iterations == 0 && c.budget.time_s == 0) {
+    check.Fail("budget.max_iterations", "budget.max_iterations and budget.time_s are both 0: a search needs a budget");
+  }
   if (c.validation.rounds > 0 && c.validation.particles == 0) {
     check.Fail("validation.rounds", "augmentation rounds need validation.particles > 0");
   }

@@ -202,6 +202,14 @@ struct ShortenConfig {
   int guard = 100;
 };
 
+/// The search budget of each trajectory, for rcap-plan's --max-iterations and --time-budget when
+/// they are not given. An iteration budget gives the same plans on every machine whatever its
+/// load; a wall-time budget does not.
+struct BudgetConfig {
+  int max_iterations = 6000;  ///< 0: none
+  double time_s = 0.0;        ///< wall time, 0: none
+};
+
 struct ScenarioConfig {
   std::string name;
   std::string description;
@@ -222,6 +230,7 @@ struct ScenarioConfig {
   BeliefConfig belief;
   ValidationConfig validation;
   ShortenConfig shorten;
+  BudgetConfig budget;
   ParameterRange friction;
   std::optional<ParameterRange> stiffness_Nm_per_rad;  ///< elastic parts only
   std::optional<ParameterRange> damping_Nms_per_rad;   ///< elastic parts only

@@ -87,7 +87,11 @@ std::string DescribeScenario(const Scenario& s) {
       << (c.shorten.checks > 0 ? std::to_string(c.shorten.checks) + " checks, " + std::to_string(c.shorten.particles) +
                                      " check particles"
                                : "off")
-      << "\n";
+      << "\n  budget      ";
+  if (c.budget.max_iterations > 0) out << c.budget.max_iterations << " iterations";
+  if (c.budget.max_iterations > 0 && c.budget.time_s > 0) out << ", ";
+  if (c.budget.time_s > 0) out << c.budget.time_s << " s";
+  out << " per trajectory\n";
   return out.str();
 }
 

@@ -12,6 +12,7 @@
 #include "planner/io/outcome_file.h"
 #include "planner/base/cli.h"
 #include "planner/base/atomic_file.h"
+#include "planner/base/model_params.h"
 #include "stats/bootstrap.h"
 #include "stats/condition_table.h"
 #include "stats/fisher.h"
@@ -48,7 +49,7 @@ constexpr const char* kUsage =
     "                            regression gate: exit 4 if any (scenario, method) success rate dropped\n"
     "                            significantly (one-sided Fisher) or is missing from the current run\n"
     "  rcap-stats difference [--bootstrap 2000] [--seed 1] [--paired] [--format text|csv|json] A.h5 B.h5\n"
-    "                            pooled success rate of A minus B (outcomes files) with a 95 %% interval\n"
+    "                            pooled success rate of A minus B (outcomes files) with a 95 % interval\n"
     "                            from a bootstrap that resamples whole plans\n"
     "  rcap-stats --help         this help\n";
 
@@ -349,14 +350,8 @@ void RequireSameDraws(const std::string& a_path, const rcap::OutcomeTable& a, co
     }
     if (x.draw != y.draw) fail("draw", std::to_string(x.draw), std::to_string(y.draw));
     if (x.condition != y.condition) fail("condition", std::to_string(x.condition), std::to_string(y.condition));
-    const std::pair<const char*, double rcap::ModelParams::*> fields[] = {
-        {"friction", &rcap::ModelParams::friction},
-        {"offset_x_m", &rcap::ModelParams::offset_x_m},
-        {"offset_y_m", &rcap::ModelParams::offset_y_m},
-        {"stiffness_Nm_per_rad", &rcap::ModelParams::stiffness_Nm_per_rad},
-        {"damping_Nms_per_rad", &rcap::ModelParams::damping_Nms_per_rad}};
-    for (const auto& [field, member] : fields) {
-      if (x.params.*member != y.params.*member) fail(field, number(x.params.*member), number(y.params.*member));
+    for (const rcap::ModelParamField& f : rcap::kModelParamFields) {
+      if (x.params.*f.member != y.params.*f.member) fail(f.name, number(x.params.*f.member), number(y.params.*f.member));
     }
   }
   if (a.rows.size() != b.rows.size()) {

@@ -53,7 +53,7 @@ TEST(RcapPlanTest, BadArgumentsAreRefusedNamingTheOption) {
       {plan + "--no-such-option 1", 2, "no-such-option"},
       {plan + "--scenario no_such_scenario", 1, "no_such_scenario"},
       {kPlan + " --method est --time-budget 0 --max-iterations 0 --out out.h5", 2,
-       "set --time-budget, --max-iterations or both"},
+       "--time-budget and --max-iterations are both 0: a search needs a budget"},
   });
 }
 
@@ -121,6 +121,29 @@ TEST(RcapPlanTest, TheParticleCountIsTheScenariosUnlessGiven) {
     EXPECT_EQ(f.header.particles, c.n) << c.method;
     ASSERT_EQ(f.plans.size(), 1u);
     EXPECT_EQ(f.plans[0].particles.size(), static_cast<std::size_t>(c.n)) << c.method;
+  }
+}
+
+// Without --max-iterations or --time-budget the search budget is the scenario's [budget] (peg.ini: 6000
+// iterations, no wall time), recorded as resolved; each option overrides its own key.
+TEST(RcapPlanTest, TheBudgetIsTheScenariosUnlessGiven) {
+  const std::string plan = kPlan + " --method est --validation 0 --estimate 0 --shorten 0 ";
+  struct Case {
+    std::string flags;
+    std::int64_t iterations;
+    double time_s;
+  };
+  int i = 0;
+  for (const Case& c : {Case{"", 6000, 0.0}, Case{"--time-budget 30", 6000, 30.0},
+                        Case{"--time-budget 30 --max-iterations 0", 0, 30.0}, Case{"--max-iterations 400", 400, 0.0}}) {
+    const std::string out = testing::TempPath("rcap_plan_test", "budget_" + std::to_string(i++) + ".h5");
+    const ShellResult r = Shell(plan + c.flags + " --out " + out);
+    ASSERT_EQ(r.code, 0) << c.flags << ": " << r.output;
+    const PlanFile f = ReadPlanFile(out);
+    EXPECT_EQ(f.header.max_iterations, c.iterations) << c.flags;
+    EXPECT_EQ(f.header.time_budget_s, c.time_s) << c.flags;
+    ASSERT_EQ(f.plans.size(), 1u);
+    EXPECT_TRUE(f.plans[0].solved()) << c.flags;
   }
 }
 

@@ -79,6 +79,25 @@ TEST_F(RobustnessTest, AnUnsetParticleCountIsTheScenarios) {
   EXPECT_EQ(ResolveRequest(scenario_, PlanRequest{}).particles, 20) << "peg.ini's N";
 }
 
+// An unset budget is the scenario's [budget]; a given one overrides its own key only; both 0 is refused.
+TEST_F(RobustnessTest, AnUnsetBudgetIsTheScenarios) {
+  ScenarioConfig c = scenario_.config();
+  c.budget.max_iterations = 77;
+  c.budget.time_s = 0.0;
+  const Scenario s(c);
+  PlanRequest req;
+  EXPECT_EQ(*ResolveRequest(s, req).max_iterations, 77);
+  EXPECT_EQ(*ResolveRequest(s, req).time_budget_s, 0.0);
+  req.time_budget_s = 5.0;
+  EXPECT_EQ(*ResolveRequest(s, req).max_iterations, 77);
+  EXPECT_EQ(*ResolveRequest(s, req).time_budget_s, 5.0);
+  req.max_iterations = 0;
+  EXPECT_EQ(*ResolveRequest(s, req).max_iterations, 0);
+  req.time_budget_s = 0.0;
+  EXPECT_THROW(ResolveRequest(s, req), std::invalid_argument);
+  EXPECT_EQ(*ResolveRequest(scenario_, PlanRequest{}).max_iterations, 6000) << "peg.ini's budget";
+}
+
 // The held-out streams are apart from the planning particles' (seed, 2k) and search's (seed, 2k+1)
 // streams of every trajectory, from the evaluator's, and from each other.
 TEST_F(RobustnessTest, HeldOutStreamsNeverMeetThePlanningStreams) {

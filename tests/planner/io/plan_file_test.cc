@@ -975,8 +975,16 @@ TEST(PlanFileTest, PlanAndExportCommandLines) {
   EXPECT_EQ(bad.code, 1) << bad.output;
   EXPECT_NE(bad.output.find("unknown method 'fastest'"), std::string::npos) << bad.output;
   EXPECT_FALSE(fs::exists(Temp("never.h5")));
-  const ShellResult no_budget = Shell(std::string(RCAP_PLAN_EXE) + " --time-budget 0 --out " + Temp("never.h5"));
+  const ShellResult no_budget =
+      Shell(std::string(RCAP_PLAN_EXE) + " --time-budget 0 --max-iterations 0 --out " + Temp("never.h5"));
   EXPECT_EQ(no_budget.code, 2) << no_budget.output;
+  EXPECT_NE(no_budget.output.find("both 0"), std::string::npos) << no_budget.output;
+  // --max-iterations 0 alone leaves the scenario's time budget, which is 0 in peg.ini: no budget.
+  const ShellResult no_iterations = Shell(std::string(RCAP_PLAN_EXE) + " --max-iterations 0 --out " + Temp("never.h5"));
+  EXPECT_EQ(no_iterations.code, 1) << no_iterations.output;
+  EXPECT_NE(no_iterations.output.find("no search budget"), std::string::npos) << no_iterations.output;
+  EXPECT_NE(no_iterations.output.find("budget.time_s"), std::string::npos) << no_iterations.output;
+  EXPECT_FALSE(fs::exists(Temp("never.h5")));
   const ShellResult missing = Shell(std::string(RCAP_EXPORT_EXE) + " --plans " + Temp("missing.h5") + " --out " + csv);
   EXPECT_EQ(missing.code, 1) << missing.output;
 }

@@ -246,6 +246,11 @@ const BadCase kBadCases[] = {
     {"validation_bar_range", "bar = 0.95", "bar = 1.5", "validation.bar", "must be in [0, 1], got 1.5"},
     {"shorten_checks_integer", "checks = 60", "checks = 6.5", "shorten.checks", "must be an integer"},
     {"shorten_guard_range", "checks = 60", "checks = 60\nguard = -3", "shorten.guard", "must be in [0, 100000], got -3"},
+    {"budget_both_zero", "max_iterations = 6000", "max_iterations = 0", "budget.max_iterations",
+     "budget.max_iterations and budget.time_s are both 0"},
+    {"budget_time_negative", "\ntime_s = 0", "\ntime_s = -1", "budget.time_s", "got -1"},
+    {"budget_iterations_integer", "max_iterations = 6000", "max_iterations = 60.5", "budget.max_iterations",
+     "must be an integer"},
     {"keep_goal_not_bool", "contact_force_max_N = 150", "contact_force_max_N = 150\nkeep_goal = yes", "validity.keep_goal",
      "must be true or false, got 'yes'"},
 };
@@ -387,6 +392,8 @@ TEST_F(ScenarioTest, TheDumpReadsBackToTheSameConfig) {
   edited.belief.design = Design::kLatinHypercube;
   edited.shorten.particles = 7;
   edited.shorten.guard = 0;
+  edited.budget.max_iterations = 123;
+  edited.budget.time_s = 4.5;
   edited.controller.stiffness_Nm_per_rad << 210, 220, 230, 240, 250, 260, 270.5;
   edited.validation.scale = DrawScale::kUniform;
   edited.selection.progress_entry_height_m = 0.0123;
@@ -412,6 +419,8 @@ TEST_F(ScenarioTest, TheDumpReadsBackToTheSameConfig) {
   EXPECT_EQ(back.belief.design, Design::kLatinHypercube);
   EXPECT_EQ(back.shorten.particles, 7);
   EXPECT_EQ(back.shorten.guard, 0);
+  EXPECT_EQ(back.budget.max_iterations, 123);
+  EXPECT_EQ(back.budget.time_s, 4.5);
   EXPECT_EQ(back.controller.stiffness_Nm_per_rad[6], 270.5);
   EXPECT_EQ(back.validation.scale, DrawScale::kUniform);
   EXPECT_EQ(back.selection.progress_entry_height_m, 0.0123);

@@ -257,6 +257,9 @@ TEST(StatsCliTest, HelpExitsZero) {
   const CliResult r = RunStats("--help");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("rcap-stats fisher [--format text|csv|json] A B"), std::string::npos) << r.output;
+  // The usage is printed as text, not as a format: a printf escape would show as it is.
+  EXPECT_NE(r.output.find("with a 95 % interval"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("%%"), std::string::npos) << r.output;
 }
 
 }  // namespace
