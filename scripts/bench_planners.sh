@@ -16,11 +16,11 @@ IFS=';' read -r -a configs <<< "${CONFIGS:-est 1;best 5;best 10;mbest 5;mbest 10
 for cfg in "${configs[@]}"; do
   set -- $cfg
   f="$OUT/${SCENARIO}_$1_N$2.h5"
-  echo "\$ $BUILD/planner/rcap-plan --scenario $SCENARIO --method $1 --particles $2 --trajectories $K --seed 1 --time-budget $BUDGET${DRAW_SCALE:+ (mbest: --draw-scale $DRAW_SCALE)} --out $f" >&2
+  echo "\$ $BUILD/planner/rcap-plan --scenario $SCENARIO --method $1 --particles $2 --trajectories $K --seed 1 --time-budget $BUDGET --max-iterations 0${DRAW_SCALE:+ (mbest: --draw-scale $DRAW_SCALE)} --out $f" >&2
   extra=()
   [ "$1" = mbest ] && extra=(--draw-scale "${DRAW_SCALE:-uniform}")
   "$BUILD/planner/rcap-plan" --scenario "$SCENARIO" --method "$1" --particles "$2" --trajectories "$K" --seed 1 \
-    --time-budget "$BUDGET" "${extra[@]}" --out "$f" > /dev/null
+    --time-budget "$BUDGET" --max-iterations 0 "${extra[@]}" --out "$f" > /dev/null
   files+=("$f")
 done
 /usr/bin/python3 reports/plan_summary.py "${files[@]}"

@@ -32,9 +32,11 @@ int main(int argc, char** argv) {
         "trajectories", po::value(&trajectories)->default_value(1),
         "trajectories K: trajectory k draws controls from rcap-plan's stream (seed, 2k+1)")(
         "seed", po::value(&seed)->default_value(1), "seed, as rcap-plan's")(
-        "time-budget", po::value(&time_budget)->default_value(60.0), "wall-time budget per trajectory, s (0: none)")(
-        "max-iterations", po::value(&max_iterations)->default_value(0),
-        "iteration budget per trajectory: EST iterations, one control sampled each (0: none)")(
+        "time-budget", po::value(&time_budget),
+        "wall-time budget per trajectory, s, 0: none (default: the scenario's budget.time_s, as rcap-plan's)")(
+        "max-iterations", po::value(&max_iterations),
+        "iteration budget per trajectory: EST iterations, one control sampled each, 0: none (default: the "
+        "scenario's budget.max_iterations, as rcap-plan's)")(
         "threads", po::value(&threads)->default_value(0), "OpenMP threads (0: default)")(
         "benchmark-log", po::value(&benchmark_log),
         "write the runs as an OMPL benchmark log (planner control_EST; written to FILE.tmp, then renamed)");
@@ -46,14 +48,19 @@ int main(int argc, char** argv) {
     }
     po::notify(vm);
     if (trajectories < 1 || trajectories > 100000) throw po::error("--trajectories must be in [1, 100000]");
-    rcap::cli::RequireInRange("--time-budget", time_budget, 0, 1e7);
-    if (max_iterations < 0) throw po::error("--max-iterations must be >= 0");
-    if (time_budget == 0 && max_iterations == 0) throw po::error("set --time-budget, --max-iterations or both");
+    if (vm.count("time-budget")) rcap::cli::RequireInRange("--time-budget", time_budget, 0, 1e7);
+    if (vm.count("max-iterations") && max_iterations < 0) throw po::error("--max-iterations must be >= 0");
     rcap::cli::RequireThreads(threads);
     if (vm.count("benchmark-log")) rcap::cli::CheckOutputPath("--benchmark-log", benchmark_log);
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
 
     const rcap::Scenario s = rcap::LoadScenario(scenario_name);
+    if (!vm.count("time-budget")) time_budget = s.config().budget.time_s;
+    if (!vm.count("max-iterations")) max_iterations = s.config().budget.max_iterations;
+    if (time_budget == 0 && max_iterations == 0) {
+      throw po::error("no search budget: --time-budget and --max-iterations are both 0 (unset, the scenario's "
+                      "budget.time_s and budget.max_iterations)");
+    }
     rcap::BenchmarkPlanner planner;
     planner.name = "control_EST";
     planner.common = {{"goal_bias", "0 (rcap's goal is not sampleable)"},

@@ -185,7 +185,11 @@ int main(int argc, char** argv) {
 
     const rcap::Scenario s = rcap::LoadScenario(
         scenario_name, vm.count("execution") ? std::optional(rcap::ParseExecution(execution)) : std::nullopt);
-    req = rcap::ResolveRequest(s, req);
+    try {
+      req = rcap::ResolveRequest(s, req);
+    } catch (const std::invalid_argument& e) {  // e.g. no budget left once the scenario's fills the gaps
+      throw po::error(e.what());
+    }
     rcap::PlanFileHeader h;
     h.provenance.scenario = s.name();
     h.provenance.scenario_ini = s.config().ini_text;
@@ -245,7 +249,13 @@ int main(int argc, char** argv) {
       const int planned = done - resumed;  // in this run
       auto report = [&](const rcap::SearchProgress& sp) {
         const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const double per_traj = *req.time_budget_s > 0 ? *req.time_budget_s : (planned > 0 ? total / planned : sp.elapsed_s * 2);
+        // A trajectory's time: its wall-time budget, else the mean so far, else (the first) its iteration
+        // budget at the rate so far.
+        const double per_traj = *req.time_budget_s > 0 ? *req.time_budget_s
+                                : planned > 0          ? total / planned
+                                : *req.max_iterations > 0 && sp.iterations > 0
+                                    ? sp.elapsed_s * static_cast<double>(*req.max_iterations) / static_cast<double>(sp.iterations)
+                                    : sp.elapsed_s * 2;
         if (sp.guard_trials > 0) {  // the pass's guard (one replay of each plan on its set)
           progress.Print(rcap::cli::Format("%s %s: trajectory %d/%d, guarding the shortened plan: searched and "
                                            "shortened plans replayed on %d held-out particles, %d solved",

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "planner/base/model_params.h"
 #include "planner/base/random.h"
 #include "planner/sim/assess.h"
 
@@ -228,14 +229,20 @@ std::string FormatOutcomesCsv(const Scenario& scenario, const std::vector<Partic
   std::ostringstream out;
   out << "# units: offsets m, friction 1, stiffness Nm/rad, damping Nms/rad, distance m, torque ratio 1 "
          "(|tau|/tau_max), penetration m, force N, time s\n";
-  out << "particle,offset_x_m,offset_y_m,friction,stiffness_Nm_per_rad,damping_Nms_per_rad,in_goal,"
-         "goal_distance_m,first_goal_time_s,peak_torque_ratio,max_penetration_m,peak_contact_force_N,instability\n";
+  out << "particle";
+  for (const ModelParamField& f : kModelParamFields) out << "," << f.name;
+  out << ",in_goal,goal_distance_m,first_goal_time_s,peak_torque_ratio,max_penetration_m,peak_contact_force_N,"
+         "instability\n";
   char line[512];
   for (size_t i = 0; i < particles.size(); ++i) {
     const ModelParams& p = particles[i].params;
     const PropagationResult& r = results[i];
-    std::snprintf(line, sizeof(line), "%zu,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%s\n", i,
-                  p.offset_x_m, p.offset_y_m, p.friction, p.stiffness_Nm_per_rad, p.damping_Nms_per_rad,
+    out << i;
+    for (const ModelParamField& f : kModelParamFields) {
+      std::snprintf(line, sizeof(line), ",%.6g", p.*f.member);
+      out << line;
+    }
+    std::snprintf(line, sizeof(line), ",%d,%.6g,%.6g,%.6g,%.6g,%.6g,%s\n",
                   InGoal(r, scenario.config().goal) ? 1 : 0, r.goal_distance_m,
                   r.first_goal_time_s, r.peak_torque_ratio, r.max_penetration_m, r.peak_contact_force_N,
                   InstabilityName(r.instability).c_str());

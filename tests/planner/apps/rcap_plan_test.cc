@@ -5,6 +5,7 @@
 // overrides it.
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -144,7 +145,31 @@ TEST(RcapPlanTest, TheBudgetIsTheScenariosUnlessGiven) {
     EXPECT_EQ(f.header.time_budget_s, c.time_s) << c.flags;
     ASSERT_EQ(f.plans.size(), 1u);
     EXPECT_TRUE(f.plans[0].solved()) << c.flags;
+    if (c.iterations > 0) {
+      EXPECT_LE(f.plans[0].metrics.iterations, c.iterations) << c.flags;
+    }
   }
+  // The INI's own value, not a built-in one: a copy of peg.ini whose budget is 25 iterations.
+  std::ifstream in(std::string(RCAP_TEST_DATA_DIR) + "/scenarios/peg/peg.ini");
+  std::string ini((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_NE(ini.find("max_iterations = 6000"), std::string::npos);
+  ini.replace(ini.find("max_iterations = 6000"), 21, "max_iterations = 25");
+  ini.replace(ini.find("mjcf = peg.xml"), 14, "mjcf = " + std::string(RCAP_TEST_DATA_DIR) + "/scenarios/peg/peg.xml");
+  const std::string scenario = Config("budget25.ini", ini);
+  const std::string out = testing::TempPath("rcap_plan_test", "budget_ini.h5");
+  const ShellResult r = Shell(plan + "--scenario " + scenario + " --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const PlanFile f = ReadPlanFile(out);
+  EXPECT_EQ(f.header.max_iterations, 25);
+  EXPECT_EQ(f.header.time_budget_s, 0.0);
+  ASSERT_EQ(f.plans.size(), 1u);
+  EXPECT_LE(f.plans[0].metrics.iterations, 25);
+  // Both 0 in a --config file: refused, naming the file and the key.
+  const std::string config = Config("no_budget.ini", "time-budget = 0\nmax-iterations = 0\n");
+  const ShellResult none = Shell(plan + "--config " + config + " --out " + testing::TempPath("rcap_plan_test", "none.h5"));
+  EXPECT_EQ(none.code, 2) << none.output;
+  EXPECT_NE(none.output.find(config + ": field 'time-budget'"), std::string::npos) << none.output;
+  EXPECT_FALSE(std::filesystem::exists(testing::TempPath("rcap_plan_test", "none.h5")));
 }
 
 TEST(RcapPlanTest, TheShorteningPassShowsProgress) {

@@ -981,7 +981,7 @@ TEST(PlanFileTest, PlanAndExportCommandLines) {
   EXPECT_NE(no_budget.output.find("both 0"), std::string::npos) << no_budget.output;
   // --max-iterations 0 alone leaves the scenario's time budget, which is 0 in peg.ini: no budget.
   const ShellResult no_iterations = Shell(std::string(RCAP_PLAN_EXE) + " --max-iterations 0 --out " + Temp("never.h5"));
-  EXPECT_EQ(no_iterations.code, 1) << no_iterations.output;
+  EXPECT_EQ(no_iterations.code, 2) << no_iterations.output;
   EXPECT_NE(no_iterations.output.find("no search budget"), std::string::npos) << no_iterations.output;
   EXPECT_NE(no_iterations.output.find("budget.time_s"), std::string::npos) << no_iterations.output;
   EXPECT_FALSE(fs::exists(Temp("never.h5")));
