@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 
 #include <ompl/util/Console.h>
 
@@ -55,11 +56,14 @@ int main(int argc, char** argv) {
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
 
     const rcap::Scenario s = rcap::LoadScenario(scenario_name);
-    if (!vm.count("time-budget")) time_budget = s.config().budget.time_s;
-    if (!vm.count("max-iterations")) max_iterations = s.config().budget.max_iterations;
-    if (time_budget == 0 && max_iterations == 0) {
-      throw po::error("no search budget: --time-budget and --max-iterations are both 0 (unset, the scenario's "
-                      "budget.time_s and budget.max_iterations)");
+    try {
+      const rcap::SearchBudget budget = rcap::ResolveBudget(
+          s.config().budget, vm.count("time-budget") ? std::optional<double>(time_budget) : std::nullopt,
+          vm.count("max-iterations") ? std::optional<std::int64_t>(max_iterations) : std::nullopt);
+      time_budget = budget.time_s;
+      max_iterations = budget.max_iterations;
+    } catch (const std::invalid_argument& e) {
+      throw po::error(e.what());
     }
     rcap::BenchmarkPlanner planner;
     planner.name = "control_EST";

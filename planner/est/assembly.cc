@@ -59,15 +59,24 @@ PlanRequest ResolveRequest(const Scenario& s, PlanRequest req) {
     throw std::invalid_argument("validation and estimate sizes must be >= 0");
   }
   if (*req.validation_rounds > 255) throw std::invalid_argument("at most 255 validation rounds");
-  if (!req.time_budget_s) req.time_budget_s = c.budget.time_s;
-  if (!req.max_iterations) req.max_iterations = c.budget.max_iterations;
-  if (!(*req.time_budget_s >= 0) || *req.max_iterations < 0) throw std::invalid_argument("budgets must be >= 0");
-  if (*req.time_budget_s == 0 && *req.max_iterations == 0) {
+  const SearchBudget budget = ResolveBudget(c.budget, req.time_budget_s, req.max_iterations);
+  req.time_budget_s = budget.time_s;
+  req.max_iterations = budget.max_iterations;
+  return req;
+}
+
+SearchBudget ResolveBudget(const BudgetConfig& scenario_budget, std::optional<double> time_s,
+                           std::optional<std::int64_t> max_iterations) {
+  SearchBudget b;
+  b.time_s = time_s.value_or(scenario_budget.time_s);
+  b.max_iterations = max_iterations.value_or(scenario_budget.max_iterations);
+  if (!(b.time_s >= 0) || b.max_iterations < 0) throw std::invalid_argument("budgets must be >= 0");
+  if (b.time_s == 0 && b.max_iterations == 0) {
     throw std::invalid_argument(
-        "no search budget: the time budget and the iteration budget are both 0 (rcap-plan's --time-budget and "
+        "no search budget: the time budget and the iteration budget are both 0 (--time-budget and "
         "--max-iterations; unset, the scenario's budget.time_s and budget.max_iterations)");
   }
-  return req;
+  return b;
 }
 
 std::vector<ModelParams> MethodParticles(const Scenario& s, const PlanRequest& req, std::uint64_t k) {

@@ -45,6 +45,18 @@ struct PlanRequest {
 /// The request with every unset option filled in from the scenario (EST: no validation).
 PlanRequest ResolveRequest(const Scenario& s, PlanRequest req);
 
+/// A trajectory's search budget as run: the wall time (s, 0: none) and the iteration count (0: none).
+struct SearchBudget {
+  double time_s = 0.0;
+  std::int64_t max_iterations = 0;
+};
+
+/// The budget given (rcap-plan's or rcap-ompl-est's --time-budget and --max-iterations), each unset
+/// one the scenario's budget.time_s or budget.max_iterations: a given one overrides its own key only.
+/// Throws std::invalid_argument when one is negative or both end 0 (no search has an end then).
+SearchBudget ResolveBudget(const BudgetConfig& scenario_budget, std::optional<double> time_s,
+                           std::optional<std::int64_t> max_iterations);
+
 /// Uncertainty of a method's belief.
 Uncertainty MethodUncertainty(Method m);
 

@@ -167,6 +167,11 @@ TEST(OmplBridgeTest, CommandWritesALogOmplsReaderLoads) {
             std::filesystem::path(log).parent_path().string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("--benchmark-log"), std::string::npos) << r.output;
+  // No budget: both 0 is a usage error naming both options and the scenario's keys.
+  r = Shell(std::string(RCAP_OMPL_EST_EXE) + " --max-iterations 0 --time-budget 0");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("no search budget"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("budget.max_iterations"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -98,6 +98,23 @@ TEST_F(RobustnessTest, AnUnsetBudgetIsTheScenarios) {
   EXPECT_EQ(*ResolveRequest(scenario_, PlanRequest{}).max_iterations, 6000) << "peg.ini's budget";
 }
 
+// The one budget rule rcap-plan and rcap-ompl-est share: each given budget overrides its own key.
+TEST_F(RobustnessTest, ResolveBudgetOverridesEachKeyAlone) {
+  const BudgetConfig scenario{77, 4.5};
+  EXPECT_EQ(ResolveBudget(scenario, std::nullopt, std::nullopt).max_iterations, 77);
+  EXPECT_EQ(ResolveBudget(scenario, std::nullopt, std::nullopt).time_s, 4.5);
+  EXPECT_EQ(ResolveBudget(scenario, 0.0, std::nullopt).max_iterations, 77);
+  EXPECT_EQ(ResolveBudget(scenario, 0.0, std::nullopt).time_s, 0.0);
+  EXPECT_EQ(ResolveBudget(scenario, std::nullopt, 0).time_s, 4.5);
+  EXPECT_EQ(ResolveBudget(scenario, std::nullopt, 0).max_iterations, 0);
+  EXPECT_EQ(ResolveBudget(scenario, 2.0, 9).time_s, 2.0);
+  EXPECT_EQ(ResolveBudget(scenario, 2.0, 9).max_iterations, 9);
+  EXPECT_THROW(ResolveBudget(scenario, 0.0, 0), std::invalid_argument);
+  EXPECT_THROW(ResolveBudget(BudgetConfig{0, 4.5}, 0.0, std::nullopt), std::invalid_argument);
+  EXPECT_THROW(ResolveBudget(scenario, -1.0, std::nullopt), std::invalid_argument);
+  EXPECT_THROW(ResolveBudget(scenario, std::nullopt, -1), std::invalid_argument);
+}
+
 // The held-out streams are apart from the planning particles' (seed, 2k) and search's (seed, 2k+1)
 // streams of every trajectory, from the evaluator's, and from each other.
 TEST_F(RobustnessTest, HeldOutStreamsNeverMeetThePlanningStreams) {

@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "planner/base/model_params.h"
 #include "planner/io/outcome_file.h"
 #include "tests/planner/io/sample_provenance.h"
 #include "tests/support/shell.h"
@@ -184,9 +185,10 @@ TEST(StatsCliTest, TableFromARealRobotTrialLog) {
 
 // An outcomes file of wins.size() plans x 4 executions; execution e of plan p succeeds when e < wins[p];
 // the draws are a function of the row, so two files written here share them unless `nudged_row`
-// moves one friction or `last_plan` renumbers the last plan.
+// moves one parameter (kModelParamFields[nudged_field], friction unless told) or `last_plan` renumbers
+// the last plan.
 std::string OutcomesFile(const std::string& name, const std::string& method, const std::vector<int>& wins,
-                         int nudged_row = -1, int last_plan = -1) {
+                         int nudged_row = -1, int last_plan = -1, std::size_t nudged_field = 2) {
   const std::string path = testing::TempPath("rcap_stats_test", name);
   std::filesystem::remove(path);
   OutcomeFileHeader h;
@@ -201,7 +203,8 @@ std::string OutcomesFile(const std::string& name, const std::string& method, con
     ExecutionOutcome o;
     o.plan = i / 4;
     o.draw = i % 4;
-    o.params = ModelParams{1e-4 * (i % 4), -1e-4 * (i % 3), 0.1 * (1 + i % 4) + (i == nudged_row ? 1e-9 : 0.0), 0, 0};
+    o.params = ModelParams{1e-4 * (i % 4), -1e-4 * (i % 3), 0.1 * (1 + i % 4), 2.0 + i % 3, 0.05 * (1 + i % 2)};
+    if (i == nudged_row) o.params.*kModelParamFields[nudged_field].member += 1e-9;
     o.success = (i % 4) < wins[o.plan];
     o.failure = o.success ? Failure::kNone : Failure::kNotInserted;
     if (last_plan >= 0 && o.plan == static_cast<std::int64_t>(wins.size()) - 1) o.plan = last_plan;
@@ -239,6 +242,14 @@ TEST(StatsCliTest, DifferencePairsPlansReplayedOnTheSameDraws) {
   EXPECT_NE(r.output.find(b + " and " + nudged + " differ in 'friction' at execution row 11 (0.40000000000000002 "
                                                  "against 0.40000000100000005)"),
             std::string::npos) << r.output;
+  // Every parameter of the draws is compared, each named as the outcomes file names it.
+  for (std::size_t f = 0; f < kModelParamFieldCount; ++f) {
+    const std::string name = kModelParamFields[f].name;
+    const std::string other = OutcomesFile("diff_nudged_" + name + ".h5", "mbest", {1, 2, 3}, 11, -1, f);
+    r = RunStats("difference --paired " + b + " " + other);
+    EXPECT_EQ(r.exit_code, 1) << name << ": " << r.output;
+    EXPECT_NE(r.output.find(" differ in '" + name + "' at execution row 11 ("), std::string::npos) << r.output;
+  }
   const std::string renumbered = OutcomesFile("diff_renumbered.h5", "mbest", {1, 2, 3}, -1, 5);
   r = RunStats("difference --paired " + b + " " + renumbered);
   EXPECT_EQ(r.exit_code, 1) << r.output;
