@@ -315,6 +315,10 @@ int main(int argc, char** argv) {
           line += rcap::cli::Format("; validation %d/%d (candidate %d of %zu, %lld particles added)", v.successes,
                                     v.trials, p.metrics.solution_validation + 1, p.metrics.validation.size(),
                                     static_cast<long long>(p.metrics.particles_added));
+          if (p.metrics.restarts > 0) {
+            line += rcap::cli::Format(", restarted %lld time%s after a stall", static_cast<long long>(p.metrics.restarts),
+                                      p.metrics.restarts == 1 ? "" : "s");
+          }
         }
         if (p.estimate.trials > 0) {
           line += rcap::cli::Format("; robustness estimate %d/%d = %.1f %% (Wilson 95 %% [%.1f, %.1f] %%)",

@@ -408,6 +408,10 @@ PlannerConfig AssemblyPlannerConfig(const Scenario& s) {
   config.progress_bias = sm.progress_bias;
   config.progress_pool = sm.progress_pool;
   config.keep_goal = s.config().validity.keep_goal;
+  config.validation_bar = s.config().validation.bar;
+  config.validation_add = s.config().validation.add;
+  config.validation_rounds = s.config().validation.rounds;
+  config.restart_after = s.config().validation.restart_after;
   return config;
 }
 
@@ -428,8 +432,6 @@ std::unique_ptr<ExpansiveTreePlanner> MakeAssemblyPlanner(const Scenario& s, int
                                                           std::unique_ptr<PlanValidator> validator,
                                                           int validation_rounds) {
   PlannerConfig config = AssemblyPlannerConfig(s);
-  config.validation_bar = s.config().validation.bar;
-  config.validation_add = s.config().validation.add;
   config.validation_rounds = validation_rounds;
   return std::make_unique<ExpansiveTreePlanner>(
       std::make_unique<CartesianControlSampler>(s), std::make_unique<ParticleStatePropagator>(s, threads),

@@ -223,7 +223,8 @@ class AssemblyGoal final : public Goal {
   GoalConfig config_;
 };
 
-/// The search settings of a scenario: grid, settle hold, progress bias.
+/// The search settings of a scenario: grid, settle hold, progress bias, validation bar, augmentation
+/// and the stalled-search restart ([selection], [goal], [validation]).
 PlannerConfig AssemblyPlannerConfig(const Scenario& s);
 
 /// The progress keys of a scenario's [selection]: progress_distance_m, and the entry plane

@@ -290,6 +290,10 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
     for (const PropagationResult& r : results) m.simulated_steps += r.steps;
   };
   int lead = 0;  // the most advanced node so far
+  // Restarts (config_.restart_after): nodes of cleared trees, and the iteration of the last failed
+  // validation or restart, from which a stall is counted.
+  std::int64_t discarded = 0;
+  std::int64_t stall_from = 0;
   auto record = [&](int node) {
     const BeliefNode& n = nodes_[node];
     m.progress.push_back(ProgressRecord{m.iterations, elapsed(), node, n.progress});
@@ -310,7 +314,7 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
     result.status = status;
     result.plan_particles = static_cast<int>(nodes_[0].particles.size());
     ExtractPlan(node, &result);
-    m.nodes = static_cast<std::int64_t>(nodes_.size());
+    m.nodes = discarded + static_cast<std::int64_t>(nodes_.size());
     m.grid_cells = static_cast<std::int64_t>(grid_->cells());
     m.wall_time_s = elapsed();
     return result;
@@ -378,6 +382,7 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
         m.particles_added += static_cast<std::int64_t>(add.size());
         m.nodes_pruned += AddParticles(add);
         ++round;
+        stall_from = m.iterations;
         // The ranking changed with the new particles: the lead, the best node and any live node
         // that now holds the goal are found again.
         lead = 0;
@@ -410,6 +415,19 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
       continue;
     }
     if (ptc(m.iterations)) break;
+    if (config_.restart_after > 0 && round > 0 && m.iterations - stall_from >= config_.restart_after) {
+      // A stall: no validated candidate for restart_after iterations since the belief last grew.
+      // The root keeps every particle; the tree grows anew from it.
+      discarded += static_cast<std::int64_t>(nodes_.size()) - 1;
+      nodes_.resize(1);
+      RebuildSelection();
+      lead = 0;
+      best = 0;
+      pending = -1;
+      ++m.restarts;
+      stall_from = m.iterations;
+      record(0);
+    }
     ++m.iterations;
     if (progress && elapsed() - last_report >= 1.0) {
       last_report = elapsed();
@@ -455,7 +473,7 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
     result.plan_particles = kept.particles;
     m.goal_fraction = kept.goal_fraction;
     m.solution_validation = kept.validation;
-    m.nodes = static_cast<std::int64_t>(nodes_.size());
+    m.nodes = discarded + static_cast<std::int64_t>(nodes_.size());
     m.grid_cells = static_cast<std::int64_t>(grid_->cells());
     m.wall_time_s = elapsed();
     return result;

@@ -192,6 +192,11 @@ struct PlannerConfig {
   bool keep_goal = false;
   int validation_rounds = 0;
   int validation_add = 3;
+  /// Once a validation has failed: after this many iterations without a further validated
+  /// candidate, the search restarts. The tree is cleared back to its root (which keeps the augmented
+  /// belief) and grows anew from the same stream; the best candidate so far stays the fallback.
+  /// 0: never. A stalled search is one whose nodes cannot take the added particles into the goal.
+  std::int64_t restart_after = 0;
 };
 
 /// Sets a node's particle tips and distances and its mean tip position from its particles' tip

@@ -136,6 +136,7 @@ struct PlannerMetrics {
   int solution_validation = -1;
   std::int64_t particles_added = 0;  ///< counterexamples that joined the belief
   std::int64_t nodes_pruned = 0;     ///< nodes invalid for an added particle (with their subtrees)
+  std::int64_t restarts = 0;         ///< stalled searches restarted from the root (restart_after)
   ShortenRecord shorten;
 
   /// The index of the progress key `name` in progress_keys and each record's keys; -1: none.

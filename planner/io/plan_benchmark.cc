@@ -42,6 +42,7 @@ std::map<std::string, std::string> PlanBenchmarkRun(const StoredPlan& p, const R
   run["validations INTEGER"] = integer(static_cast<long long>(m.validation.size()));
   run["particles added INTEGER"] = integer(m.particles_added);
   run["nodes pruned INTEGER"] = integer(m.nodes_pruned);
+  run["restarts INTEGER"] = integer(m.restarts);
   run["solution segments INTEGER"] = p.solved() ? integer(static_cast<long long>(p.controls.size())) : "";
   run["solution duration REAL"] = p.solved() ? BenchmarkReal(p.reference.duration_s()) : "";
   run["robustness estimate REAL"] = p.estimate.trials > 0 ? BenchmarkReal(p.estimate.rate()) : "";

@@ -121,6 +121,7 @@ const std::vector<PlanField> kPlanFields = [] {
       {"estimate_lower", RCAP_PLAN(double, estimate.lower), kBoth, 2},
       {"estimate_upper", RCAP_PLAN(double, estimate.upper), kBoth, 2},
       {"nodes_pruned", RCAP_PLAN(I, metrics.nodes_pruned), kAttribute, 2},
+      {"restarts", RCAP_PLAN(I, metrics.restarts), kBoth, 2, true},
       {"solution_validation", RCAP_PLAN(I, metrics.solution_validation), kAttribute, 2, true},
       {"shorten_checks", RCAP_PLAN(I, metrics.shorten.checks), kAttribute, 2, true},
       {"shorten_accepted", RCAP_PLAN(I, metrics.shorten.accepted), kAttribute, 2, true},

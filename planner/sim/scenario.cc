@@ -101,6 +101,7 @@ void VisitFields(Config& c, Visitor& v) {
   v.Number("validation.bar", c.validation.bar, Bound::In(0.0, 1.0));
   v.Integer("validation.rounds", c.validation.rounds, Bound::In(0, 255));
   v.Integer("validation.add", c.validation.add, Bound::In(1, 1000));
+  v.Integer("validation.restart_after", c.validation.restart_after, Bound::In(0, 1e9));
   v.OptionalChoice("validation.scale", c.validation.scale, ParseDrawScale, DrawScaleName);
   v.Integer("validation.estimate_particles", c.validation.estimate_particles, Bound::In(0, 1000000));
   v.Integer("shorten.checks", c.shorten.checks, Bound::In(0, 100000));

@@ -182,6 +182,10 @@ struct ValidationConfig {
   int rounds = 0;
   /// Failing validation particles added to the belief per round.
   int add = 3;
+  /// Once a validation has failed, a search that validates no further candidate for this many
+  /// iterations restarts: its tree is cleared back to the root, which keeps the augmented belief, and
+  /// grows anew (the best candidate so far is kept). 0: never.
+  int restart_after = 0;
   /// How the validation (and shortening check) sets spread model parameters in their planning
   /// intervals; unset: as the belief ([belief] scale). A belief may start easy to plan for (uniform)
   /// and validate against the distribution it must cover (log-uniform).

@@ -147,8 +147,10 @@ class ToyValidator final : public PlanValidator {
   std::vector<int>* rounds_;
 };
 
-std::unique_ptr<ExpansiveTreePlanner> ValidatedToyPlanner(ToyWorld* w, std::unique_ptr<PlanValidator> v, int rounds) {
+std::unique_ptr<ExpansiveTreePlanner> ValidatedToyPlanner(ToyWorld* w, std::unique_ptr<PlanValidator> v, int rounds,
+                                                         std::int64_t restart_after = 0) {
   PlannerConfig config;
+  config.restart_after = restart_after;
   config.grid_cell_m = 0.1;
   config.settle_time_s = 0.05;
   config.validation_bar = 1.0;
@@ -224,6 +226,55 @@ TEST(PlannerTest, BudgetAfterFailedValidationsKeepsTheBestCandidate) {
   EXPECT_GE(r.reference.points.back().q[0], 1.0) << "the kept plan reaches the original goal";
   EXPECT_EQ(r.final_results.size(), 2u);
   EXPECT_TRUE(r.controls.back().settle);
+}
+
+// A search that stalls after a failed validation (the added particle needs x >= 101: no node gets
+// it into the goal) restarts every restart_after iterations: its tree is cleared back to the root,
+// which keeps the added particle, and grows anew; the best candidate stays the solution.
+TEST(PlannerTest, StalledSearchRestartsFromTheAugmentedRoot) {
+  constexpr std::int64_t kBudget = 3000, kAfter = 400;
+  const auto ptc = [](std::int64_t it) { return it >= kBudget; };
+  ToyWorld world;
+  std::vector<int> rounds;
+  auto planner = ValidatedToyPlanner(&world, std::make_unique<ToyValidator>(100.0, &rounds), 5, kAfter);
+  const PlannerResult r = planner->Solve(ToyRoot(), RandomStream(2, 5), ptc);
+  ASSERT_EQ(r.status, PlannerStatus::kExactSolution) << "the first candidate is kept";
+  ASSERT_EQ(r.metrics.validation.size(), 1u) << "no node holds the added particle in the goal";
+  const std::int64_t failed_at = r.metrics.validation.front().iteration;
+  // A restart before iteration i whenever i - 1 - (the last failed validation or restart) >= kAfter.
+  const std::int64_t expected = (kBudget - 1 - failed_at) / kAfter;
+  ASSERT_GE(expected, 2) << "the toy's first candidate comes early";
+  EXPECT_EQ(r.metrics.restarts, expected);
+  const std::int64_t last_restart = failed_at + expected * kAfter;
+  EXPECT_LE(static_cast<std::int64_t>(planner->tree().size()), kBudget - last_restart + 1)
+      << "the tree holds only what grew since the last restart";
+  EXPECT_GT(r.metrics.nodes, static_cast<std::int64_t>(planner->tree().size())) << "nodes counts every tree grown";
+  for (const BeliefNode& n : planner->tree()) ASSERT_EQ(n.particles.size(), 3u) << "every node has the added particle";
+  EXPECT_EQ(planner->tree().front().particles[2].params.offset_x_m, 100.0);
+  EXPECT_EQ(r.metrics.solution_validation, 0);
+  EXPECT_EQ(r.plan_particles, 2);
+  EXPECT_GE(r.reference.points.back().q[0], 1.0);
+  // The progress record starts again at the root at each restart.
+  int at_root = 0;
+  for (const ProgressRecord& p : r.metrics.progress) at_root += p.node == 0 && p.iteration > 0;
+  EXPECT_GE(at_root, expected);
+  // The same stream gives the same search; without restarts the first candidate comes at the same
+  // iteration and the tree is never cleared.
+  ToyWorld w2;
+  std::vector<int> rounds2;
+  const PlannerResult again =
+      ValidatedToyPlanner(&w2, std::make_unique<ToyValidator>(100.0, &rounds2), 5, kAfter)->Solve(ToyRoot(), RandomStream(2, 5), ptc);
+  EXPECT_EQ(again.metrics.restarts, r.metrics.restarts);
+  EXPECT_EQ(again.metrics.nodes, r.metrics.nodes);
+  EXPECT_EQ(again.metrics.simulated_steps, r.metrics.simulated_steps);
+  ToyWorld w3;
+  std::vector<int> rounds3;
+  auto never = ValidatedToyPlanner(&w3, std::make_unique<ToyValidator>(100.0, &rounds3), 5);
+  const PlannerResult plain = never->Solve(ToyRoot(), RandomStream(2, 5), ptc);
+  EXPECT_EQ(plain.metrics.restarts, 0);
+  EXPECT_EQ(plain.metrics.validation.front().iteration, failed_at);
+  EXPECT_EQ(static_cast<std::int64_t>(never->tree().size()), plain.metrics.nodes);
+  EXPECT_GT(static_cast<std::int64_t>(never->tree().size()), kBudget - last_restart + 1);
 }
 
 // A particle that makes part of the tree invalid prunes those nodes and their subtrees.

@@ -98,6 +98,24 @@ TEST_F(RobustnessTest, AnUnsetBudgetIsTheScenarios) {
   EXPECT_EQ(*ResolveRequest(scenario_, PlanRequest{}).max_iterations, 6000) << "peg.ini's budget";
 }
 
+// The search's settings come from the scenario's INI: selection, the validation bar, augmentation
+// and the stalled-search restart.
+TEST_F(RobustnessTest, TheSearchConfigIsTheScenarios) {
+  ScenarioConfig c = scenario_.config();
+  c.validation.bar = 0.8;
+  c.validation.add = 4;
+  c.validation.rounds = 6;
+  c.validation.restart_after = 1234;
+  c.selection.progress_pool = 7;
+  const PlannerConfig p = AssemblyPlannerConfig(Scenario(c));
+  EXPECT_EQ(p.validation_bar, 0.8);
+  EXPECT_EQ(p.validation_add, 4);
+  EXPECT_EQ(p.validation_rounds, 6);
+  EXPECT_EQ(p.restart_after, 1234);
+  EXPECT_EQ(p.progress_pool, 7);
+  EXPECT_EQ(AssemblyPlannerConfig(scenario_).restart_after, 0) << "peg.ini restarts no search";
+}
+
 // The one budget rule rcap-plan and rcap-ompl-est share: each given budget overrides its own key.
 TEST_F(RobustnessTest, ResolveBudgetOverridesEachKeyAlone) {
   const BudgetConfig scenario{77, 4.5};

@@ -78,6 +78,7 @@ StoredPlan SamplePlan(std::uint64_t index, int controls, int points) {
   p.metrics.particles_added = 2;
   p.metrics.solution_validation = 1;
   p.metrics.nodes_pruned = 5 + static_cast<std::int64_t>(index);
+  p.metrics.restarts = 3 + static_cast<std::int64_t>(index);
   p.estimate = RobustnessEstimate{93, 100, 0.862, 0.9656};
   return p;
 }
@@ -169,6 +170,7 @@ TEST(PlanFileTest, RoundTripsEveryField) {
     EXPECT_EQ(a.metrics.particles_added, b.metrics.particles_added);
     EXPECT_EQ(b.metrics.solution_validation, 1);
     EXPECT_EQ(a.metrics.nodes_pruned, b.metrics.nodes_pruned);
+    EXPECT_EQ(a.metrics.restarts, b.metrics.restarts);
     EXPECT_EQ(a.estimate.successes, b.estimate.successes);
     EXPECT_EQ(a.estimate.trials, b.estimate.trials);
     EXPECT_EQ(a.estimate.lower, b.estimate.lower);

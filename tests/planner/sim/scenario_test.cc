@@ -244,6 +244,8 @@ const BadCase kBadCases[] = {
      "augmentation rounds need validation.particles > 0"},
     {"belief_design_unknown", "design = random", "design = sobol", "belief.design", "particle design must be random or lhs"},
     {"validation_bar_range", "bar = 0.95", "bar = 1.5", "validation.bar", "must be in [0, 1], got 1.5"},
+    {"restart_after_negative", "bar = 0.95", "bar = 0.95\nrestart_after = -5", "validation.restart_after",
+     "must be in [0, 1e+09], got -5"},
     {"shorten_checks_integer", "checks = 60", "checks = 6.5", "shorten.checks", "must be an integer"},
     {"shorten_guard_range", "checks = 60", "checks = 60\nguard = -3", "shorten.guard", "must be in [0, 100000], got -3"},
     {"budget_both_zero", "max_iterations = 6000", "max_iterations = 0", "budget.max_iterations",
