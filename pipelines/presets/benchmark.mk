@@ -14,7 +14,8 @@ BOOTSTRAP := 500
 SEED := 1
 # N = 5 belief planners: log-uniform MB-EST draws, as in the demo (pipelines/presets/demo.mk).
 MBEST_DRAW_SCALE := log-uniform
-# 20 shortening candidates per plan, as in the demo (peg.ini's 60 took most of the time).
+# 20 shortening candidates per plan, peg.ini's since 2026-12-24 (given here so that the baseline's
+# plans stay the same whatever the INI says).
 PLAN_FLAGS := --shorten 20
 CONDITIONS := data/conditions/peg_materials.csv
 CONDITION_EXECUTIONS := 10

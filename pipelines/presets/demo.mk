@@ -15,7 +15,7 @@ BINS := 12
 BOOTSTRAP := 500
 SEED := 1
 MBEST_DRAW_SCALE := log-uniform
-# No shortening pass (peg.ini's 60 candidates and 100-draw guard): the demo shows the headline, and
+# No shortening pass (peg.ini's 20 candidates, 60 before 2026-12-24, and 100-draw guard): the demo shows the headline, and
 # the pass with its guard took it from 9.0 to 12.4 min (20 candidates, 30 guard draws) or 14.4 min
 # (guard 100). Without it the same searches gave MB-EST 91.5 %, B-EST 67.2 %, EST 18.2 % in 9 min;
 # plans are longer (MB-EST median 122 s of motion). The robustness and benchmark presets keep the
