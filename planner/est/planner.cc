@@ -277,9 +277,7 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
   } else {
     Evaluate(&nodes_[0]);
   }
-  grid_ = std::make_unique<GridNodeSelector>(config_.grid_cell_m);
-  grid_->Add(0, evaluator_->Projection(nodes_[0]));
-  pool_ = {0};
+  RebuildSelection();
 
   PlannerResult result;
   PlannerMetrics& m = result.metrics;
@@ -340,6 +338,21 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
   // solution; otherwise the search goes on (after augmenting the belief when validation failed).
   int pending = -1;
   int solution = -1;
+  // After the belief or the tree changed (augmentation, restart): the lead, the best node and any
+  // live node that holds the goal, found again.
+  auto rank_again = [&] {
+    lead = 0;
+    best = 0;
+    pending = -1;
+    for (int n = 1; n < static_cast<int>(nodes_.size()); ++n) {
+      if (!nodes_[n].alive) continue;
+      if (Better(n, lead)) lead = n;
+      if (is_best(n)) best = n;
+      if (goal_->Satisfied(nodes_[n].goal_fraction) && !nodes_[n].control.settle && (pending < 0 || Better(n, pending))) {
+        pending = n;
+      }
+    }
+  };
   auto try_candidate = [&](int child) {
     int confirmed = child;
     if (config_.settle_time_s > 0.0) {
@@ -383,20 +396,7 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
         m.nodes_pruned += AddParticles(add);
         ++round;
         stall_from = m.iterations;
-        // The ranking changed with the new particles: the lead, the best node and any live node
-        // that now holds the goal are found again.
-        lead = 0;
-        best = 0;
-        pending = -1;
-        for (int n = 1; n < static_cast<int>(nodes_.size()); ++n) {
-          if (!nodes_[n].alive) continue;
-          if (Better(n, lead)) lead = n;
-          if (is_best(n)) best = n;
-          if (goal_->Satisfied(nodes_[n].goal_fraction) && !nodes_[n].control.settle &&
-              (pending < 0 || Better(n, pending))) {
-            pending = n;
-          }
-        }
+        rank_again();  // the ranking changed with the new particles
         record(lead);
         return false;
       }
@@ -421,12 +421,10 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
       discarded += static_cast<std::int64_t>(nodes_.size()) - 1;
       nodes_.resize(1);
       RebuildSelection();
-      lead = 0;
-      best = 0;
-      pending = -1;
+      rank_again();
       ++m.restarts;
       stall_from = m.iterations;
-      record(0);
+      record(lead);
     }
     ++m.iterations;
     if (progress && elapsed() - last_report >= 1.0) {
