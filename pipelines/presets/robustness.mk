@@ -2,9 +2,11 @@
 # planners (belief.particles: PEG, GEAR and PUZZLE 20, ELASTIC 10), 1000 replays per plan over the whole evaluation
 # range, on a seed drawn at random (never used while tuning; 1795826931, drawn 2026-12-18 when PEG's
 # defaults became the goal-held configuration; the N = 10 open-loop study of docs/ROBUSTNESS.md used
-# 273586428). Iteration budgets: the same plans on every machine. PEG: about 3 hours on 2 cores
-# (MB-EST plans about 4 min each, replays of 100-s plans about 6 executions/s); the open-loop N = 10
-# study took 1 h 56 min on a shared VM (2026-12-16).
+# 273586428). Iteration budgets: the same plans on every machine. PEG on 2 cores (2026-12-24, peg.ini
+# with 20 shortening candidates): an MB-EST plan takes a median of 93 s in all, its 10000 replays about
+# 6 min (about 30 executions/s: an execution ends at the confirmed insertion); the whole study has not
+# been timed since (the open-loop N = 10 study took 1 h 56 min on a shared VM, 2026-12-16; with 60
+# candidates MB-EST plans took about 4 min each).
 SCENARIO ?= peg
 TRAJECTORIES := 10
 PARTICLES :=

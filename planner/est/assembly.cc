@@ -131,7 +131,7 @@ std::vector<ModelParams> HeldOutValidator::Set(int round) const {
   return HeldOutDraws(scenario_, request_, ValidationStream(k_, round), size_);
 }
 
-PlanValidator::Result HeldOutValidator::Validate(const Reference& plan, int round) {
+PlanValidator::Result HeldOutValidator::Validate(const Reference& plan, int round, const std::vector<ModelParams>& belief) {
   const std::vector<ModelParams> set = Set(round);
   std::vector<double> distance;
   const std::vector<Failure> verdicts = replayer_.Replay(plan, set, &distance);
@@ -151,6 +151,13 @@ PlanValidator::Result HeldOutValidator::Validate(const Reference& plan, int roun
   };
   std::stable_sort(failed.begin(), failed.end(), [&](std::size_t a, std::size_t b) { return rank(a) < rank(b); });
   for (std::size_t i : failed) r.counterexamples.push_back(set[i]);
+  if (scenario_.config().validation.pick == CounterexamplePick::kNovel) {
+    const std::vector<ModelParams> nearest = std::move(r.counterexamples);
+    r.counterexamples.clear();
+    for (int i : FarthestFirst(scenario_, MethodUncertainty(request_.method), belief, nearest)) {
+      r.counterexamples.push_back(nearest[static_cast<std::size_t>(i)]);
+    }
+  }
   return r;
 }
 

@@ -111,13 +111,14 @@ std::vector<ModelParams> GuardSet(const Scenario& s, const PlanRequest& resolved
 
 /// The validation sets of trajectory k: round r's set is draws 0..size-1 of the method's belief
 /// distribution (its uncertainty and scale, planning intervals) keyed (seed, ValidationStream(k, r)).
-/// Counterexamples come nearest first: the failing particles that ended closest to the goal (those
-/// that broke a validity bound last), ties in draw order.
+/// Counterexamples come in the scenario's `validation.pick` order. kNearest: the failing particles
+/// that ended closest to the goal first (those that broke a validity bound last), ties in draw
+/// order. kNovel: farthest first from the belief (FarthestFirst over the method's planning box).
 class HeldOutValidator final : public PlanValidator {
  public:
   HeldOutValidator(const Scenario& s, const PlanRequest& resolved, std::uint64_t k, int threads);
   int size() const override { return size_; }
-  Result Validate(const Reference& plan, int round) override;
+  Result Validate(const Reference& plan, int round, const std::vector<ModelParams>& belief) override;
   /// Round r's parameter vectors (for tests and tools).
   std::vector<ModelParams> Set(int round) const;
 

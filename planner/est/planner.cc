@@ -376,7 +376,9 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
     if (validator_) {
       const int size = validator_->size();
       const int needed = static_cast<int>(std::ceil(config_.validation_bar * size - 1e-9));
-      const PlanValidator::Result v = validator_->Validate(PlanReference(confirmed), round);
+      std::vector<ModelParams> belief;
+      for (const Particle& p : nodes_[0].particles) belief.push_back(p.params);
+      const PlanValidator::Result v = validator_->Validate(PlanReference(confirmed), round, belief);
       ValidationRecord rec{m.iterations, round, static_cast<int>(nodes_[0].particles.size()), v.successes, v.trials,
                            v.successes >= needed};
       m.validation.push_back(rec);

@@ -117,8 +117,9 @@ class PlanValidator {
   /// The size of each validation set.
   virtual int size() const = 0;
   /// Replays `plan` (the whole reference from the shared initial state b0) on every particle of
-  /// validation set `round` (each round its own held-out draws).
-  virtual Result Validate(const Reference& plan, int round) = 0;
+  /// validation set `round` (each round its own held-out draws). `belief` is the parameters of the
+  /// particles the plan was made for, for ranking counterexamples against them.
+  virtual Result Validate(const Reference& plan, int round, const std::vector<ModelParams>& belief) = 0;
 };
 
 /// Where the tree is sparse: a coarse grid over the particles' mean tip position. Selection picks

@@ -34,7 +34,76 @@ struct Dimension {
   void (*set)(ModelParams&, double);
 };
 
+// The varied dimensions of `uncertainty`'s planning box: offset x and y (uniform); for kOffsetAndModel
+// friction, and stiffness and damping of an elastic part, at `scale`.
+std::vector<Dimension> PlanningDimensions(const ScenarioConfig& c, Uncertainty uncertainty, DrawScale scale) {
+  std::vector<Dimension> dims;
+  if (uncertainty == Uncertainty::kNominal) return dims;
+  dims.push_back({c.grasp_offset.x_min_m, c.grasp_offset.x_max_m, DrawScale::kUniform,
+                  [](const ModelParams& p) { return p.offset_x_m; }, [](ModelParams& p, double v) { p.offset_x_m = v; }});
+  dims.push_back({c.grasp_offset.y_min_m, c.grasp_offset.y_max_m, DrawScale::kUniform,
+                  [](const ModelParams& p) { return p.offset_y_m; }, [](ModelParams& p, double v) { p.offset_y_m = v; }});
+  if (uncertainty != Uncertainty::kOffsetAndModel) return dims;
+  dims.push_back({c.friction.plan_min, c.friction.plan_max, scale, [](const ModelParams& p) { return p.friction; },
+                  [](ModelParams& p, double v) { p.friction = v; }});
+  if (c.stiffness_Nm_per_rad) {
+    dims.push_back({c.stiffness_Nm_per_rad->plan_min, c.stiffness_Nm_per_rad->plan_max, scale,
+                    [](const ModelParams& p) { return p.stiffness_Nm_per_rad; },
+                    [](ModelParams& p, double v) { p.stiffness_Nm_per_rad = v; }});
+    dims.push_back({c.damping_Nms_per_rad->plan_min, c.damping_Nms_per_rad->plan_max, scale,
+                    [](const ModelParams& p) { return p.damping_Nms_per_rad; },
+                    [](ModelParams& p, double v) { p.damping_Nms_per_rad = v; }});
+  }
+  return dims;
+}
+
 }  // namespace
+
+std::vector<double> PlanningBoxCoordinates(const Scenario& scenario, Uncertainty uncertainty, const ModelParams& p) {
+  std::vector<double> out;
+  // Model parameters on the evaluation's log2 scale, offsets linear; a point interval is no dimension.
+  for (const Dimension& dim : PlanningDimensions(scenario.config(), uncertainty, DrawScale::kLogUniform)) {
+    if (!(dim.hi > dim.lo)) continue;
+    const double v = dim.get(p);
+    out.push_back(dim.scale == DrawScale::kUniform ? (v - dim.lo) / (dim.hi - dim.lo)
+                                                   : std::log2(v / dim.lo) / std::log2(dim.hi / dim.lo));
+  }
+  return out;
+}
+
+std::vector<int> FarthestFirst(const Scenario& scenario, Uncertainty uncertainty, const std::vector<ModelParams>& belief,
+                               const std::vector<ModelParams>& candidates) {
+  auto coords = [&](const std::vector<ModelParams>& ps) {
+    std::vector<std::vector<double>> out;
+    for (const ModelParams& p : ps) out.push_back(PlanningBoxCoordinates(scenario, uncertainty, p));
+    return out;
+  };
+  const std::vector<std::vector<double>> from = coords(belief), cand = coords(candidates);
+  auto dist2 = [](const std::vector<double>& a, const std::vector<double>& b) {
+    double d = 0.0;
+    for (std::size_t k = 0; k < a.size(); ++k) d += (a[k] - b[k]) * (a[k] - b[k]);
+    return d;
+  };
+  // nearest[i]: candidate i's squared distance to the belief and the candidates chosen so far.
+  std::vector<double> nearest(cand.size(), INFINITY);
+  for (std::size_t i = 0; i < cand.size(); ++i) {
+    for (const std::vector<double>& b : from) nearest[i] = std::min(nearest[i], dist2(cand[i], b));
+  }
+  std::vector<int> order;
+  std::vector<bool> taken(cand.size(), false);
+  while (order.size() < cand.size()) {
+    int best = -1;
+    for (std::size_t i = 0; i < cand.size(); ++i) {
+      if (!taken[i] && (best < 0 || nearest[i] > nearest[static_cast<std::size_t>(best)])) best = static_cast<int>(i);
+    }
+    taken[static_cast<std::size_t>(best)] = true;
+    order.push_back(best);
+    for (std::size_t i = 0; i < cand.size(); ++i) {
+      nearest[i] = std::min(nearest[i], dist2(cand[i], cand[static_cast<std::size_t>(best)]));
+    }
+  }
+  return order;
+}
 
 double DrawQuantile(DrawScale scale, double lo, double hi, double u) {
   if (!(u >= 0.0 && u <= 1.0)) throw std::invalid_argument("DrawQuantile: u must be in [0, 1]");
@@ -94,24 +163,7 @@ std::vector<ModelParams> DesignPlanningParams(const Scenario& scenario, int n, s
   std::vector<ModelParams> out(n, scenario.NominalParams());
   if (uncertainty == Uncertainty::kNominal) return out;
   const ScenarioConfig& c = scenario.config();
-  std::vector<Dimension> dims = {
-      {c.grasp_offset.x_min_m, c.grasp_offset.x_max_m, DrawScale::kUniform, [](const ModelParams& p) { return p.offset_x_m; },
-       [](ModelParams& p, double v) { p.offset_x_m = v; }},
-      {c.grasp_offset.y_min_m, c.grasp_offset.y_max_m, DrawScale::kUniform, [](const ModelParams& p) { return p.offset_y_m; },
-       [](ModelParams& p, double v) { p.offset_y_m = v; }},
-  };
-  if (uncertainty == Uncertainty::kOffsetAndModel) {
-    dims.push_back({c.friction.plan_min, c.friction.plan_max, scale, [](const ModelParams& p) { return p.friction; },
-                    [](ModelParams& p, double v) { p.friction = v; }});
-    if (c.stiffness_Nm_per_rad) {
-      dims.push_back({c.stiffness_Nm_per_rad->plan_min, c.stiffness_Nm_per_rad->plan_max, scale,
-                      [](const ModelParams& p) { return p.stiffness_Nm_per_rad; },
-                      [](ModelParams& p, double v) { p.stiffness_Nm_per_rad = v; }});
-      dims.push_back({c.damping_Nms_per_rad->plan_min, c.damping_Nms_per_rad->plan_max, scale,
-                      [](const ModelParams& p) { return p.damping_Nms_per_rad; },
-                      [](ModelParams& p, double v) { p.damping_Nms_per_rad = v; }});
-    }
-  }
+  const std::vector<Dimension> dims = PlanningDimensions(c, uncertainty, scale);
   const std::size_t d = dims.size();
   // Candidate c's permutations: level[k][i] is the lattice index of point i in dimension k.
   const CounterRng rng(seed, stream ^ kDesignTag);

@@ -46,6 +46,19 @@ std::vector<ModelParams> DesignPlanningParams(const Scenario& scenario, int n, s
                                               Uncertainty uncertainty, DrawScale scale, std::uint64_t stream,
                                               Design design);
 
+/// The unit-cube coordinates of `p` in the planning box of `uncertainty`: the grasp offset linear over
+/// its bounds; friction (and an elastic part's stiffness and damping, for kOffsetAndModel) log2 over
+/// its planning interval, the evaluation's scale. Dimensions that do not vary for `uncertainty`, or
+/// whose interval is a single value, are left out (kNominal: none).
+std::vector<double> PlanningBoxCoordinates(const Scenario& scenario, Uncertainty uncertainty, const ModelParams& p);
+
+/// Greedy farthest-first order of `candidates` (indices): each next one is the candidate whose
+/// Euclidean distance (PlanningBoxCoordinates) to the belief and to the candidates before it is the
+/// largest; ties go to the earlier candidate. With an empty belief the first candidate leads.
+/// Deterministic; the order counterexample augmentation adds novel particles in (validation.pick).
+std::vector<int> FarthestFirst(const Scenario& scenario, Uncertainty uncertainty, const std::vector<ModelParams>& belief,
+                               const std::vector<ModelParams>& candidates);
+
 /// Which model parameters vary across executions; the rest stay nominal. The grasp offset always
 /// varies (uniform within its bounds).
 struct VarySpec {

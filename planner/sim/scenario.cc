@@ -101,6 +101,7 @@ void VisitFields(Config& c, Visitor& v) {
   v.Number("validation.bar", c.validation.bar, Bound::In(0.0, 1.0));
   v.Integer("validation.rounds", c.validation.rounds, Bound::In(0, 255));
   v.Integer("validation.add", c.validation.add, Bound::In(1, 1000));
+  v.Choice("validation.pick", c.validation.pick, ParseCounterexamplePick, CounterexamplePickName);
   v.Integer("validation.restart_after", c.validation.restart_after, Bound::In(0, 1e9));
   v.OptionalChoice("validation.scale", c.validation.scale, ParseDrawScale, DrawScaleName);
   v.Integer("validation.estimate_particles", c.validation.estimate_particles, Bound::In(0, 1000000));
@@ -631,6 +632,14 @@ Design ParseDesign(const std::string& s) {
   if (s == "random") return Design::kRandom;
   if (s == "lhs") return Design::kLatinHypercube;
   throw std::invalid_argument("particle design must be random or lhs, got '" + s + "'");
+}
+
+const char* CounterexamplePickName(CounterexamplePick p) { return p == CounterexamplePick::kNovel ? "novel" : "nearest"; }
+
+CounterexamplePick ParseCounterexamplePick(const std::string& s) {
+  if (s == "nearest") return CounterexamplePick::kNearest;
+  if (s == "novel") return CounterexamplePick::kNovel;
+  throw std::invalid_argument("counterexample pick must be nearest or novel, got '" + s + "'");
 }
 
 ScenarioConfig LoadScenarioConfig(const std::string& ini_path) {

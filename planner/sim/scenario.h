@@ -162,6 +162,12 @@ enum class Design { kRandom, kLatinHypercube };
 const char* DesignName(Design d);          ///< "random", "lhs"
 Design ParseDesign(const std::string& s);  ///< throws std::invalid_argument
 
+/// Which failing validation particles join the belief first (docs/PLANNING.md): those that ended
+/// nearest the goal, or the novel ones, farthest from the belief in the planning box (FarthestFirst).
+enum class CounterexamplePick { kNearest, kNovel };
+const char* CounterexamplePickName(CounterexamplePick p);          ///< "nearest", "novel"
+CounterexamplePick ParseCounterexamplePick(const std::string& s);  ///< throws std::invalid_argument
+
 /// The planning belief's particles (docs/PLANNING.md): how they are placed and spread.
 struct BeliefConfig {
   /// N: the particles of a B-EST or MB-EST belief when rcap-plan is not given --particles.
@@ -182,6 +188,8 @@ struct ValidationConfig {
   int rounds = 0;
   /// Failing validation particles added to the belief per round.
   int add = 3;
+  /// Which of them: nearest the goal first, or farthest from the belief (novel) first.
+  CounterexamplePick pick = CounterexamplePick::kNearest;
   /// Once a validation has failed, a search that validates no further candidate for this many
   /// iterations restarts: its tree is cleared back to the root, which keeps the augmented belief, and
   /// grows anew (the best candidate so far is kept). 0: never.

@@ -128,7 +128,7 @@ class ToyValidator final : public PlanValidator {
  public:
   explicit ToyValidator(double extra, std::vector<int>* rounds) : extra_(extra), rounds_(rounds) {}
   int size() const override { return 10; }
-  Result Validate(const Reference& plan, int round) override {
+  Result Validate(const Reference& plan, int round, const std::vector<ModelParams>&) override {
     rounds_->push_back(round);
     Result r;
     r.trials = 10;

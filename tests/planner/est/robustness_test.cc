@@ -183,7 +183,8 @@ TEST_F(RobustnessTest, EstimateAndValidationCountTheExecutionsThatFail) {
   PlanRequest req = ResolveRequest(scenario_, Request(Method::kMbest, 3, 11, 1));
   req.validation_particles = 16;
   HeldOutValidator validator(scenario_, req, 0, 2);
-  const PlanValidator::Result all = validator.Validate(t.result.reference, 0);
+  const std::vector<ModelParams> belief = MethodParticles(scenario_, req, 0);
+  const PlanValidator::Result all = validator.Validate(t.result.reference, 0, belief);
   EXPECT_EQ(all.trials, 16);
   EXPECT_EQ(all.successes + static_cast<int>(all.counterexamples.size()), 16);
   ASSERT_FALSE(all.counterexamples.empty());
@@ -191,6 +192,37 @@ TEST_F(RobustnessTest, EstimateAndValidationCountTheExecutionsThatFail) {
   int validated = 0;
   for (const ModelParams& p : validator.Set(0)) validated += Execute(t.result.reference, p) == Failure::kNone;
   EXPECT_EQ(validated, all.successes);
+
+  // validation.pick = novel: the same failing particles, farthest from the belief first.
+  ScenarioConfig c = scenario_.config();
+  c.validation.pick = CounterexamplePick::kNovel;
+  const Scenario novel_scenario(c);
+  HeldOutValidator novel(novel_scenario, req, 0, 2);
+  const PlanValidator::Result v = novel.Validate(t.result.reference, 0, belief);
+  EXPECT_EQ(v.successes, all.successes);
+  ASSERT_EQ(v.counterexamples.size(), all.counterexamples.size());
+  ASSERT_GE(v.counterexamples.size(), 3u) << "the nominal plan fails enough draws to rank";
+  auto gap = [&](const ModelParams& p, const std::vector<ModelParams>& from) {
+    const std::vector<double> x = PlanningBoxCoordinates(scenario_, Uncertainty::kOffsetAndModel, p);
+    double d = INFINITY;
+    for (const ModelParams& q : from) {
+      const std::vector<double> y = PlanningBoxCoordinates(scenario_, Uncertainty::kOffsetAndModel, q);
+      double d2 = 0.0;
+      for (std::size_t k = 0; k < x.size(); ++k) d2 += (x[k] - y[k]) * (x[k] - y[k]);
+      d = std::min(d, d2);
+    }
+    return d;
+  };
+  for (const ModelParams& p : all.counterexamples) EXPECT_LE(gap(p, belief), gap(v.counterexamples[0], belief));
+  std::multiset<double> a, b;
+  for (const ModelParams& p : all.counterexamples) a.insert(p.friction);
+  for (const ModelParams& p : v.counterexamples) b.insert(p.friction);
+  EXPECT_EQ(a, b);
+  bool reordered = false;
+  for (std::size_t i = 0; i < v.counterexamples.size(); ++i) {
+    reordered |= v.counterexamples[i].friction != all.counterexamples[i].friction;
+  }
+  EXPECT_TRUE(reordered) << "on this plan the novel order differs from the nearest-first one";
 }
 
 // Shortening a plan with a detour removes it; the belief still reaches the goal and the check set

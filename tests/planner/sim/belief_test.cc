@@ -191,4 +191,53 @@ TEST_F(BeliefTest, TheMixedScaleIsHalfUniformHalfLogUniform) {
 }
 
 }  // namespace
+// The planning box's unit-cube coordinates: offsets linear, friction log2 (PEG's [1/16, 4]: the
+// nominal mu = 0.5 sits in the middle of the axis, three octaves from either end); ELASTIC's
+// stiffness and damping add two; B-EST has the offsets only.
+TEST_F(BeliefTest, PlanningBoxCoordinatesAreLinearInTheOffsetAndLogInFriction) {
+  const ScenarioConfig& c = peg_.config();
+  ModelParams p = peg_.NominalParams();
+  p.offset_x_m = c.grasp_offset.x_min_m;
+  p.offset_y_m = 0.75 * c.grasp_offset.y_max_m + 0.25 * c.grasp_offset.y_min_m;
+  p.friction = 0.5;
+  const std::vector<double> x = PlanningBoxCoordinates(peg_, Uncertainty::kOffsetAndModel, p);
+  ASSERT_EQ(x.size(), 3u);
+  EXPECT_DOUBLE_EQ(x[0], 0.0);
+  EXPECT_DOUBLE_EQ(x[1], 0.75);
+  EXPECT_NEAR(x[2], std::log2(0.5 / c.friction.plan_min) / std::log2(c.friction.plan_max / c.friction.plan_min), 1e-12);
+  EXPECT_NEAR(x[2], 0.5, 1e-12);  // [1/16, 4]: six octaves, 0.5 the third's end
+  EXPECT_EQ(PlanningBoxCoordinates(peg_, Uncertainty::kGraspOffset, p).size(), 2u);
+  EXPECT_TRUE(PlanningBoxCoordinates(peg_, Uncertainty::kNominal, p).empty());
+  EXPECT_EQ(PlanningBoxCoordinates(elastic_, Uncertainty::kOffsetAndModel, elastic_.NominalParams()).size(), 5u);
+}
+
+// Farthest-first: from a belief at the box's centre, the far corner leads; its neighbour (0.08, 0, 0)
+// is the next farthest from the belief but close to the corner, so the opposite corner comes next,
+// then the point beside it, the neighbour, and the point near the centre last; equal distances keep
+// input order.
+TEST_F(BeliefTest, FarthestFirstTakesTheCandidateFarthestFromTheBeliefAndThoseBefore) {
+  const ScenarioConfig& c = peg_.config();
+  auto at = [&](double ux, double uy, double umu) {
+    ModelParams p = peg_.NominalParams();
+    p.offset_x_m = c.grasp_offset.x_min_m + ux * (c.grasp_offset.x_max_m - c.grasp_offset.x_min_m);
+    p.offset_y_m = c.grasp_offset.y_min_m + uy * (c.grasp_offset.y_max_m - c.grasp_offset.y_min_m);
+    p.friction = c.friction.plan_min * std::pow(c.friction.plan_max / c.friction.plan_min, umu);
+    return p;
+  };
+  const std::vector<ModelParams> belief = {at(0.5, 0.5, 0.5)};
+  const std::vector<ModelParams> candidates = {at(0.55, 0.5, 0.5), at(0.0, 0.0, 0.0), at(1.0, 1.0, 0.9),
+                                               at(0.9, 0.9, 1.0), at(0.08, 0.0, 0.0)};
+  // Squared distances to the centre: 0.0025, 0.75, 0.66, 0.57, 0.68. After (0,0,0): (0.08,0,0) is
+  // 0.0064 from it, (1,1,0.9) still 0.66 away; after (1,1,0.9): (0.9,0.9,1.0) is 0.03 from it.
+  EXPECT_EQ(FarthestFirst(peg_, Uncertainty::kOffsetAndModel, belief, candidates), (std::vector<int>{1, 2, 3, 4, 0}));
+  // Without friction (B-EST), (1,1) is as far as (0,0): input order breaks the tie.
+  EXPECT_EQ(FarthestFirst(peg_, Uncertainty::kGraspOffset, belief, candidates), (std::vector<int>{1, 2, 3, 4, 0}));
+  // A candidate already in the belief goes last.
+  const std::vector<ModelParams> with_corner = {at(0.5, 0.5, 0.5), at(0.0, 0.0, 0.0)};
+  EXPECT_EQ(FarthestFirst(peg_, Uncertainty::kOffsetAndModel, with_corner, candidates).back(), 1);
+  EXPECT_EQ(FarthestFirst(peg_, Uncertainty::kOffsetAndModel, {}, candidates).front(), 0) << "no belief: input order leads";
+  EXPECT_EQ(ParseCounterexamplePick(CounterexamplePickName(CounterexamplePick::kNovel)), CounterexamplePick::kNovel);
+  EXPECT_THROW(ParseCounterexamplePick("farthest"), std::invalid_argument);
+}
+
 }  // namespace rcap
