@@ -182,7 +182,10 @@ TEST_F(RobustnessTest, EstimateAndValidationCountTheExecutionsThatFail) {
 
   PlanRequest req = ResolveRequest(scenario_, Request(Method::kMbest, 3, 11, 1));
   req.validation_particles = 16;
-  HeldOutValidator validator(scenario_, req, 0, 2);
+  ScenarioConfig c = scenario_.config();
+  c.validation.pick = CounterexamplePick::kNearest;
+  const Scenario nearest_scenario(c);
+  HeldOutValidator validator(nearest_scenario, req, 0, 2);
   const std::vector<ModelParams> belief = MethodParticles(scenario_, req, 0);
   const PlanValidator::Result all = validator.Validate(t.result.reference, 0, belief);
   EXPECT_EQ(all.trials, 16);
@@ -194,7 +197,6 @@ TEST_F(RobustnessTest, EstimateAndValidationCountTheExecutionsThatFail) {
   EXPECT_EQ(validated, all.successes);
 
   // validation.pick = novel: the same failing particles, farthest from the belief first.
-  ScenarioConfig c = scenario_.config();
   c.validation.pick = CounterexamplePick::kNovel;
   const Scenario novel_scenario(c);
   HeldOutValidator novel(novel_scenario, req, 0, 2);
