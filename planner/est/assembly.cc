@@ -151,10 +151,13 @@ PlanValidator::Result HeldOutValidator::Validate(const Reference& plan, int roun
   };
   std::stable_sort(failed.begin(), failed.end(), [&](std::size_t a, std::size_t b) { return rank(a) < rank(b); });
   for (std::size_t i : failed) r.counterexamples.push_back(set[i]);
-  if (scenario_.config().validation.pick == CounterexamplePick::kNovel) {
+  const CounterexamplePick pick = scenario_.config().validation.pick;
+  if (pick != CounterexamplePick::kNearest) {
     const std::vector<ModelParams> nearest = std::move(r.counterexamples);
+    const Uncertainty uncertainty = MethodUncertainty(request_.method);
     r.counterexamples.clear();
-    for (int i : FarthestFirst(scenario_, MethodUncertainty(request_.method), belief, nearest)) {
+    for (int i : pick == CounterexamplePick::kNovel ? FarthestFirst(scenario_, uncertainty, belief, nearest)
+                                                    : NearestAndNovelAlternating(scenario_, uncertainty, belief, nearest)) {
       r.counterexamples.push_back(nearest[static_cast<std::size_t>(i)]);
     }
   }

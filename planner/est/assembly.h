@@ -114,6 +114,7 @@ std::vector<ModelParams> GuardSet(const Scenario& s, const PlanRequest& resolved
 /// Counterexamples come in the scenario's `validation.pick` order. kNearest: the failing particles
 /// that ended closest to the goal first (those that broke a validity bound last), ties in draw
 /// order. kNovel: farthest first from the belief (FarthestFirst over the method's planning box).
+/// kMixed: the two alternating, nearest first (NearestAndNovelAlternating).
 class HeldOutValidator final : public PlanValidator {
  public:
   HeldOutValidator(const Scenario& s, const PlanRequest& resolved, std::uint64_t k, int threads);

@@ -105,6 +105,30 @@ std::vector<int> FarthestFirst(const Scenario& scenario, Uncertainty uncertainty
   return order;
 }
 
+std::vector<int> NearestAndNovelAlternating(const Scenario& scenario, Uncertainty uncertainty,
+                                            const std::vector<ModelParams>& belief,
+                                            const std::vector<ModelParams>& candidates) {
+  std::vector<int> order;
+  std::vector<bool> taken(candidates.size(), false);
+  std::vector<ModelParams> covered = belief;
+  while (order.size() < candidates.size()) {
+    std::vector<int> open;  // candidates not taken yet, in input (nearest-first) order
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      if (!taken[i]) open.push_back(static_cast<int>(i));
+    }
+    int next = open.front();
+    if (order.size() % 2 == 1) {
+      std::vector<ModelParams> rest;
+      for (int i : open) rest.push_back(candidates[static_cast<std::size_t>(i)]);
+      next = open[static_cast<std::size_t>(FarthestFirst(scenario, uncertainty, covered, rest).front())];
+    }
+    taken[static_cast<std::size_t>(next)] = true;
+    covered.push_back(candidates[static_cast<std::size_t>(next)]);
+    order.push_back(next);
+  }
+  return order;
+}
+
 double DrawQuantile(DrawScale scale, double lo, double hi, double u) {
   if (!(u >= 0.0 && u <= 1.0)) throw std::invalid_argument("DrawQuantile: u must be in [0, 1]");
   if (scale != DrawScale::kUniform && !(lo > 0.0 && lo <= hi)) {

@@ -59,6 +59,14 @@ std::vector<double> PlanningBoxCoordinates(const Scenario& scenario, Uncertainty
 std::vector<int> FarthestFirst(const Scenario& scenario, Uncertainty uncertainty, const std::vector<ModelParams>& belief,
                                const std::vector<ModelParams>& candidates);
 
+/// Alternating order of `candidates` (indices; given nearest-the-goal first): positions 0, 2, 4, ...
+/// take the first candidate not yet taken in input order, positions 1, 3, 5, ... the one farthest
+/// (as in FarthestFirst) from the belief and every candidate taken before it. With augmentation's
+/// add = 2: one nearest and one novel particle per round (validation.pick = mixed).
+std::vector<int> NearestAndNovelAlternating(const Scenario& scenario, Uncertainty uncertainty,
+                                            const std::vector<ModelParams>& belief,
+                                            const std::vector<ModelParams>& candidates);
+
 /// Which model parameters vary across executions; the rest stay nominal. The grasp offset always
 /// varies (uniform within its bounds).
 struct VarySpec {

@@ -634,12 +634,23 @@ Design ParseDesign(const std::string& s) {
   throw std::invalid_argument("particle design must be random or lhs, got '" + s + "'");
 }
 
-const char* CounterexamplePickName(CounterexamplePick p) { return p == CounterexamplePick::kNovel ? "novel" : "nearest"; }
+const char* CounterexamplePickName(CounterexamplePick p) {
+  switch (p) {
+    case CounterexamplePick::kNovel:
+      return "novel";
+    case CounterexamplePick::kMixed:
+      return "mixed";
+    case CounterexamplePick::kNearest:
+      break;
+  }
+  return "nearest";
+}
 
 CounterexamplePick ParseCounterexamplePick(const std::string& s) {
   if (s == "nearest") return CounterexamplePick::kNearest;
   if (s == "novel") return CounterexamplePick::kNovel;
-  throw std::invalid_argument("counterexample pick must be nearest or novel, got '" + s + "'");
+  if (s == "mixed") return CounterexamplePick::kMixed;
+  throw std::invalid_argument("counterexample pick must be nearest, novel or mixed, got '" + s + "'");
 }
 
 ScenarioConfig LoadScenarioConfig(const std::string& ini_path) {

@@ -163,9 +163,10 @@ const char* DesignName(Design d);          ///< "random", "lhs"
 Design ParseDesign(const std::string& s);  ///< throws std::invalid_argument
 
 /// Which failing validation particles join the belief first (docs/PLANNING.md): those that ended
-/// nearest the goal, or the novel ones, farthest from the belief in the planning box (FarthestFirst).
-enum class CounterexamplePick { kNearest, kNovel };
-const char* CounterexamplePickName(CounterexamplePick p);          ///< "nearest", "novel"
+/// nearest the goal, or the novel ones, farthest from the belief in the planning box (FarthestFirst),
+/// or the two alternating (NearestAndNovelAlternating).
+enum class CounterexamplePick { kNearest, kNovel, kMixed };
+const char* CounterexamplePickName(CounterexamplePick p);          ///< "nearest", "novel", "mixed"
 CounterexamplePick ParseCounterexamplePick(const std::string& s);  ///< throws std::invalid_argument
 
 /// The planning belief's particles (docs/PLANNING.md): how they are placed and spread.

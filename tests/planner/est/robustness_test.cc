@@ -225,6 +225,22 @@ TEST_F(RobustnessTest, EstimateAndValidationCountTheExecutionsThatFail) {
     reordered |= v.counterexamples[i].friction != all.counterexamples[i].friction;
   }
   EXPECT_TRUE(reordered) << "on this plan the novel order differs from the nearest-first one";
+
+  // validation.pick = mixed: the nearest first, then the failing particle farthest from the belief
+  // and the nearest one, then the next nearest left.
+  c.validation.pick = CounterexamplePick::kMixed;
+  const Scenario mixed_scenario(c);
+  HeldOutValidator mixed(mixed_scenario, req, 0, 2);
+  const PlanValidator::Result m = mixed.Validate(t.result.reference, 0, belief);
+  ASSERT_EQ(m.counterexamples.size(), all.counterexamples.size());
+  EXPECT_EQ(m.counterexamples[0].friction, all.counterexamples[0].friction);
+  std::vector<ModelParams> covered = belief;
+  covered.push_back(m.counterexamples[0]);
+  for (const ModelParams& p : all.counterexamples) EXPECT_LE(gap(p, covered), gap(m.counterexamples[1], covered));
+  EXPECT_GT(gap(m.counterexamples[1], covered), 0.0) << "the second is not the nearest again";
+  std::multiset<double> mf;
+  for (const ModelParams& p : m.counterexamples) mf.insert(p.friction);
+  EXPECT_EQ(mf, a);
 }
 
 // Shortening a plan with a detour removes it; the belief still reaches the goal and the check set

@@ -237,7 +237,39 @@ TEST_F(BeliefTest, FarthestFirstTakesTheCandidateFarthestFromTheBeliefAndThoseBe
   EXPECT_EQ(FarthestFirst(peg_, Uncertainty::kOffsetAndModel, with_corner, candidates).back(), 1);
   EXPECT_EQ(FarthestFirst(peg_, Uncertainty::kOffsetAndModel, {}, candidates).front(), 0) << "no belief: input order leads";
   EXPECT_EQ(ParseCounterexamplePick(CounterexamplePickName(CounterexamplePick::kNovel)), CounterexamplePick::kNovel);
+  EXPECT_EQ(ParseCounterexamplePick(CounterexamplePickName(CounterexamplePick::kMixed)), CounterexamplePick::kMixed);
   EXPECT_THROW(ParseCounterexamplePick("farthest"), std::invalid_argument);
+}
+
+// Alternating (pick = mixed): the candidates in nearest-first order (0, 1, 2, ...); even positions
+// take the first not yet taken, odd ones the farthest from the belief and everything taken so far.
+TEST_F(BeliefTest, NearestAndNovelAlternatingTakesTheNearestThenTheFarthestFromAllTakenSoFar) {
+  const ScenarioConfig& c = peg_.config();
+  auto at = [&](double ux, double uy, double umu) {
+    ModelParams p = peg_.NominalParams();
+    p.offset_x_m = c.grasp_offset.x_min_m + ux * (c.grasp_offset.x_max_m - c.grasp_offset.x_min_m);
+    p.offset_y_m = c.grasp_offset.y_min_m + uy * (c.grasp_offset.y_max_m - c.grasp_offset.y_min_m);
+    p.friction = c.friction.plan_min * std::pow(c.friction.plan_max / c.friction.plan_min, umu);
+    return p;
+  };
+  const std::vector<ModelParams> belief = {at(0.5, 0.5, 0.5)};
+  // 0 is a corner (nearest the goal, so it leads); 1 sits beside it; 2 is near the opposite corner;
+  // 3 is near the centre; 4 beside 2.
+  const std::vector<ModelParams> candidates = {at(0.0, 0.0, 0.0), at(0.05, 0.0, 0.0), at(1.0, 1.0, 0.9),
+                                               at(0.55, 0.5, 0.5), at(0.9, 1.0, 0.9)};
+  // Squared distances. Position 0: candidate 0. Position 1: farthest from {centre, 0}: 2 (0.66; 1 is
+  // 0.7025 from the centre but 0.0025 from 0, 4 0.57 from the centre). Position 2: the first left in
+  // input order, 1. Position 3: from {centre, 0, 2, 1}: 4 is 0.01 from 2, 3 is 0.0025 from the
+  // centre, so 4. Then 3.
+  EXPECT_EQ(NearestAndNovelAlternating(peg_, Uncertainty::kOffsetAndModel, belief, candidates),
+            (std::vector<int>{0, 2, 1, 4, 3}));
+  // When the nearest is near the belief, farthest-first alone would not start with it: 1 (0.7025 from
+  // the centre) before 2 (0.66), the near one last; alternating keeps the near one first, then the
+  // candidate farthest from it and the centre (1: 0.7025 against 2: 0.6125).
+  const std::vector<ModelParams> near_first = {at(0.55, 0.5, 0.5), at(0.05, 0.0, 0.0), at(1.0, 1.0, 0.9)};
+  EXPECT_EQ(NearestAndNovelAlternating(peg_, Uncertainty::kOffsetAndModel, belief, near_first), (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(FarthestFirst(peg_, Uncertainty::kOffsetAndModel, belief, near_first), (std::vector<int>{1, 2, 0}));
+  EXPECT_TRUE(NearestAndNovelAlternating(peg_, Uncertainty::kOffsetAndModel, belief, {}).empty());
 }
 
 }  // namespace rcap

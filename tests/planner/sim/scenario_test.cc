@@ -245,7 +245,7 @@ const BadCase kBadCases[] = {
     {"belief_design_unknown", "design = random", "design = sobol", "belief.design", "particle design must be random or lhs"},
     {"validation_bar_range", "bar = 0.95", "bar = 1.5", "validation.bar", "must be in [0, 1], got 1.5"},
     {"validation_pick_unknown", "bar = 0.95", "bar = 0.95\npick = farthest", "validation.pick",
-     "counterexample pick must be nearest or novel, got 'farthest'"},
+     "counterexample pick must be nearest, novel or mixed, got 'farthest'"},
     {"restart_after_negative", "bar = 0.95", "bar = 0.95\nrestart_after = -5", "validation.restart_after",
      "must be in [0, 1e+09], got -5"},
     {"shorten_checks_integer", "checks = 20", "checks = 6.5", "shorten.checks", "must be an integer"},
