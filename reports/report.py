@@ -175,6 +175,65 @@ def octave_table(outcomes_paths, labels, parameter):
     return [head, "|" + "---|" * (len(edges) + 1)] + rows
 
 
+CYCLE_LIMITS_S = (10, 30, 60, 120)
+
+
+def success_cycles(outcomes_path, plans_path):
+    """Per execution, the cycle in s a success took (inf for a failure), and whether executions end at the
+    confirmed insertion. A goal-held execution that ends there (goal.end_when_held) ends at its first
+    time in the goal plus the settle hold; any other runs its plan's whole duration and the hold."""
+    with h5py.File(outcomes_path, "r") as f:
+        o = f["outcomes"]
+        success, plan, first = o["success"][:].astype(bool), o["plan"][:], o["first_goal_time_s"][:]
+        settle_s = float(f.attrs["settle_time_s"])
+        at_insertion = bool(int(f.attrs["execution_ends_at_insertion"]))
+    if at_insertion:
+        cycle = first + settle_s
+    else:
+        with h5py.File(plans_path, "r") as f:
+            duration = dict(zip(f["summary"]["trajectory"][:].tolist(), f["summary"]["duration_s"][:].tolist()))
+        cycle = np.array([duration[int(k)] for k in plan], dtype=float) + settle_s
+    return np.where(success, cycle, np.inf), at_insertion
+
+
+def cycle_table(pairs):
+    """Markdown rows: per method, the share of all executions that succeeded within each of
+    CYCLE_LIMITS_S, in all, and a success's median cycle; and the curves for plot_cycles."""
+    head = ("| method | " + " | ".join(f"within {t} s" for t in CYCLE_LIMITS_S) +
+            " | in all | a success's cycle (median) | executions end |")
+    rows, curves = [head, "|" + "---|" * (len(CYCLE_LIMITS_S) + 4)], {}
+    for plans_path, outcomes_path in pairs:
+        cycle, at_insertion = success_cycles(outcomes_path, plans_path)
+        if len(cycle) == 0:
+            continue
+        done = cycle[np.isfinite(cycle)]
+        median = f"{np.median(done):.1f} s" if len(done) else "-"
+        rows.append(f"| {label(plans_path)} | " + " | ".join(f"{100.0 * np.count_nonzero(cycle <= t) / len(cycle):.1f} %" for t in CYCLE_LIMITS_S) +
+                    f" | {100.0 * len(done) / len(cycle):.1f} % | {median} | "
+                    f"{'at the confirmed insertion' if at_insertion else 'after the whole plan'} |")
+        curves[label(plans_path)] = (np.sort(done), len(cycle))
+    return rows, curves
+
+
+def plot_cycles(curves, path):
+    """Share of all executions that succeeded within a cycle time t, per method."""
+    fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    end = max((done[-1] for done, _ in curves.values() if len(done)), default=1.0)
+    for name, (done, n) in curves.items():
+        # Flat after a method's last success, to the last success of any method.
+        ax.step(np.concatenate([[0.0], done, [end]]), 100.0 * np.concatenate([np.arange(len(done) + 1), [len(done)]]) / n,
+                where="post", label=name)
+    ax.set_xlabel("cycle time t (s of simulated motion)")
+    ax.set_ylabel("executions succeeded within t (%)")
+    ax.set_ylim(0, 100)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title("Success within a cycle time")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
 def plot_heatmaps(path, figure):
     rows = csv_rows(path)
     labels = list(dict.fromkeys(r["label"] for r in rows))
@@ -458,6 +517,19 @@ def main():
     if octaves:
         lines += ["", f"Success per octave of {args.parameter} (the evaluation interval in log2 octaves):", ""]
         lines += octaves
+
+    cycle_rows, cycle_curves = cycle_table(zip(args.plans, args.outcomes))
+    if cycle_curves:
+        cycle_png = stem + "_cycle.png"
+        plot_cycles(cycle_curves, cycle_png)
+        figures.append(cycle_png)
+        lines += ["", "## Success within a cycle time", "",
+                  "What a cell that gives each attempt at most t seconds would see: the share of all executions "
+                  "that succeeded within t. A goal-held execution that ends at its confirmed insertion ends when "
+                  "its part has been held in the goal for the settle time; any other runs its whole plan and the "
+                  "hold. Where executions end at the confirmed insertion, the plan cut after t seconds would succeed at "
+                  "least as often as its column says (its motion until then is the same).",
+                  ""] + cycle_rows + ["", f"![success within a cycle time]({rel(cycle_png)})"]
 
     calibration = {}
     table = []

@@ -201,6 +201,11 @@ MUTANTS = [
      "STATS_BIN := $(wildcard $(BIN)/stats/rcap-stats)", "STATS_BIN :=",
      ["rcap-stats"], r"pipeline\.dependencies",
      "a rebuilt rcap-stats leaves the study's statistics and report as they were"),
+    ("cycle-without-hold", "reports/report.py",
+     "        cycle = first + settle_s\n",
+     "        cycle = first\n",
+     ["rcap-plan", "rcap-merge", "rcap-evaluate", "rcap-stats", "rcap-render"], r"pipeline\.smoke_report$",
+     "the report's success-within-a-cycle-time table ends a success at its first time in the goal, without the hold"),
 ]
 
 

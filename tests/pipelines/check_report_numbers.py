@@ -118,6 +118,26 @@ def main():
         check(math.isclose(float(p_less), want, rel_tol=1e-5, abs_tol=1e-300),
               f"Fisher {a} vs {b}: report {p_less}, from the outcomes files {want:.6g}")
 
+    # Success within a cycle time: recomputed from each execution's steps in the files (a success's
+    # cycle ends at its first time in the goal plus the settle hold, or after its whole plan).
+    cycles = {r[0]: r for r in table_rows(md, "## Success within a cycle time")}
+    check(sorted(cycles) == sorted(data), f"cycle rows {sorted(cycles)}, expected {sorted(data)}")
+    for m, p in files.items():
+        with h5py.File(p, "r") as f:
+            o = f["outcomes"]
+            ok, first, plan = o["success"][:].astype(bool), o["first_goal_time_s"][:], o["plan"][:]
+            hold, ends = float(f.attrs["settle_time_s"]), int(f.attrs["execution_ends_at_insertion"]) == 1
+        if ends:
+            end = first + hold
+        else:
+            with h5py.File(p.replace("outcomes_", "plans_"), "r") as f:
+                by_plan = {int(t): d for t, d in zip(f["summary"]["trajectory"][:], f["summary"]["duration_s"][:])}
+            end = np.array([by_plan[int(k)] + hold for k in plan])
+        want = [m] + [f"{100.0 * np.sum(ok & (end <= t)) / len(ok):.1f} %" for t in (10, 30, 60, 120)]
+        want += [f"{100.0 * ok.sum() / len(ok):.1f} %", f"{np.median(end[ok]):.1f} s" if ok.any() else "-"]
+        check(cycles.get(m, [])[:7] == want, f"{m}: cycle row {cycles.get(m)}, from the outcomes file {want}")
+        check(ends == (cycles.get(m, [""])[-1] == "at the confirmed insertion"), f"{m}: cycle row's end {cycles.get(m)}")
+
     # The particle-count ablation: N = 1 from ablation/, N = 3 is the study's MB-EST file.
     ablation = {r[0]: r for r in table_rows(md, "## Particle-count ablation")}
     sources = {"1": glob.glob(os.path.join(args.out, "ablation", "outcomes_mbest_N1.h5")),
