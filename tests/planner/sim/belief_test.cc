@@ -19,6 +19,17 @@ class BeliefTest : public testing::MujocoTest {
  protected:
   Scenario peg_ = LoadScenario("peg");
   Scenario elastic_ = LoadScenario("elastic");
+
+  // PEG's parameters at fractions (ux, uy) of the offset square and umu of friction's planning
+  // interval on the log scale: the point (ux, uy, umu) of PlanningBoxCoordinates' unit cube.
+  ModelParams at(double ux, double uy, double umu) const {
+    const ScenarioConfig& c = peg_.config();
+    ModelParams p = peg_.NominalParams();
+    p.offset_x_m = c.grasp_offset.x_min_m + ux * (c.grasp_offset.x_max_m - c.grasp_offset.x_min_m);
+    p.offset_y_m = c.grasp_offset.y_min_m + uy * (c.grasp_offset.y_max_m - c.grasp_offset.y_min_m);
+    p.friction = c.friction.plan_min * std::pow(c.friction.plan_max / c.friction.plan_min, umu);
+    return p;
+  }
 };
 
 // Lattice index of v in [lo, hi] with n levels (log2 axis if `log`), or -1 if v is off the lattice.
@@ -216,14 +227,6 @@ TEST_F(BeliefTest, PlanningBoxCoordinatesAreLinearInTheOffsetAndLogInFriction) {
 // then the point beside it, the neighbour, and the point near the centre last; equal distances keep
 // input order.
 TEST_F(BeliefTest, FarthestFirstTakesTheCandidateFarthestFromTheBeliefAndThoseBefore) {
-  const ScenarioConfig& c = peg_.config();
-  auto at = [&](double ux, double uy, double umu) {
-    ModelParams p = peg_.NominalParams();
-    p.offset_x_m = c.grasp_offset.x_min_m + ux * (c.grasp_offset.x_max_m - c.grasp_offset.x_min_m);
-    p.offset_y_m = c.grasp_offset.y_min_m + uy * (c.grasp_offset.y_max_m - c.grasp_offset.y_min_m);
-    p.friction = c.friction.plan_min * std::pow(c.friction.plan_max / c.friction.plan_min, umu);
-    return p;
-  };
   const std::vector<ModelParams> belief = {at(0.5, 0.5, 0.5)};
   const std::vector<ModelParams> candidates = {at(0.55, 0.5, 0.5), at(0.0, 0.0, 0.0), at(1.0, 1.0, 0.9),
                                                at(0.9, 0.9, 1.0), at(0.08, 0.0, 0.0)};
@@ -244,14 +247,6 @@ TEST_F(BeliefTest, FarthestFirstTakesTheCandidateFarthestFromTheBeliefAndThoseBe
 // Alternating (pick = mixed): the candidates in nearest-first order (0, 1, 2, ...); even positions
 // take the first not yet taken, odd ones the farthest from the belief and everything taken so far.
 TEST_F(BeliefTest, NearestAndNovelAlternatingTakesTheNearestThenTheFarthestFromAllTakenSoFar) {
-  const ScenarioConfig& c = peg_.config();
-  auto at = [&](double ux, double uy, double umu) {
-    ModelParams p = peg_.NominalParams();
-    p.offset_x_m = c.grasp_offset.x_min_m + ux * (c.grasp_offset.x_max_m - c.grasp_offset.x_min_m);
-    p.offset_y_m = c.grasp_offset.y_min_m + uy * (c.grasp_offset.y_max_m - c.grasp_offset.y_min_m);
-    p.friction = c.friction.plan_min * std::pow(c.friction.plan_max / c.friction.plan_min, umu);
-    return p;
-  };
   const std::vector<ModelParams> belief = {at(0.5, 0.5, 0.5)};
   // 0 is a corner (nearest the goal, so it leads); 1 sits beside it; 2 is near the opposite corner;
   // 3 is near the centre; 4 beside 2.
