@@ -118,8 +118,8 @@ def main():
         check(math.isclose(float(p_less), want, rel_tol=1e-5, abs_tol=1e-300),
               f"Fisher {a} vs {b}: report {p_less}, from the outcomes files {want:.6g}")
 
-    # Success within a cycle time: recomputed from each execution's steps in the files (a success's
-    # cycle ends at its first time in the goal plus the settle hold, or after its whole plan).
+    # Success within a cycle time, recomputed from the files: a success's cycle ends at its first time
+    # in the goal plus the settle hold (first_goal_time_s, settle_time_s), or after its whole plan.
     cycles = {r[0]: r for r in table_rows(md, "## Success within a cycle time")}
     check(sorted(cycles) == sorted(data), f"cycle rows {sorted(cycles)}, expected {sorted(data)}")
     for m, p in files.items():

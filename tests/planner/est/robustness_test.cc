@@ -227,7 +227,7 @@ TEST_F(RobustnessTest, EstimateAndValidationCountTheExecutionsThatFail) {
   EXPECT_TRUE(reordered) << "on this plan the novel order differs from the nearest-first one";
 
   // validation.pick = mixed: the nearest first, then the failing particle farthest from the belief
-  // and the nearest one, then the next nearest left.
+  // and the nearest one; the same failing set.
   c.validation.pick = CounterexamplePick::kMixed;
   const Scenario mixed_scenario(c);
   HeldOutValidator mixed(mixed_scenario, req, 0, 2);
