@@ -114,6 +114,8 @@ TEST_F(RobustnessTest, TheSearchConfigIsTheScenarios) {
   EXPECT_EQ(p.restart_after, 1234);
   EXPECT_EQ(p.progress_pool, 7);
   EXPECT_EQ(AssemblyPlannerConfig(scenario_).restart_after, 0) << "peg.ini restarts no search";
+  EXPECT_EQ(AssemblyPlannerConfig(scenario_).validation_bar, 1.0)
+      << "peg.ini passes a candidate only when all its validation particles succeed (since 2026-12-24)";
 }
 
 // The one budget rule rcap-plan and rcap-ompl-est share: each given budget overrides its own key.
