@@ -276,10 +276,12 @@ TEST(GoalSlackTest, AsksTheGoalItIsGiven) {
   EXPECT_EQ(GoalSlack(HalfOrMore(), 3), 1);
 }
 
-// At N = 20 and gamma = 0.9 a node with one particle outside is a goal node already: the shipped
-// max_outside = 1 aims at nodes one particle short of the goal, here two outside, not at three.
+// At N = 20 and gamma = 0.9 (peg.ini's until 2026-12-24) a node with one particle outside is a goal
+// node already: max_outside = 1 aims at nodes one particle short of the goal, here two outside, not
+// at three.
 TEST_F(AssemblySamplerTest, AlignedMovesAimAtNodesOneParticleShortOfTheGoalWhateverN) {
-  const Scenario s = LoadScenario(Variant("peg", {{"[move.uniform]\nweight = 0.6", "[move.uniform]\nweight = 0"},
+  const Scenario s = LoadScenario(Variant("peg", {{"gamma = 0.95", "gamma = 0.9"},
+                                                  {"[move.uniform]\nweight = 0.6", "[move.uniform]\nweight = 0"},
                                                   {"[move.plunge]\nweight = 0.1", "[move.plunge]\nweight = 0"},
                                                   {"[move.search]\nweight = 0.15", "[move.search]\nweight = 0"},
                                                   {"[move.descend]\nweight = 0.15", "[move.descend]\nweight = 0"}}));

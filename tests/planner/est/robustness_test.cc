@@ -116,6 +116,11 @@ TEST_F(RobustnessTest, TheSearchConfigIsTheScenarios) {
   EXPECT_EQ(AssemblyPlannerConfig(scenario_).restart_after, 0) << "peg.ini restarts no search";
   EXPECT_EQ(AssemblyPlannerConfig(scenario_).validation_bar, 1.0)
       << "peg.ini passes a candidate only when all its validation particles succeed (since 2026-12-24)";
+  // peg.ini's goal: a belief of 20 is a candidate only with all 20 in, one of 36 with 35.
+  const AssemblyGoal goal(scenario_.config().goal);
+  EXPECT_EQ(GoalSlack(goal, 20), 0);
+  EXPECT_EQ(GoalSlack(goal, 36), 1);
+  EXPECT_EQ(GoalSlack(goal, 10), 0);
 }
 
 // The one budget rule rcap-plan and rcap-ompl-est share: each given budget overrides its own key.
