@@ -29,7 +29,6 @@ std::string ReadFile(const std::string& path) {
 
 std::string PegIni() { return std::string(RCAP_TEST_DATA_DIR) + "/scenarios/peg/peg.ini"; }
 
-// Replaces the first occurrence of `from` in `text`; fails the test if there is none.
 // True when the text at `at` (after any newlines that begin the match) lies on a comment line.
 bool InComment(const std::string& text, size_t at) {
   while (at < text.size() && text[at] == '\n') ++at;
@@ -39,7 +38,7 @@ bool InComment(const std::string& text, size_t at) {
 }
 
 // Replaces the first occurrence of `from` that is not in a comment line (an INI comment may quote
-// a key line, and editing it would leave the key itself unchanged).
+// a key line, and editing it would leave the key itself unchanged); fails the test if there is none.
 void ReplaceFirst(std::string& text, const std::string& from, const std::string& to) {
   size_t at = text.find(from);
   while (at != std::string::npos && InComment(text, at)) at = text.find(from, at + 1);
