@@ -42,6 +42,7 @@ rcap_test_suite(rcap_sim_tests LIBS rcap_sim EXES rcap-scenario rcap-simulate SO
   planner/sim/particles_test.cc
   planner/sim/peg_physics_test.cc
   planner/sim/scenario_test.cc
+  support/ini_edit_test.cc
   support/mujoco_guard_test.cc
 )
 

@@ -15,9 +15,9 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
-#include "tests/support/shell.h"
-
+#include "tests/support/ini_edit.h"
 #include "tests/support/peg_fixture.h"
+#include "tests/support/shell.h"
 
 namespace rcap {
 namespace {
@@ -25,7 +25,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // A copy of a shipped scenario INI with its MJCF path made absolute, lines starting with `drop`
-// removed, and each `from` replaced by its `to`.
+// removed, and the first `from` outside its comments replaced by its `to`.
 std::string Variant(const std::string& name, const std::vector<std::pair<std::string, std::string>>& edits,
                     const std::string& drop = "") {
   const std::string dir = std::string(RCAP_TEST_DATA_DIR) + "/scenarios/" + name;
@@ -34,13 +34,8 @@ std::string Variant(const std::string& name, const std::vector<std::pair<std::st
   while (std::getline(in, line)) {
     if (drop.empty() || line.rfind(drop, 0) != 0) text += line + "\n";
   }
-  auto replace = [&](const std::string& from, const std::string& to) {
-    const size_t at = text.find(from);
-    if (at == std::string::npos) throw std::runtime_error("'" + from + "' not in " + name + ".ini");
-    text.replace(at, from.size(), to);
-  };
-  replace("mjcf = " + name + ".xml", "mjcf = " + dir + "/" + name + ".xml");
-  for (const auto& [from, to] : edits) replace(from, to);
+  testing::ReplaceFirstInIni(text, "mjcf = " + name + ".xml", "mjcf = " + dir + "/" + name + ".xml", name + ".ini");
+  for (const auto& [from, to] : edits) testing::ReplaceFirstInIni(text, from, to, name + ".ini");
   const fs::path out = testing::TempPath("assembly_test", name + ".ini");
   std::ofstream(out) << text;
   return out.string();

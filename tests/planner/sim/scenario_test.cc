@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "planner/sim/scenario_report.h"
+#include "tests/support/ini_edit.h"
 #include "tests/support/peg_fixture.h"
 #include "tests/support/shell.h"
 
@@ -29,29 +30,12 @@ std::string ReadFile(const std::string& path) {
 
 std::string PegIni() { return std::string(RCAP_TEST_DATA_DIR) + "/scenarios/peg/peg.ini"; }
 
-// True when the text at `at` (after any newlines that begin the match) lies on a comment line.
-bool InComment(const std::string& text, size_t at) {
-  while (at < text.size() && text[at] == '\n') ++at;
-  const size_t line = at == 0 ? 0 : text.rfind('\n', at - 1) + 1;  // npos + 1 == 0
-  const size_t first = text.find_first_not_of(" \t", line);
-  return first != std::string::npos && first <= at && (text[first] == '#' || text[first] == ';');
-}
-
-// Replaces the first occurrence of `from` that is not in a comment line (an INI comment may quote
-// a key line, and editing it would leave the key itself unchanged); fails the test if there is none.
-void ReplaceFirst(std::string& text, const std::string& from, const std::string& to) {
-  size_t at = text.find(from);
-  while (at != std::string::npos && InComment(text, at)) at = text.find(from, at + 1);
-  ASSERT_NE(at, std::string::npos) << "'" << from << "' not in peg.ini outside its comments";
-  text.replace(at, from.size(), to);
-}
-
 // A copy of peg.ini with (the first, outside comments) `from` replaced by `to`, its MJCF path made absolute.
 std::string WriteVariant(const std::string& name, const std::string& from, const std::string& to,
                          const std::string& mjcf = std::string(RCAP_TEST_DATA_DIR) + "/scenarios/peg/peg.xml") {
   std::string text = ReadFile(PegIni());
-  ReplaceFirst(text, "mjcf = peg.xml", "mjcf = " + mjcf);
-  if (!from.empty()) ReplaceFirst(text, from, to);
+  testing::ReplaceFirstInIni(text, "mjcf = peg.xml", "mjcf = " + mjcf, "peg.ini");
+  if (!from.empty()) testing::ReplaceFirstInIni(text, from, to, "peg.ini");
   const fs::path dir = fs::path(testing::TempPath("scenario_test", ""));
   fs::create_directories(dir);
   const std::string path = (dir / (name + ".ini")).string();
@@ -268,19 +252,6 @@ const BadCase kBadCases[] = {
     {"keep_goal_not_bool", "contact_force_max_N = 150", "contact_force_max_N = 150\nkeep_goal = yes", "validity.keep_goal",
      "must be true or false, got 'yes'"},
 };
-
-// The bad-file cases edit peg.ini's key lines, never a comment that quotes one.
-TEST(ScenarioTestHelper, ReplaceFirstSkipsCommentLines) {
-  std::string text = "# the bar = 1.0 line\n  ; bar = 1.0\nbar = 1.0\nbar = 1.0\n";
-  ReplaceFirst(text, "bar = 1.0", "bar = 0.5");
-  EXPECT_EQ(text, "# the bar = 1.0 line\n  ; bar = 1.0\nbar = 0.5\nbar = 1.0\n");
-  std::string tail = "a = 1\n# b = 2\nb = 2\n";
-  ReplaceFirst(tail, "\nb = 2", "\nb = 3");  // a match that begins with the newline before its line
-  EXPECT_EQ(tail, "a = 1\n# b = 2\nb = 3\n");
-  std::string mid = "[move.plunge]\npress_force_N = 1 2\n";
-  ReplaceFirst(mid, "1 2", "3 4");  // a match within a key line, not at its start
-  EXPECT_EQ(mid, "[move.plunge]\npress_force_N = 3 4\n");
-}
 
 TEST_F(ScenarioTest, BadFilesNameFileAndField) {
   for (const BadCase& c : kBadCases) {
