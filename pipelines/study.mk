@@ -72,8 +72,10 @@ else ifneq ($(SCHEDULER),local)
 $(error SCHEDULER must be local or slurm, not '$(SCHEDULER)')
 endif
 
-PLAN = $(BIN)/planner/rcap-plan --scenario $(SCENARIO) --seed $(SEED) --time-budget $(TIME_BUDGET_S) \
-  --max-iterations $(MAX_ITERATIONS) $(if $(EXECUTION),--execution $(EXECUTION)) $(PLAN_FLAGS)
+# An empty TIME_BUDGET_S or MAX_ITERATIONS passes no flag: that key of the scenario's [budget] holds.
+PLAN = $(BIN)/planner/rcap-plan --scenario $(SCENARIO) --seed $(SEED) \
+  $(if $(TIME_BUDGET_S),--time-budget $(TIME_BUDGET_S)) $(if $(MAX_ITERATIONS),--max-iterations $(MAX_ITERATIONS)) \
+  $(if $(EXECUTION),--execution $(EXECUTION)) $(PLAN_FLAGS)
 MBEST_SCALE_FLAG = $(if $(MBEST_DRAW_SCALE),--draw-scale $(MBEST_DRAW_SCALE))
 EVALUATE = $(BIN)/evaluator/rcap-evaluate --seed $(SEED)
 STATS = $(BIN)/stats/rcap-stats

@@ -63,5 +63,23 @@ if make_study -n -B all 2>/dev/null | grep -q -- '--execution '; then
   echo "FAIL: without EXECUTION no command may get --execution"; failures=$((failures + 1))
 fi
 
+# The budget: a preset's MAX_ITERATIONS and TIME_BUDGET_S reach every plan set; empty passes no flag,
+# so each scenario's [budget] holds (the robustness preset leaves MAX_ITERATIONS empty).
+dry=$(make_study -n -B MAX_ITERATIONS=123 TIME_BUDGET_S=4.5 ABLATION_PARTICLES=1 all 2>/dev/null | grep -E '^[^ ]*rcap-plan ')
+plans=$(grep -c 'rcap-plan ' <<< "$dry")
+both=$(grep -- '--max-iterations 123 ' <<< "$dry" | grep -c -- '--time-budget 4.5 ')
+if [ "$plans" -lt 4 ] || [ "$both" -ne "$plans" ]; then
+  echo "FAIL: MAX_ITERATIONS=123 TIME_BUDGET_S=4.5 reached $both of $plans rcap-plan commands"; failures=$((failures + 1))
+fi
+dry=$(make_study -n -B MAX_ITERATIONS= TIME_BUDGET_S= all 2>/dev/null | grep -E '^[^ ]*rcap-plan ')
+if [ -z "$dry" ] || grep -q -e '--max-iterations' -e '--time-budget' <<< "$dry"; then
+  echo "FAIL: empty MAX_ITERATIONS and TIME_BUDGET_S must pass no budget flag"; failures=$((failures + 1))
+fi
+dry=$(make --no-print-directory -f pipelines/study.mk PRESET=robustness SCENARIO=puzzle CONDITIONS= OUT="$out/r" \
+  BIN="$bin" -n -B "$out/r/plans_mbest.h5" 2>/dev/null | grep -E '^[^ ]*rcap-plan ')
+if [ -z "$dry" ] || grep -q -- '--max-iterations' <<< "$dry" || ! grep -q -- '--time-budget 0 ' <<< "$dry"; then
+  echo "FAIL: the robustness preset must plan with the scenario's max_iterations: $dry"; failures=$((failures + 1))
+fi
+
 if [ $failures -ne 0 ]; then echo "$failures failed"; exit 1; fi
 echo "pipeline dependencies: ok"
