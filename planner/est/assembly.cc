@@ -422,6 +422,7 @@ PlannerConfig AssemblyPlannerConfig(const Scenario& s) {
   config.validation_add = s.config().validation.add;
   config.validation_rounds = s.config().validation.rounds;
   config.restart_after = s.config().validation.restart_after;
+  config.max_plan_duration_s = s.config().validity.max_plan_duration_s;
   return config;
 }
 

@@ -102,6 +102,7 @@ ExpansiveTreePlanner::ExpansiveTreePlanner(std::unique_ptr<ControlSampler> sampl
   if (!(config.validation_bar >= 0 && config.validation_bar <= 1)) throw std::invalid_argument("validation bar in [0, 1]");
   if (config.validation_rounds < 0) throw std::invalid_argument("validation rounds must be >= 0");
   if (config.validation_add < 1) throw std::invalid_argument("validation must add >= 1 particle per round");
+  if (!(config.max_plan_duration_s >= 0)) throw std::invalid_argument("max plan duration must be >= 0");
 }
 
 void ExpansiveTreePlanner::Summarize(const std::vector<PropagationResult>& results, BeliefNode* node) const {
@@ -443,6 +444,12 @@ PlannerResult ExpansiveTreePlanner::Solve(const BeliefNode& root, RandomStream r
     Control u;
     if (!sampler_->Sample(nodes_[from], rng, &u)) {
       ++m.rejected[static_cast<int>(Rejection::kIkFailure)];
+      continue;
+    }
+    if (config_.max_plan_duration_s > 0.0 &&
+        nodes_[from].time_s + propagator_->MakeReference(nodes_[from], u).duration_s() + config_.settle_time_s >
+            config_.max_plan_duration_s + 1e-9) {
+      ++m.rejected[static_cast<int>(Rejection::kTooLong)];
       continue;
     }
     Propagation p = propagator_->Propagate(nodes_[from], u);

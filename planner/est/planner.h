@@ -198,6 +198,10 @@ struct PlannerConfig {
   /// belief) and grows anew from the same stream; the best candidate so far stays the fallback.
   /// 0: never. A stalled search is one whose nodes cannot take the added particles into the goal.
   std::int64_t restart_after = 0;
+  /// The longest plan (s of motion, the settle hold included) the search may make: a control whose
+  /// segment would end a node's plan later than this, less settle_time_s, is rejected before it is
+  /// simulated (Rejection::kTooLong). 0: no limit.
+  double max_plan_duration_s = 0.0;
 };
 
 /// Sets a node's particle tips and distances and its mean tip position from its particles' tip

@@ -33,6 +33,7 @@ enum class Rejection : int {
   kContactForce,  ///< a contact force beyond the bound
   kIkFailure,     ///< the control's Cartesian target had no IK solution
   kLeftGoal,      ///< a particle in the goal at the segment's start was out of it at its end (keep_goal)
+  kTooLong,       ///< the control would take the plan beyond its longest duration (max_plan_duration_s)
   kCount
 };
 
@@ -51,6 +52,7 @@ inline constexpr std::array<RejectionReason, static_cast<int>(Rejection::kCount)
     {Rejection::kContactForce, "contact_force"},
     {Rejection::kIkFailure, "ik_failure"},
     {Rejection::kLeftGoal, "left_goal"},
+    {Rejection::kTooLong, "too_long"},
 }};
 /// "none" for kNone, else the name in kRejectionReasons.
 const char* RejectionName(Rejection r);

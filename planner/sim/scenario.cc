@@ -83,6 +83,7 @@ void VisitFields(Config& c, Visitor& v) {
   v.Number("validity.penetration_max_m", c.validity.penetration_max_m, Bound::Positive());
   v.Number("validity.contact_force_max_N", c.validity.contact_force_max_N, Bound::Positive());
   v.Flag("validity.keep_goal", c.validity.keep_goal);
+  v.Number("validity.max_plan_duration_s", c.validity.max_plan_duration_s, Bound::In(0.0, 1e6));
   v.Vector3("sampler.task_box_min_m", c.sampler.task_box_min_m, Bound::In(-0.5, 0.5));
   v.Vector3("sampler.task_box_max_m", c.sampler.task_box_max_m, Bound::In(-0.5, 0.5));
   v.Number("sampler.orientation_tolerance_rad", c.sampler.orientation_tolerance_rad, Bound::In(0.0, 0.5));

@@ -67,6 +67,10 @@ struct ValidityConfig {
   /// Planning only: reject a control after which a particle that was in the goal at its start is
   /// out of it (the plan must not undo an insertion while it serves the other particles).
   bool keep_goal = false;
+  /// Planning only: the longest plan (s of motion, its settle hold included) the search may make;
+  /// a control that would take a node's plan beyond it is rejected before it is simulated
+  /// (Rejection::kTooLong). 0: no limit.
+  double max_plan_duration_s = 0.0;
 };
 
 /// A box in the goal site's frame (m): min and max corners.

@@ -123,6 +123,54 @@ TEST(PlannerTest, ToyProblemIsSolvedAndThePlanIsAPathFromTheRoot) {
   EXPECT_EQ(static_cast<std::int64_t>(planner->tree().size()), r.metrics.nodes);
 }
 
+// With a longest plan duration the search makes no node whose plan (with its settle hold) is
+// longer: controls that would are rejected unsimulated. The toy needs at least 4 segments of 0.05 s
+// (steps of at most 0.3 from 0 to 1, none ending in [0.4, 0.5]).
+TEST(PlannerTest, MaxPlanDurationBoundsEveryNodeAndRejectsLongerControlsUnsimulated) {
+  for (double max_s : {0.23, 0.17}) {
+    ToyWorld world;
+    PlannerConfig config;
+    config.grid_cell_m = 0.1;
+    config.settle_time_s = 0.02;
+    config.max_plan_duration_s = max_s;
+    GoalConfig goal;
+    goal.threshold_m = 1e-9;
+    goal.gamma = 0.5;
+    ExpansiveTreePlanner planner(std::make_unique<ToySampler>(), std::make_unique<ToyPropagator>(&world),
+                                 std::make_unique<AssemblyValidityChecker>(ValidityConfig{}),
+                                 std::make_unique<AssemblyGoal>(goal),
+                                 std::make_unique<AssemblyProgressEvaluator>(AssemblyProgressConfig{}), config);
+    const PlannerResult r = planner.Solve(ToyRoot(), RandomStream(1, 1), [](std::int64_t it) { return it >= 5000; });
+    const std::int64_t too_long = r.metrics.rejected[static_cast<int>(Rejection::kTooLong)];
+    EXPECT_GT(too_long, 0) << max_s;
+    for (const BeliefNode& n : planner.tree()) {
+      EXPECT_LE(n.time_s, max_s + 1e-9) << "a node's plan (its hold included) within the limit";
+      if (!n.control.settle) {
+        EXPECT_LE(n.time_s + config.settle_time_s, max_s + 1e-9);
+      }
+    }
+    // Rejected controls are not simulated: one propagation per other iteration and per settle hold.
+    const std::int64_t rejected_simulated = r.metrics.rejected[static_cast<int>(Rejection::kTorque)];
+    std::int64_t holds = 0;
+    for (const BeliefNode& n : planner.tree()) holds += n.control.settle;
+    EXPECT_EQ(world.propagations, r.metrics.iterations - too_long + holds);
+    EXPECT_EQ(r.metrics.nodes - 1 + rejected_simulated + too_long, r.metrics.iterations + holds);
+    if (max_s > 0.2) {  // room for 4 segments and the hold (5 x 0.05 s would not fit)
+      ASSERT_EQ(r.status, PlannerStatus::kExactSolution);
+      EXPECT_EQ(r.controls.size(), 5u) << "four segments and the hold";
+      EXPECT_LE(r.reference.duration_s(), max_s + 1e-9);
+    } else {  // room for 3 segments: x <= 0.9, the goal is out of reach
+      EXPECT_EQ(r.status, PlannerStatus::kTimeout);
+      EXPECT_LE(r.reference.duration_s(), max_s + 1e-9);
+    }
+  }
+  // Without the limit no control is rejected so.
+  ToyWorld world;
+  const PlannerResult free = ToyPlanner(&world, 0.02)->Solve(ToyRoot(), RandomStream(1, 1),
+                                                              [](std::int64_t it) { return it >= 5000; });
+  EXPECT_EQ(free.metrics.rejected[static_cast<int>(Rejection::kTooLong)], 0);
+}
+
 // Fails while the plan ends short of 1 + extra, offering a particle that needs that much.
 class ToyValidator final : public PlanValidator {
  public:

@@ -107,7 +107,10 @@ TEST_F(RobustnessTest, TheSearchConfigIsTheScenarios) {
   c.validation.rounds = 6;
   c.validation.restart_after = 1234;
   c.selection.progress_pool = 7;
+  c.validity.max_plan_duration_s = 45.0;
   const PlannerConfig p = AssemblyPlannerConfig(Scenario(c));
+  EXPECT_EQ(p.max_plan_duration_s, 45.0);
+  EXPECT_EQ(AssemblyPlannerConfig(scenario_).max_plan_duration_s, 0.0) << "peg.ini sets no longest plan";
   EXPECT_EQ(p.validation_bar, 0.8);
   EXPECT_EQ(p.validation_add, 4);
   EXPECT_EQ(p.validation_rounds, 6);

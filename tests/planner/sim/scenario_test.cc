@@ -251,6 +251,8 @@ const BadCase kBadCases[] = {
      "must be an integer"},
     {"keep_goal_not_bool", "contact_force_max_N = 150", "contact_force_max_N = 150\nkeep_goal = yes", "validity.keep_goal",
      "must be true or false, got 'yes'"},
+    {"max_plan_duration_negative", "contact_force_max_N = 150", "contact_force_max_N = 150\nmax_plan_duration_s = -30",
+     "validity.max_plan_duration_s", "must be in [0, 1e+06], got -30"},
 };
 
 TEST_F(ScenarioTest, BadFilesNameFileAndField) {
@@ -387,6 +389,7 @@ TEST_F(ScenarioTest, TheDumpReadsBackToTheSameConfig) {
   ASSERT_EQ(edited.name, "peg");
   edited.goal.gamma = 0.8;
   edited.validity.keep_goal = true;
+  edited.validity.max_plan_duration_s = 42.5;
   edited.belief.design = Design::kLatinHypercube;
   edited.shorten.particles = 7;
   edited.shorten.guard = 0;
@@ -414,6 +417,7 @@ TEST_F(ScenarioTest, TheDumpReadsBackToTheSameConfig) {
   const ScenarioConfig back = LoadScenarioConfig((dir / "dump4.ini").string());
   EXPECT_EQ(back.goal.gamma, 0.8);
   EXPECT_TRUE(back.validity.keep_goal);
+  EXPECT_EQ(back.validity.max_plan_duration_s, 42.5);
   EXPECT_EQ(back.belief.design, Design::kLatinHypercube);
   EXPECT_EQ(back.shorten.particles, 7);
   EXPECT_EQ(back.shorten.guard, 0);
