@@ -72,9 +72,10 @@ class ToyPropagator final : public StatePropagator {
 };
 
 std::unique_ptr<ExpansiveTreePlanner> ToyPlanner(ToyWorld* w, double settle_s, double progress_bias = 0.0,
-                                                 bool keep_goal = false) {
+                                                 bool keep_goal = false, double max_plan_duration_s = 0.0) {
   PlannerConfig config;
   config.keep_goal = keep_goal;
+  config.max_plan_duration_s = max_plan_duration_s;
   config.grid_cell_m = 0.1;
   config.progress_bias = progress_bias;
   config.progress_pool = 3;
@@ -129,24 +130,16 @@ TEST(PlannerTest, ToyProblemIsSolvedAndThePlanIsAPathFromTheRoot) {
 TEST(PlannerTest, MaxPlanDurationBoundsEveryNodeAndRejectsLongerControlsUnsimulated) {
   for (double max_s : {0.23, 0.17}) {
     ToyWorld world;
-    PlannerConfig config;
-    config.grid_cell_m = 0.1;
-    config.settle_time_s = 0.02;
-    config.max_plan_duration_s = max_s;
-    GoalConfig goal;
-    goal.threshold_m = 1e-9;
-    goal.gamma = 0.5;
-    ExpansiveTreePlanner planner(std::make_unique<ToySampler>(), std::make_unique<ToyPropagator>(&world),
-                                 std::make_unique<AssemblyValidityChecker>(ValidityConfig{}),
-                                 std::make_unique<AssemblyGoal>(goal),
-                                 std::make_unique<AssemblyProgressEvaluator>(AssemblyProgressConfig{}), config);
-    const PlannerResult r = planner.Solve(ToyRoot(), RandomStream(1, 1), [](std::int64_t it) { return it >= 5000; });
+    const double settle_s = 0.02;
+    auto limited = ToyPlanner(&world, settle_s, 0.0, false, max_s);
+    const ExpansiveTreePlanner& planner = *limited;
+    const PlannerResult r = limited->Solve(ToyRoot(), RandomStream(1, 1), [](std::int64_t it) { return it >= 5000; });
     const std::int64_t too_long = r.metrics.rejected[static_cast<int>(Rejection::kTooLong)];
     EXPECT_GT(too_long, 0) << max_s;
     for (const BeliefNode& n : planner.tree()) {
       EXPECT_LE(n.time_s, max_s + 1e-9) << "a node's plan (its hold included) within the limit";
       if (!n.control.settle) {
-        EXPECT_LE(n.time_s + config.settle_time_s, max_s + 1e-9);
+        EXPECT_LE(n.time_s + settle_s, max_s + 1e-9);
       }
     }
     // Rejected controls are not simulated: one propagation per other iteration and per settle hold.
